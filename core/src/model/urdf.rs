@@ -1,0 +1,1 @@
+//! URDF -> Model (filled in by the URDF work item).
