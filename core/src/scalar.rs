@@ -5,7 +5,8 @@
 //! plain values, exact gradients and Taylor series of either. It deliberately does not build
 //! on nalgebra's `RealField`, which num-dual only provides for non-nested duals.
 
-use num_dual::{DualDVec64, DualNum, DualSVec64, DualVec};
+use nalgebra::U1;
+use num_dual::{Derivative, DualDVec64, DualNum, DualSVec64, DualVec};
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -72,7 +73,23 @@ pub trait Scalar:
     }
     /// `self * self`.
     fn sq(&self) -> Self {
-        self.clone() * self
+        self.mul_ref(self)
+    }
+    /// `self * rhs` without consuming either (heap duals avoid a clone).
+    fn mul_ref(&self, rhs: &Self) -> Self {
+        self.clone() * rhs
+    }
+    /// `self += a * b`, in place where the scalar allows (the hot loop of jet products).
+    fn add_mul_assign(&mut self, a: &Self, b: &Self) {
+        *self += a.mul_ref(b);
+    }
+    /// `self -= a * b`.
+    fn sub_mul_assign(&mut self, a: &Self, b: &Self) {
+        *self -= a.mul_ref(b);
+    }
+    /// `self += k * a` for a constant `k`.
+    fn add_scaled_assign(&mut self, a: &Self, k: f64) {
+        *self += a.clone() * k;
     }
 }
 
@@ -120,6 +137,22 @@ impl Scalar for f64 {
     #[inline]
     fn powi(&self, n: i32) -> Self {
         f64::powi(*self, n)
+    }
+    #[inline]
+    fn mul_ref(&self, rhs: &Self) -> Self {
+        self * rhs
+    }
+    #[inline]
+    fn add_mul_assign(&mut self, a: &Self, b: &Self) {
+        *self += a * b;
+    }
+    #[inline]
+    fn sub_mul_assign(&mut self, a: &Self, b: &Self) {
+        *self -= a * b;
+    }
+    #[inline]
+    fn add_scaled_assign(&mut self, a: &Self, k: f64) {
+        *self += a * k;
     }
 }
 
@@ -174,6 +207,41 @@ where
     fn powi(&self, n: i32) -> Self {
         DualNum::powi(self, n)
     }
+    #[inline]
+    fn mul_ref(&self, rhs: &Self) -> Self {
+        self * rhs
+    }
+    #[inline]
+    fn add_mul_assign(&mut self, a: &Self, b: &Self) {
+        self.re += a.re * b.re;
+        axpy(&mut self.eps, b.re, &a.eps);
+        axpy(&mut self.eps, a.re, &b.eps);
+    }
+    #[inline]
+    fn sub_mul_assign(&mut self, a: &Self, b: &Self) {
+        self.re -= a.re * b.re;
+        axpy(&mut self.eps, -b.re, &a.eps);
+        axpy(&mut self.eps, -a.re, &b.eps);
+    }
+    #[inline]
+    fn add_scaled_assign(&mut self, a: &Self, k: f64) {
+        self.re += a.re * k;
+        axpy(&mut self.eps, k, &a.eps);
+    }
+}
+
+/// `y += alpha * x` on optional derivative vectors, without allocating when both exist.
+#[inline]
+fn axpy<D>(y: &mut Derivative<f64, D, U1>, alpha: f64, x: &Derivative<f64, D, U1>)
+where
+    D: nalgebra::Dim,
+    nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D>,
+{
+    match (&mut y.0, &x.0) {
+        (Some(y), Some(x)) => y.axpy(alpha, x, 1.0),
+        (y @ None, Some(x)) => *y = Some(x * alpha),
+        (_, None) => {}
+    }
 }
 
 /// Gradient part of a heap dual as a slice of length `n` (zeros when it has none).
@@ -224,6 +292,24 @@ mod tests {
         let ds = f(&xs, &ys);
         let gs = ds.eps.unwrap_generic(nalgebra::Const::<2>, nalgebra::U1);
         assert!((gs[0] - g[0]).abs() < 1e-14 && (gs[1] - g[1]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn fused_updates_match_plain_arithmetic() {
+        let a = dual_variable(1.5, 3, 0);
+        let b = dual_variable(-0.5, 3, 2) * 2.0;
+        let mut acc = DualDVec64::from_f64(0.25);
+        acc.add_mul_assign(&a, &b);
+        acc.sub_mul_assign(&b, &b);
+        acc.add_scaled_assign(&a, 3.0);
+        let plain = DualDVec64::from_f64(0.25) + &a * &b - &b * &b + a.clone() * 3.0;
+        assert_eq!(acc.re, plain.re);
+        assert_eq!(dual_gradient(&acc, 3), dual_gradient(&plain, 3));
+        let mut x = 0.5_f64;
+        x.add_mul_assign(&2.0, &3.0);
+        x.sub_mul_assign(&1.0, &0.5);
+        x.add_scaled_assign(&4.0, 0.25);
+        assert_eq!(x, 0.5 + 6.0 - 0.5 + 1.0);
     }
 
     #[test]
