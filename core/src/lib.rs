@@ -2,12 +2,16 @@
 //!
 //! - [`scalar`]: the [`Scalar`] trait (f64, num-dual duals, jets);
 //! - [`model`]: robot [`Model`] read from URDF;
+//! - [`spatial`]: 3-D and spatial vectors over a scalar;
+//! - [`dynamics`]: forward kinematics, RNEA, CRBA, centre of mass;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
 
+pub mod dynamics;
 pub mod model;
 pub mod scalar;
+pub mod spatial;
 
 pub use model::{BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement};
 pub use scalar::Scalar;

@@ -1,0 +1,180 @@
+//! Recursive Newton-Euler inverse dynamics, with optional external point forces.
+
+use super::base::{euler_rate_matrix, euler_rate_matrix_dot_times};
+use super::inertia::SpatialInertia;
+use super::kinematics::Kinematics;
+use crate::spatial::{Force, Motion, Vec3};
+use crate::{BaseKind, JointKind, Model, Scalar};
+
+/// A force applied to the robot at a point, both in world coordinates.
+#[derive(Clone, Debug)]
+pub struct PointForce<S> {
+    /// Body the force acts on.
+    pub body: usize,
+    /// Application point, world frame.
+    pub point: Vec3<S>,
+    /// Force on the robot, world frame.
+    pub force: Vec3<S>,
+}
+
+/// Result of [`rnea`].
+#[derive(Clone, Debug)]
+pub struct Rnea<S> {
+    /// Generalised forces, length `nv` (base rows first with a free-flyer).
+    pub tau: Vec<S>,
+    /// With a free-flyer: the wrench the world must apply to the base to produce the motion
+    /// (the paper's D2), as moment about the world origin and force, world axes.
+    pub base_wrench: Option<Force<S>>,
+}
+
+/// Inverse dynamics `tau = M(q) qdd + h(q, qd) - J^T f_ext` for the configuration whose
+/// kinematics `kin` were computed from `q`.
+pub fn rnea<S: Scalar>(
+    model: &Model,
+    kin: &Kinematics<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    fext: &[PointForce<S>],
+) -> Rnea<S> {
+    let nv = model.nv();
+    assert!(
+        q.len() == nv && qd.len() == nv && qdd.len() == nv,
+        "q, qd, qdd must have length nv"
+    );
+    let nb = model.nbodies();
+    let mut v: Vec<Motion<S>> = Vec::with_capacity(nb);
+    let mut a: Vec<Motion<S>> = Vec::with_capacity(nb);
+    let mut f: Vec<Force<S>> = Vec::with_capacity(nb);
+
+    // Root body: its twist and spatial acceleration in its own frame, gravity as an upward
+    // acceleration of the base (the usual RNEA trick).
+    let r0 = &kin.rot[0];
+    let minus_g = Vec3::<S>::from_f64(&(-model.gravity));
+    let (v0, a0) = match model.base {
+        BaseKind::Fixed => (
+            Motion::zeros(),
+            Motion {
+                w: Vec3::zeros(),
+                v: minus_g,
+            },
+        ),
+        BaseKind::FreeFlyer => {
+            let e = euler_rate_matrix(&q[3..6]);
+            let w_world = e.mul_vec(&Vec3([qd[3].clone(), qd[4].clone(), qd[5].clone()]));
+            let dw_world = e
+                .mul_vec(&Vec3([qdd[3].clone(), qdd[4].clone(), qdd[5].clone()]))
+                .add(&euler_rate_matrix_dot_times(&q[3..6], &qd[3..6]));
+            let w = r0.tr_mul_vec(&w_world);
+            let lin = r0.tr_mul_vec(&Vec3([qd[0].clone(), qd[1].clone(), qd[2].clone()]));
+            let acc = Vec3([qdd[0].clone(), qdd[1].clone(), qdd[2].clone()]).add(&minus_g);
+            let av = r0.tr_mul_vec(&acc).sub(&w.cross(&lin));
+            let a0 = Motion {
+                w: r0.tr_mul_vec(&dw_world),
+                v: av,
+            };
+            (Motion { w, v: lin }, a0)
+        }
+    };
+    v.push(v0);
+    a.push(a0);
+    f.push(body_force(
+        &SpatialInertia::from_body(&model.root_inertia),
+        &v[0],
+        &a[0],
+    ));
+
+    for (i, j) in model.joints.iter().enumerate() {
+        let b = i + 1;
+        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+        let (vp, ap) = (&v[j.parent], &a[j.parent]);
+        let mut vb = Motion {
+            w: rl.tr_mul_vec(&vp.w),
+            v: rl.tr_mul_vec(&vp.v.add(&vp.w.cross(pl))),
+        };
+        let mut ab = Motion {
+            w: rl.tr_mul_vec(&ap.w),
+            v: rl.tr_mul_vec(&ap.v.add(&ap.w.cross(pl))),
+        };
+        let (qdj, qddj) = (&qd[j.idx_v], &qdd[j.idx_v]);
+        match j.kind {
+            JointKind::Revolute { axis, .. } => {
+                let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
+                vb.w.add_assign(&sv);
+                ab.w.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
+                ab.w.add_assign(&vb.w.cross(&sv));
+                ab.v.add_assign(&vb.v.cross(&sv));
+            }
+            JointKind::Prismatic { axis } => {
+                let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
+                vb.v.add_assign(&sv);
+                ab.v.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
+                ab.v.add_assign(&vb.w.cross(&sv));
+            }
+        }
+        f.push(body_force(&SpatialInertia::from_body(&j.inertia), &vb, &ab));
+        v.push(vb);
+        a.push(ab);
+    }
+
+    for pf in fext {
+        // The force expressed in the body frame at its origin; it relieves the joints.
+        let rb = &kin.rot[pf.body];
+        let fl = rb.tr_mul_vec(&pf.force);
+        let xl = rb.tr_mul_vec(&pf.point.sub(&kin.trans[pf.body]));
+        let fb = &mut f[pf.body];
+        fb.n = fb.n.sub(&xl.cross(&fl));
+        fb.f = fb.f.sub(&fl);
+    }
+
+    let mut tau = vec![S::zero(); nv];
+    for (i, j) in model.joints.iter().enumerate().rev() {
+        let b = i + 1;
+        let fb = f[b].clone();
+        tau[j.idx_v] = match j.kind {
+            JointKind::Revolute { axis, .. } => fb.n.dot_f64(&axis),
+            JointKind::Prismatic { axis } => fb.f.dot_f64(&axis),
+        };
+        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+        let ff = rl.mul_vec(&fb.f);
+        let nn = rl.mul_vec(&fb.n).add(&pl.cross(&ff));
+        f[j.parent].add_assign(&Force { n: nn, f: ff });
+    }
+
+    let base_wrench = match model.base {
+        BaseKind::Fixed => None,
+        BaseKind::FreeFlyer => {
+            let fw = r0.mul_vec(&f[0].f);
+            let nw = r0.mul_vec(&f[0].n);
+            let e = euler_rate_matrix(&q[3..6]);
+            let tr = e.tr_mul_vec(&nw);
+            for k in 0..3 {
+                tau[k] = fw.0[k].clone();
+                tau[3 + k] = tr.0[k].clone();
+            }
+            Some(Force {
+                n: nw.add(&kin.trans[0].cross(&fw)),
+                f: fw,
+            })
+        }
+    };
+    Rnea { tau, base_wrench }
+}
+
+/// `I a + v x* (I v)`: the net force body `b` needs for its motion.
+fn body_force<S: Scalar>(inertia: &SpatialInertia<S>, v: &Motion<S>, a: &Motion<S>) -> Force<S> {
+    let mut fb = inertia.apply(a);
+    fb.add_assign(&v.cross_force(&inertia.apply(v)));
+    fb
+}
+
+/// Nonlinear effects `h(q, qd) = C(q, qd) qd + g(q)` (RNEA with zero acceleration).
+pub fn nonlinear_effects<S: Scalar>(
+    model: &Model,
+    kin: &Kinematics<S>,
+    q: &[S],
+    qd: &[S],
+) -> Vec<S> {
+    let zeros = vec![S::zero(); model.nv()];
+    rnea(model, kin, q, qd, &zeros, &[]).tau
+}
