@@ -148,10 +148,8 @@ pub fn rnea<S: Scalar>(
             let nw = r0.mul_vec(&f[0].n);
             let e = euler_rate_matrix(&q[3..6]);
             let tr = e.tr_mul_vec(&nw);
-            for k in 0..3 {
-                tau[k] = fw.0[k].clone();
-                tau[3 + k] = tr.0[k].clone();
-            }
+            tau[..3].clone_from_slice(&fw.0);
+            tau[3..6].clone_from_slice(&tr.0);
             Some(Force {
                 n: nw.add(&kin.trans[0].cross(&fw)),
                 f: fw,
