@@ -12,6 +12,7 @@ mod crba;
 mod inertia;
 mod kinematics;
 pub mod pinocchio;
+mod point_forces;
 mod rnea;
 
 pub use base::{euler_rate_matrix, euler_rate_matrix_dot_times, rpy_rotation};
@@ -19,4 +20,8 @@ pub use com::center_of_mass;
 pub use crba::crba;
 pub use inertia::SpatialInertia;
 pub use kinematics::{forward_kinematics, Kinematics};
+pub use point_forces::point_force_torques;
 pub use rnea::{nonlinear_effects, rnea, PointForce, Rnea};
+
+#[cfg(test)]
+mod tests;
