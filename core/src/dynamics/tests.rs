@@ -1,7 +1,6 @@
 //! Self-consistency of the dynamics on a hand-built tree (the Pinocchio golden tests are in
-
-#![allow(clippy::needless_range_loop)]
 //! `core/tests/golden.rs`): external forces, `J^T F`, the base wrench, `M qdd + h`.
+#![allow(clippy::needless_range_loop)]
 
 use super::*;
 use crate::model::{Frame, Joint, Mimic};
