@@ -6,6 +6,7 @@
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
 
+pub mod bspline;
 pub mod model;
 pub mod scalar;
 
