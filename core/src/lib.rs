@@ -4,10 +4,12 @@
 //! - [`model`]: robot [`Model`] read from URDF;
 //! - [`spatial`]: 3-D and spatial vectors over a scalar;
 //! - [`dynamics`]: forward kinematics, RNEA, CRBA, centre of mass;
+//! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
 
+pub mod bspline;
 pub mod dynamics;
 pub mod model;
 pub mod scalar;
