@@ -2,3 +2,5 @@
 //!
 //! The numeric core lives in [`mcmotion_core`], re-exported here as [`core`].
 pub use mcmotion_core as core;
+
+pub mod solver;

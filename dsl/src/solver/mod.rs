@@ -1,0 +1,18 @@
+//! Nonlinear-programming backend: the [`Nlp`] trait and the [`IpoptSolver`].
+//!
+//! Ipopt (with MUMPS) is not thread-safe, so every solve in the process is
+//! serialised behind one lock; evaluation callbacks may still use threads.
+
+mod callbacks;
+mod dcheck;
+pub mod ffi;
+mod ipopt;
+mod nlp;
+mod options;
+mod status;
+
+pub use dcheck::DerivativeCheck;
+pub use ipopt::{IpoptSolver, Progress, SolveResult, SolverError};
+pub use nlp::{EvalError, Nlp};
+pub use options::OptionValue;
+pub use status::IpoptStatus;

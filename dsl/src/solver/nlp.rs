@@ -1,0 +1,50 @@
+//! The problem side of the solver: what a nonlinear program must provide.
+
+/// Failure of an evaluation callback; stops the solve and is reported in
+/// [`SolveResult::callback_error`](super::SolveResult::callback_error).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct EvalError(pub String);
+
+impl EvalError {
+    /// An error with the given message.
+    pub fn new(msg: impl Into<String>) -> Self {
+        Self(msg.into())
+    }
+}
+
+/// A smooth nonlinear program
+/// `min f(x)  s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u`.
+///
+/// Indices are 0-based. Infinite bounds are `f64::INFINITY` / `-f64::INFINITY`
+/// (Ipopt treats any magnitude >= 1e19 as infinite).
+///
+/// Every evaluation gets `new_x`: `false` means `x` is the same point as in
+/// the previous evaluation call of any kind, so results shared between
+/// objective, constraints and Jacobian may be reused from a cache.
+pub trait Nlp {
+    /// Number of variables.
+    fn n(&self) -> usize;
+    /// Number of constraints.
+    fn m(&self) -> usize;
+    /// Fills variable bounds (length `n`) and constraint bounds (length `m`).
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]);
+    /// Fills the starting point (length `n`).
+    fn initial_point(&self, x: &mut [f64]);
+    /// Objective value `f(x)`.
+    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError>;
+    /// Objective gradient (length `n`).
+    fn gradient(&mut self, x: &[f64], new_x: bool, grad: &mut [f64]) -> Result<(), EvalError>;
+    /// Constraint values `g(x)` (length `m`).
+    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError>;
+    /// Sparsity of the constraint Jacobian as `(row, col)` pairs; called once
+    /// per solve, its order defines the order of [`Nlp::jacobian_values`].
+    fn jacobian_structure(&self) -> Vec<(usize, usize)>;
+    /// Jacobian entries in the order of [`Nlp::jacobian_structure`].
+    fn jacobian_values(
+        &mut self,
+        x: &[f64],
+        new_x: bool,
+        vals: &mut [f64],
+    ) -> Result<(), EvalError>;
+}

@@ -1,0 +1,127 @@
+//! Typed option builder for [`IpoptSolver`] and passing options to Ipopt.
+
+use std::ffi::CString;
+use std::fmt;
+
+use super::ffi;
+use super::ipopt::{IpoptSolver, SolverError};
+
+/// Value of an Ipopt option; the variant picks the `AddIpopt*Option` call.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OptionValue {
+    /// String option (`AddIpoptStrOption`).
+    Str(String),
+    /// Integer option (`AddIpoptIntOption`).
+    Int(i32),
+    /// Numeric option (`AddIpoptNumOption`).
+    Num(f64),
+}
+
+impl fmt::Display for OptionValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Str(s) => write!(f, "\"{s}\""),
+            Self::Int(i) => write!(f, "{i}"),
+            Self::Num(x) => write!(f, "{x}"),
+        }
+    }
+}
+
+impl Default for IpoptSolver {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl IpoptSolver {
+    /// A solver with Ipopt's defaults, except the limited-memory (L-BFGS)
+    /// Hessian, since [`Nlp`](super::Nlp) supplies no second derivatives.
+    pub fn new() -> Self {
+        Self {
+            options: Vec::new(),
+        }
+        .option_str("hessian_approximation", "limited-memory")
+    }
+
+    /// Sets `tol`, the convergence tolerance.
+    pub fn tol(self, tol: f64) -> Self {
+        self.option_num("tol", tol)
+    }
+
+    /// Sets `max_iter`.
+    pub fn max_iter(self, max_iter: i32) -> Self {
+        self.option_int("max_iter", max_iter)
+    }
+
+    /// Sets `print_level` (0 = silent, 5 = Ipopt's default).
+    pub fn print_level(self, level: i32) -> Self {
+        self.option_int("print_level", level)
+    }
+
+    /// Sets any string option; a later value for the same name replaces it.
+    pub fn option_str(self, name: &str, value: &str) -> Self {
+        self.option(name, OptionValue::Str(value.to_string()))
+    }
+
+    /// Sets any integer option.
+    pub fn option_int(self, name: &str, value: i32) -> Self {
+        self.option(name, OptionValue::Int(value))
+    }
+
+    /// Sets any numeric option.
+    pub fn option_num(self, name: &str, value: f64) -> Self {
+        self.option(name, OptionValue::Num(value))
+    }
+
+    /// Sets an option of any type.
+    pub fn option(mut self, name: &str, value: OptionValue) -> Self {
+        match self.options.iter_mut().find(|(n, _)| n == name) {
+            Some(slot) => slot.1 = value,
+            None => self.options.push((name.to_string(), value)),
+        }
+        self
+    }
+
+    /// The options that will be passed to Ipopt, in order.
+    pub fn options(&self) -> &[(String, OptionValue)] {
+        &self.options
+    }
+}
+
+fn c_string(name: &str, s: &str) -> Result<CString, SolverError> {
+    CString::new(s).map_err(|_| SolverError::OptionRejected {
+        name: name.to_string(),
+        value: format!("{s:?} (contains a NUL byte)"),
+    })
+}
+
+/// Passes each option to `problem`; the first one Ipopt rejects is an error.
+///
+/// # Safety
+/// `problem` must be a live problem from `CreateIpoptProblem`.
+pub(super) unsafe fn apply(
+    problem: ffi::IpoptProblem,
+    options: &[(String, OptionValue)],
+) -> Result<(), SolverError> {
+    for (name, value) in options {
+        let key = c_string(name, name)?;
+        // SAFETY: `problem` is live; the strings outlive the calls (Ipopt copies them).
+        let ok = unsafe {
+            match value {
+                OptionValue::Str(s) => {
+                    let v = c_string(name, s)?;
+                    ffi::AddIpoptStrOption(problem, key.as_ptr(), v.as_ptr())
+                }
+                OptionValue::Int(i) => ffi::AddIpoptIntOption(problem, key.as_ptr(), *i),
+                OptionValue::Num(x) => ffi::AddIpoptNumOption(problem, key.as_ptr(), *x),
+            }
+        };
+        if !ffi::to_bool(ok) {
+            return Err(SolverError::OptionRejected {
+                name: name.clone(),
+                value: value.to_string(),
+            });
+        }
+    }
+    Ok(())
+}

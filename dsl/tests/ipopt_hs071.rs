@@ -1,0 +1,254 @@
+//! Ipopt backend on Hock–Schittkowski problem 71 (limited-memory Hessian).
+
+use mcmotion::solver::{EvalError, IpoptSolver, IpoptStatus, Nlp};
+
+/// How a deliberately broken `Hs071` misbehaves.
+#[derive(Clone, Copy, PartialEq)]
+enum Fault {
+    None,
+    /// Scales one Jacobian entry so the derivative checker must flag it.
+    WrongJacobian,
+    /// Panics in `objective` from the given evaluation count on.
+    PanicAt(usize),
+    /// Returns an `EvalError` from `constraints` at the given count on.
+    ErrorAt(usize),
+}
+
+/// min x1 x4 (x1+x2+x3) + x3  s.t.  x1 x2 x3 x4 >= 25,  |x|^2 = 40,  1 <= x <= 5.
+struct Hs071 {
+    fault: Fault,
+    evals: usize,
+}
+
+impl Hs071 {
+    fn new(fault: Fault) -> Self {
+        Self { fault, evals: 0 }
+    }
+}
+
+impl Nlp for Hs071 {
+    fn n(&self) -> usize {
+        4
+    }
+    fn m(&self) -> usize {
+        2
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        x_l.fill(1.0);
+        x_u.fill(5.0);
+        g_l.copy_from_slice(&[25.0, 40.0]);
+        g_u.copy_from_slice(&[f64::INFINITY, 40.0]);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[1.0, 5.0, 5.0, 1.0]);
+    }
+    fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, EvalError> {
+        self.evals += 1;
+        if let Fault::PanicAt(k) = self.fault {
+            assert!(self.evals < k, "boom at evaluation {}", self.evals);
+        }
+        Ok(x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
+    }
+    fn gradient(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        let s = x[0] + x[1] + x[2];
+        g.copy_from_slice(&[x[3] * (s + x[0]), x[0] * x[3], x[0] * x[3] + 1.0, x[0] * s]);
+        Ok(())
+    }
+    fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.evals += 1;
+        if let Fault::ErrorAt(k) = self.fault {
+            if self.evals >= k {
+                return Err(EvalError::new("constraint model out of range"));
+            }
+        }
+        g[0] = x.iter().product();
+        g[1] = x.iter().map(|v| v * v).sum();
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        (0..2).flat_map(|r| (0..4).map(move |c| (r, c))).collect()
+    }
+    fn jacobian_values(&mut self, x: &[f64], _new_x: bool, v: &mut [f64]) -> Result<(), EvalError> {
+        for c in 0..4 {
+            v[c] = (0..4).filter(|&k| k != c).map(|k| x[k]).product();
+            v[4 + c] = 2.0 * x[c];
+        }
+        if self.fault == Fault::WrongJacobian {
+            v[5] *= 1.5;
+        }
+        Ok(())
+    }
+}
+
+const F_OPT: f64 = 17.014017145179164;
+const X_OPT: [f64; 4] = [1.0, 4.742999643, 3.821149982, 1.379408290];
+
+fn quiet() -> IpoptSolver {
+    IpoptSolver::new().print_level(0).option_str("sb", "yes")
+}
+
+fn assert_optimal(r: &mcmotion::solver::SolveResult) {
+    assert_eq!(r.status, IpoptStatus::SolveSucceeded, "{r:?}");
+    assert!(r.status.is_success());
+    assert!(
+        (r.objective - F_OPT).abs() < 1e-6,
+        "objective {}",
+        r.objective
+    );
+    for (xi, ei) in r.x.iter().zip(X_OPT) {
+        assert!((xi - ei).abs() < 1e-4, "x = {:?}", r.x);
+    }
+    assert!(r.callback_error.is_none());
+}
+
+#[test]
+fn hs071_solves_to_known_optimum() {
+    let r = quiet()
+        .tol(1e-9)
+        .solve(&mut Hs071::new(Fault::None))
+        .unwrap();
+    assert_optimal(&r);
+    // Active constraints at the optimum, with non-zero multipliers.
+    assert!(
+        (r.g[0] - 25.0).abs() < 1e-6 && (r.g[1] - 40.0).abs() < 1e-6,
+        "g = {:?}",
+        r.g
+    );
+    assert!(
+        r.mult_g.iter().all(|l| l.abs() > 1e-3),
+        "mult_g = {:?}",
+        r.mult_g
+    );
+    // x1 sits on its lower bound: positive lower-bound multiplier.
+    assert!(r.mult_x_l[0] > 1e-3, "mult_x_l = {:?}", r.mult_x_l);
+    assert!(r.iterations > 0 && r.elapsed.as_nanos() > 0);
+}
+
+#[test]
+fn derivative_checker_passes_exact_jacobian() {
+    let check = quiet()
+        .check_derivatives(&mut Hs071::new(Fault::None))
+        .unwrap();
+    assert_eq!(check.errors, 0, "{}", check.report);
+    assert!(check.passed());
+    assert!(
+        check.report.contains("No errors detected"),
+        "{}",
+        check.report
+    );
+}
+
+#[test]
+fn derivative_checker_flags_wrong_jacobian() {
+    let check = quiet()
+        .check_derivatives(&mut Hs071::new(Fault::WrongJacobian))
+        .unwrap();
+    assert!(check.errors >= 1, "{}", check.report);
+    assert!(!check.passed());
+    // Entry (row 1, col 1) was corrupted; the report names the Jacobian.
+    assert!(check.report.contains("jac_g"), "{}", check.report);
+    assert!(check.report.contains("error(s)"), "{}", check.report);
+}
+
+#[test]
+fn progress_closure_cancels_after_requested_iteration() {
+    let mut seen = Vec::new();
+    let r = quiet()
+        .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+            seen.push((p.iteration, p.elapsed, p.inf_pr));
+            p.iteration < 3
+        })
+        .unwrap();
+    assert_eq!(r.status, IpoptStatus::UserRequestedStop);
+    assert!(!r.status.is_success());
+    assert_eq!(r.iterations, 3);
+    assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), [0, 1, 2, 3]);
+    assert!(
+        seen.windows(2).all(|w| w[0].1 <= w[1].1),
+        "elapsed not monotone"
+    );
+    assert!(seen.iter().all(|s| s.2.is_finite()));
+    assert!(r.callback_error.is_none());
+}
+
+#[test]
+fn progress_reports_every_iteration_of_full_solve() {
+    let mut last = None;
+    let r = quiet()
+        .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+            last = Some(*p);
+            true
+        })
+        .unwrap();
+    assert_optimal(&r);
+    let last = last.unwrap();
+    assert_eq!(last.iteration, r.iterations);
+    assert!(last.inf_pr < 1e-6 && !last.restoration);
+}
+
+#[test]
+fn panicking_objective_is_reported_not_aborting() {
+    for at in [1, 6] {
+        let r = quiet().solve(&mut Hs071::new(Fault::PanicAt(at))).unwrap();
+        assert!(!r.status.is_success(), "at {at}: {:?}", r.status);
+        let msg = r.callback_error.expect("panic message");
+        assert!(
+            msg.contains("objective panicked") && msg.contains("boom"),
+            "{msg}"
+        );
+    }
+}
+
+#[test]
+fn eval_error_stops_solve_with_message() {
+    let r = quiet().solve(&mut Hs071::new(Fault::ErrorAt(8))).unwrap();
+    assert!(!r.status.is_success(), "{:?}", r.status);
+    assert_eq!(
+        r.callback_error.as_deref(),
+        Some("constraints failed: constraint model out of range")
+    );
+}
+
+#[test]
+fn panicking_progress_closure_is_reported() {
+    let r = quiet()
+        .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+            assert!(p.iteration < 2, "progress boom");
+            true
+        })
+        .unwrap();
+    assert_eq!(r.status, IpoptStatus::UserRequestedStop);
+    assert_eq!(r.iterations, 2);
+    let msg = r.callback_error.unwrap();
+    assert!(
+        msg.contains("progress callback panicked: progress boom"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn concurrent_solves_from_two_threads_succeed() {
+    let results: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..2)
+            .map(|_| s.spawn(|| quiet().tol(1e-9).solve(&mut Hs071::new(Fault::None))))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap().unwrap())
+            .collect()
+    });
+    for r in &results {
+        assert_optimal(r);
+    }
+    assert_eq!(results[0].x, results[1].x, "solves must be deterministic");
+}
+
+#[test]
+fn max_iter_is_honoured() {
+    let r = quiet()
+        .max_iter(2)
+        .solve(&mut Hs071::new(Fault::None))
+        .unwrap();
+    assert_eq!(r.status, IpoptStatus::MaximumIterationsExceeded);
+    assert_eq!(r.iterations, 2);
+}
