@@ -8,9 +8,9 @@ enum Fault {
     None,
     /// Scales one Jacobian entry so the derivative checker must flag it.
     WrongJacobian,
-    /// Panics in `objective` from the given evaluation count on.
+    /// Panics in `objective` once the count of all evaluations reaches this.
     PanicAt(usize),
-    /// Returns an `EvalError` from `constraints` at the given count on.
+    /// Returns an `EvalError` from `constraints` once the count reaches this.
     ErrorAt(usize),
 }
 
@@ -186,11 +186,20 @@ fn progress_reports_every_iteration_of_full_solve() {
     assert!(last.inf_pr < 1e-6 && !last.restoration);
 }
 
+/// The statuses Ipopt ends with once our callbacks return false.
+fn stopped_by_failure(s: IpoptStatus) -> bool {
+    matches!(
+        s,
+        IpoptStatus::InvalidNumberDetected | IpoptStatus::UserRequestedStop
+    )
+}
+
 #[test]
 fn panicking_objective_is_reported_not_aborting() {
     for at in [1, 6] {
         let r = quiet().solve(&mut Hs071::new(Fault::PanicAt(at))).unwrap();
-        assert!(!r.status.is_success(), "at {at}: {:?}", r.status);
+        assert!(stopped_by_failure(r.status), "at {at}: {:?}", r.status);
+        assert!(r.iterations <= 1, "at {at}: did not stop promptly");
         let msg = r.callback_error.expect("panic message");
         assert!(
             msg.contains("objective panicked") && msg.contains("boom"),
@@ -202,7 +211,8 @@ fn panicking_objective_is_reported_not_aborting() {
 #[test]
 fn eval_error_stops_solve_with_message() {
     let r = quiet().solve(&mut Hs071::new(Fault::ErrorAt(8))).unwrap();
-    assert!(!r.status.is_success(), "{:?}", r.status);
+    assert!(stopped_by_failure(r.status), "{:?}", r.status);
+    assert!(r.iterations <= 3, "did not stop promptly: {}", r.iterations);
     assert_eq!(
         r.callback_error.as_deref(),
         Some("constraints failed: constraint model out of range")
@@ -228,19 +238,50 @@ fn panicking_progress_closure_is_reported() {
 
 #[test]
 fn concurrent_solves_from_two_threads_succeed() {
+    use std::sync::{Barrier, Mutex};
+    use std::time::Instant;
+    // Per solve: (first, last) instant at which its progress closure ran.
+    let spans = Mutex::new(Vec::new());
+    let barrier = Barrier::new(2);
     let results: Vec<_> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..2)
-            .map(|_| s.spawn(|| quiet().tol(1e-9).solve(&mut Hs071::new(Fault::None))))
+            .map(|_| {
+                s.spawn(|| {
+                    barrier.wait();
+                    (0..3)
+                        .map(|_| {
+                            let mut span: Option<(Instant, Instant)> = None;
+                            let r = quiet()
+                                .tol(1e-9)
+                                .solve_with_progress(&mut Hs071::new(Fault::None), |_| {
+                                    let now = Instant::now();
+                                    span = Some((span.map_or(now, |s| s.0), now));
+                                    true
+                                })
+                                .unwrap();
+                            spans.lock().unwrap().push(span.unwrap());
+                            r
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
             .collect();
         handles
             .into_iter()
-            .map(|h| h.join().unwrap().unwrap())
+            .flat_map(|h| h.join().unwrap())
             .collect()
     });
     for r in &results {
         assert_optimal(r);
+        assert_eq!(r.x, results[0].x, "solves must be deterministic");
     }
-    assert_eq!(results[0].x, results[1].x, "solves must be deterministic");
+    // Serialised: no two solves' iteration spans overlap.
+    let mut spans = spans.into_inner().unwrap();
+    spans.sort();
+    assert!(
+        spans.windows(2).all(|w| w[0].1 < w[1].0),
+        "solves overlapped"
+    );
 }
 
 #[test]

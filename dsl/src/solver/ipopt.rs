@@ -68,7 +68,9 @@ pub struct SolveResult {
     pub iterations: usize,
     /// Wall time of the solve.
     pub elapsed: Duration,
-    /// First panic or [`EvalError`](super::EvalError) raised by a callback.
+    /// First panic or [`EvalError`](super::EvalError) raised by a callback;
+    /// Ipopt then typically ends with `InvalidNumberDetected` or
+    /// `UserRequestedStop`.
     pub callback_error: Option<String>,
 }
 
@@ -101,8 +103,9 @@ pub enum SolverError {
         /// The value.
         value: f64,
     },
-    /// A lower bound above its upper bound.
-    #[error("{what} bounds at index {index}: lower {lower} > upper {upper}")]
+    /// Bounds that admit no value (lower above upper, or an infinite bound
+    /// on the wrong side).
+    #[error("{what} bounds at index {index} admit no value: lower {lower}, upper {upper}")]
     InconsistentBounds {
         /// `"variable"` or `"constraint"`.
         what: &'static str,
@@ -171,7 +174,7 @@ fn check_bounds(what: &'static str, l: &[f64], u: &[f64]) -> Result<(), SolverEr
                 });
             }
         }
-        if lo > up {
+        if lo > up || lo == f64::INFINITY || up == f64::NEG_INFINITY {
             return Err(SolverError::InconsistentBounds {
                 what,
                 index: i,

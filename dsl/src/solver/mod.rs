@@ -3,6 +3,8 @@
 //! Ipopt (with MUMPS) is not thread-safe, so every solve in the process is
 //! serialised behind one lock; evaluation callbacks may still use threads.
 
+#![warn(missing_docs)]
+
 mod callbacks;
 mod dcheck;
 pub mod ffi;
