@@ -38,6 +38,7 @@ fn major_minor(v: &str) -> (u32, u32) {
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=PKG_CONFIG_PATH");
+    println!("cargo::rerun-if-env-changed=PKG_CONFIG_LIBDIR");
     println!("cargo::rustc-check-cfg=cfg(ipopt_bool_is_c_bool)");
 
     let version = pkg_config(&["--modversion"]);

@@ -9,6 +9,9 @@ use super::ffi::{self, Index};
 use super::nlp::Nlp;
 use super::options::{self, OptionValue};
 use super::status::IpoptStatus;
+use super::validate::Data;
+
+pub use super::error::SolverError;
 
 /// Ipopt with MUMPS is not thread-safe: one solve per process at a time.
 static SOLVE_LOCK: Mutex<()> = Mutex::new(());
@@ -25,7 +28,7 @@ pub struct IpoptSolver {
 pub struct Progress {
     /// Iteration number (0 is the starting point).
     pub iteration: usize,
-    /// Objective value (of the scaled problem, as Ipopt reports it).
+    /// Objective value, as in Ipopt's iteration output.
     pub objective: f64,
     /// Primal infeasibility.
     pub inf_pr: f64,
@@ -72,169 +75,6 @@ pub struct SolveResult {
     /// Ipopt then typically ends with `InvalidNumberDetected` or
     /// `UserRequestedStop`.
     pub callback_error: Option<String>,
-}
-
-/// Errors detected before or around the solve (not Ipopt's own status).
-#[derive(Debug, thiserror::Error)]
-pub enum SolverError {
-    /// Ipopt rejected an option (unknown name, wrong type or bad value).
-    #[error("Ipopt rejected option `{name}` = {value}")]
-    OptionRejected {
-        /// Option name.
-        name: String,
-        /// Rejected value.
-        value: String,
-    },
-    /// A size does not fit Ipopt's `int` indices.
-    #[error("{what} = {len} exceeds Ipopt's index range")]
-    TooLarge {
-        /// Which size.
-        what: &'static str,
-        /// Its value.
-        len: usize,
-    },
-    /// A NaN (or, for the initial point, infinite) input value.
-    #[error("{what}[{index}] = {value} is not a valid number")]
-    NonFinite {
-        /// Which array.
-        what: &'static str,
-        /// Entry index.
-        index: usize,
-        /// The value.
-        value: f64,
-    },
-    /// Bounds that admit no value (lower above upper, or an infinite bound
-    /// on the wrong side).
-    #[error("{what} bounds at index {index} admit no value: lower {lower}, upper {upper}")]
-    InconsistentBounds {
-        /// `"variable"` or `"constraint"`.
-        what: &'static str,
-        /// Entry index.
-        index: usize,
-        /// Lower bound.
-        lower: f64,
-        /// Upper bound.
-        upper: f64,
-    },
-    /// A Jacobian structure entry outside the `m x n` matrix.
-    #[error("Jacobian structure entry {entry} = ({row}, {col}) is outside {m} x {n}")]
-    JacobianIndex {
-        /// Entry position in the structure.
-        entry: usize,
-        /// Row index.
-        row: usize,
-        /// Column index.
-        col: usize,
-        /// Number of constraints.
-        m: usize,
-        /// Number of variables.
-        n: usize,
-    },
-    /// `CreateIpoptProblem` returned null.
-    #[error("Ipopt could not create the problem")]
-    CreateFailed,
-    /// A callback failed while the derivative checker ran.
-    #[error("callback failed during derivative check: {0}")]
-    Callback(String),
-    /// The derivative checker's output could not be read or parsed.
-    #[error("derivative checker: {0}")]
-    DerivativeCheck(String),
-}
-
-/// Validated problem data, ready for `CreateIpoptProblem`.
-struct Data {
-    n: Index,
-    m: Index,
-    x_l: Vec<f64>,
-    x_u: Vec<f64>,
-    g_l: Vec<f64>,
-    g_u: Vec<f64>,
-    x0: Vec<f64>,
-    rows: Vec<Index>,
-    cols: Vec<Index>,
-}
-
-fn index(what: &'static str, len: usize) -> Result<Index, SolverError> {
-    Index::try_from(len).map_err(|_| SolverError::TooLarge { what, len })
-}
-
-fn check_bounds(what: &'static str, l: &[f64], u: &[f64]) -> Result<(), SolverError> {
-    for (i, (&lo, &up)) in l.iter().zip(u).enumerate() {
-        let names = if what == "variable" {
-            ("x_l", "x_u")
-        } else {
-            ("g_l", "g_u")
-        };
-        for (name, v) in [(names.0, lo), (names.1, up)] {
-            if v.is_nan() {
-                return Err(SolverError::NonFinite {
-                    what: name,
-                    index: i,
-                    value: v,
-                });
-            }
-        }
-        if lo > up || lo == f64::INFINITY || up == f64::NEG_INFINITY {
-            return Err(SolverError::InconsistentBounds {
-                what,
-                index: i,
-                lower: lo,
-                upper: up,
-            });
-        }
-    }
-    Ok(())
-}
-
-impl Data {
-    /// Queries and validates sizes, bounds, start and Jacobian structure.
-    /// Arrays start as NaN so entries the problem forgot to fill are caught.
-    fn new<P: Nlp + ?Sized>(nlp: &P) -> Result<Self, SolverError> {
-        let (n, m) = (nlp.n(), nlp.m());
-        let (ni, mi) = (index("n", n)?, index("m", m)?);
-        let (mut x_l, mut x_u) = (vec![f64::NAN; n], vec![f64::NAN; n]);
-        let (mut g_l, mut g_u) = (vec![f64::NAN; m], vec![f64::NAN; m]);
-        nlp.bounds(&mut x_l, &mut x_u, &mut g_l, &mut g_u);
-        check_bounds("variable", &x_l, &x_u)?;
-        check_bounds("constraint", &g_l, &g_u)?;
-        let mut x0 = vec![f64::NAN; n];
-        nlp.initial_point(&mut x0);
-        if let Some((index, &value)) = x0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: "initial point x",
-                index,
-                value,
-            });
-        }
-        let structure = nlp.jacobian_structure();
-        index("Jacobian non-zeros", structure.len())?;
-        let (mut rows, mut cols) = (Vec::new(), Vec::new());
-        for (entry, &(row, col)) in structure.iter().enumerate() {
-            if row >= m || col >= n {
-                return Err(SolverError::JacobianIndex {
-                    entry,
-                    row,
-                    col,
-                    m,
-                    n,
-                });
-            }
-            // In range of n, m, hence of Index.
-            rows.push(row as Index);
-            cols.push(col as Index);
-        }
-        Ok(Self {
-            n: ni,
-            m: mi,
-            x_l,
-            x_u,
-            g_l,
-            g_u,
-            x0,
-            rows,
-            cols,
-        })
-    }
 }
 
 /// Owns an `IpoptProblem`, freed on drop.

@@ -7,11 +7,13 @@
 
 mod callbacks;
 mod dcheck;
+mod error;
 pub mod ffi;
 mod ipopt;
 mod nlp;
 mod options;
 mod status;
+mod validate;
 
 pub use dcheck::DerivativeCheck;
 pub use ipopt::{IpoptSolver, Progress, SolveResult, SolverError};
