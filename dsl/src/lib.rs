@@ -4,3 +4,4 @@
 pub use mcmotion_core as core;
 
 pub mod enclosure;
+pub mod solver;

@@ -1,0 +1,196 @@
+//! [`IpoptSolver`]: validates an [`Nlp`], runs Ipopt on it, collects the result.
+
+use std::ptr;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use super::callbacks::{self, Ctx};
+use super::ffi::{self, Index};
+use super::nlp::Nlp;
+use super::options::{self, OptionValue};
+use super::status::IpoptStatus;
+use super::validate::Data;
+
+pub use super::error::SolverError;
+
+/// Ipopt with MUMPS is not thread-safe: one solve per process at a time.
+static SOLVE_LOCK: Mutex<()> = Mutex::new(());
+
+/// Ipopt solver configuration; build with [`IpoptSolver::new`] and the
+/// option methods, then call [`IpoptSolver::solve`].
+#[derive(Debug, Clone)]
+pub struct IpoptSolver {
+    pub(super) options: Vec<(String, OptionValue)>,
+}
+
+/// Per-iteration state handed to the progress closure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Iteration number (0 is the starting point).
+    pub iteration: usize,
+    /// Objective value, as in Ipopt's iteration output.
+    pub objective: f64,
+    /// Primal infeasibility.
+    pub inf_pr: f64,
+    /// Dual infeasibility.
+    pub inf_du: f64,
+    /// Barrier parameter.
+    pub mu: f64,
+    /// Infinity norm of the primal step.
+    pub d_norm: f64,
+    /// Primal step size.
+    pub alpha_pr: f64,
+    /// Dual step size.
+    pub alpha_du: f64,
+    /// Line-search trials in this iteration.
+    pub ls_trials: usize,
+    /// True while in the restoration phase.
+    pub restoration: bool,
+    /// Wall time since the solve started.
+    pub elapsed: Duration,
+}
+
+/// Outcome of a solve: Ipopt's status and its final iterate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveResult {
+    /// Ipopt's return status.
+    pub status: IpoptStatus,
+    /// Final primal point.
+    pub x: Vec<f64>,
+    /// Objective at `x`.
+    pub objective: f64,
+    /// Constraint values at `x`.
+    pub g: Vec<f64>,
+    /// Constraint multipliers.
+    pub mult_g: Vec<f64>,
+    /// Lower-bound multipliers.
+    pub mult_x_l: Vec<f64>,
+    /// Upper-bound multipliers.
+    pub mult_x_u: Vec<f64>,
+    /// Last iteration number seen by the intermediate callback.
+    pub iterations: usize,
+    /// Wall time of the solve.
+    pub elapsed: Duration,
+    /// First panic or [`EvalError`](super::EvalError) raised by a callback;
+    /// Ipopt then typically ends with `InvalidNumberDetected` or
+    /// `UserRequestedStop`.
+    pub callback_error: Option<String>,
+}
+
+/// Owns an `IpoptProblem`, freed on drop.
+struct Problem(ffi::IpoptProblem);
+
+impl Drop for Problem {
+    fn drop(&mut self) {
+        // SAFETY: created by CreateIpoptProblem, freed once.
+        unsafe { ffi::FreeIpoptProblem(self.0) }
+    }
+}
+
+impl IpoptSolver {
+    /// Solves `nlp` from its initial point.
+    ///
+    /// Blocks while another solve in this process runs (do not call it from
+    /// inside a callback of another solve: that deadlocks).
+    pub fn solve<P: Nlp + ?Sized>(&self, nlp: &mut P) -> Result<SolveResult, SolverError> {
+        self.run(nlp, None, &[])
+    }
+
+    /// Like [`IpoptSolver::solve`], calling `progress` once per iteration;
+    /// returning `false` stops Ipopt with [`IpoptStatus::UserRequestedStop`].
+    pub fn solve_with_progress<P, F>(
+        &self,
+        nlp: &mut P,
+        mut progress: F,
+    ) -> Result<SolveResult, SolverError>
+    where
+        P: Nlp + ?Sized,
+        F: FnMut(&Progress) -> bool,
+    {
+        self.run(nlp, Some(&mut progress), &[])
+    }
+
+    /// Runs a solve with this solver's options, then `extra` ones (which win).
+    pub(super) fn run<'a, P: Nlp + ?Sized>(
+        &self,
+        nlp: &'a mut P,
+        progress: Option<&'a mut dyn FnMut(&Progress) -> bool>,
+        extra: &[(String, OptionValue)],
+    ) -> Result<SolveResult, SolverError> {
+        let mut d = Data::new(nlp)?;
+        let nele = d.rows.len() as Index;
+        let _guard = SOLVE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+        // SAFETY: arrays have the declared lengths; Ipopt copies the bounds.
+        let raw = unsafe {
+            ffi::CreateIpoptProblem(
+                d.n,
+                d.x_l.as_mut_ptr(),
+                d.x_u.as_mut_ptr(),
+                d.m,
+                d.g_l.as_mut_ptr(),
+                d.g_u.as_mut_ptr(),
+                nele,
+                0,
+                0, // C-style (0-based) indices
+                Some(callbacks::eval_f::<P>),
+                Some(callbacks::eval_g::<P>),
+                Some(callbacks::eval_grad_f::<P>),
+                Some(callbacks::eval_jac_g::<P>),
+                Some(callbacks::eval_h),
+            )
+        };
+        if raw.is_null() {
+            return Err(SolverError::CreateFailed);
+        }
+        let problem = Problem(raw);
+        // SAFETY: `problem` is live until dropped at the end of this function.
+        unsafe {
+            options::apply(problem.0, &self.options)?;
+            options::apply(problem.0, extra)?;
+            ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate::<P>));
+        }
+        let (n, m) = (d.x0.len(), d.g_l.len());
+        let mut ctx = Ctx {
+            nlp,
+            progress,
+            n,
+            m,
+            rows: std::mem::take(&mut d.rows),
+            cols: std::mem::take(&mut d.cols),
+            start: Instant::now(),
+            iterations: 0,
+            error: None,
+        };
+        let mut x = d.x0;
+        let (mut g, mut mult_g) = (vec![0.0; m], vec![0.0; m]);
+        let (mut mult_x_l, mut mult_x_u) = (vec![0.0; n], vec![0.0; n]);
+        let mut objective = f64::NAN;
+        // SAFETY: output arrays have lengths n / m; `ctx` outlives the call
+        // and is only accessed through the user-data pointer meanwhile.
+        let code = unsafe {
+            ffi::IpoptSolve(
+                problem.0,
+                x.as_mut_ptr(),
+                g.as_mut_ptr(),
+                &mut objective,
+                mult_g.as_mut_ptr(),
+                mult_x_l.as_mut_ptr(),
+                mult_x_u.as_mut_ptr(),
+                ptr::from_mut(&mut ctx).cast(),
+            )
+        };
+        drop(problem);
+        Ok(SolveResult {
+            status: IpoptStatus::from_code(code),
+            x,
+            objective,
+            g,
+            mult_g,
+            mult_x_l,
+            mult_x_u,
+            iterations: ctx.iterations,
+            elapsed: ctx.start.elapsed(),
+            callback_error: ctx.error,
+        })
+    }
+}
