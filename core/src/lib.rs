@@ -4,6 +4,7 @@
 //! - [`model`]: robot [`Model`] read from URDF;
 //! - [`spatial`]: 3-D and spatial vectors over a scalar;
 //! - [`dynamics`]: forward kinematics, RNEA, CRBA, centre of mass;
+//! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
@@ -11,9 +12,11 @@
 
 pub mod bspline;
 pub mod dynamics;
+pub mod jet;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
 
+pub use jet::Jet;
 pub use model::{BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement};
 pub use scalar::Scalar;
