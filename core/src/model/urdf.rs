@@ -1,1 +1,0 @@
-//! URDF -> Model (filled in by the URDF work item).

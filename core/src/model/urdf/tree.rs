@@ -1,0 +1,137 @@
+//! The URDF's kinematic tree: names resolved to indices, and every way it can fail to be a tree.
+
+use super::invalid;
+use crate::model::ModelError;
+use std::collections::HashMap;
+
+/// Links and joints of a URDF as an index tree (indices into `robot.links` / `robot.joints`).
+pub(super) struct Tree {
+    /// The one link without a parent joint.
+    pub root: usize,
+    /// Child joints of each link, in document order.
+    pub children: Vec<Vec<usize>>,
+    /// Parent and child link of each joint.
+    pub ends: Vec<(usize, usize)>,
+}
+
+impl Tree {
+    /// Resolves names and checks that the links and joints form exactly one tree.
+    pub fn new(robot: &urdf_rs::Robot) -> Result<Tree, ModelError> {
+        let links = unique_names("link", robot.links.iter().map(|l| l.name.as_str()))?;
+        unique_names("joint", robot.joints.iter().map(|j| j.name.as_str()))?;
+        if robot.links.is_empty() {
+            return Err(invalid("the robot has no links".to_string()));
+        }
+        let find = |joint: &urdf_rs::Joint, role: &str, link: &str| {
+            links.get(link).copied().ok_or_else(|| {
+                invalid(format!(
+                    "joint `{}`: {role} link `{link}` does not exist",
+                    joint.name
+                ))
+            })
+        };
+        let mut ends = Vec::with_capacity(robot.joints.len());
+        let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+        let mut children = vec![Vec::new(); robot.links.len()];
+        for (j, joint) in robot.joints.iter().enumerate() {
+            let parent = find(joint, "parent", &joint.parent.link)?;
+            let child = find(joint, "child", &joint.child.link)?;
+            if let Some(other) = parent_joint[child] {
+                return Err(invalid(format!(
+                    "link `{}` has two parent joints: `{}` and `{}`",
+                    robot.links[child].name, robot.joints[other].name, joint.name
+                )));
+            }
+            parent_joint[child] = Some(j);
+            children[parent].push(j);
+            ends.push((parent, child));
+        }
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        let root = match roots[..] {
+            [root] => root,
+            [] => {
+                return Err(invalid(format!(
+                    "no root link (every link is some joint's child): {}",
+                    cycle(robot, &parent_joint, &ends, 0)
+                )))
+            }
+            _ => {
+                let names: Vec<String> = roots
+                    .iter()
+                    .map(|&l| format!("`{}`", robot.links[l].name))
+                    .collect();
+                return Err(invalid(format!(
+                    "{} root links (links without a parent joint), expected one: {}",
+                    roots.len(),
+                    names.join(", ")
+                )));
+            }
+        };
+        // With one root and at most one parent per link, a link the root cannot reach lies
+        // on (or below) a cycle.
+        let mut reached = vec![false; robot.links.len()];
+        let mut stack = vec![root];
+        while let Some(l) = stack.pop() {
+            reached[l] = true;
+            stack.extend(children[l].iter().map(|&j| ends[j].1));
+        }
+        if let Some(lost) = reached.iter().position(|r| !r) {
+            return Err(invalid(format!(
+                "{}, not connected to root link `{}`",
+                cycle(robot, &parent_joint, &ends, lost),
+                robot.links[root].name
+            )));
+        }
+        Ok(Tree {
+            root,
+            children,
+            ends,
+        })
+    }
+}
+
+fn unique_names<'a>(
+    what: &str,
+    names: impl Iterator<Item = &'a str>,
+) -> Result<HashMap<&'a str, usize>, ModelError> {
+    let mut map = HashMap::new();
+    for (i, name) in names.enumerate() {
+        if map.insert(name, i).is_some() {
+            return Err(invalid(format!("duplicate {what} name `{name}`")));
+        }
+    }
+    Ok(map)
+}
+
+/// Describes the cycle reached by walking up parent joints from `start` (every link on the way
+/// must have a parent joint).
+fn cycle(
+    robot: &urdf_rs::Robot,
+    parent_joint: &[Option<usize>],
+    ends: &[(usize, usize)],
+    start: usize,
+) -> String {
+    let mut seen = vec![false; parent_joint.len()];
+    let mut l = start;
+    while !seen[l] {
+        seen[l] = true;
+        l = parent_joint[l].map_or(l, |j| ends[j].0);
+    }
+    // `l` is on the cycle: walk it once more to name it.
+    let first = l;
+    let mut text = format!("kinematic cycle: link `{}`", robot.links[l].name);
+    loop {
+        let Some(j) = parent_joint[l] else { break };
+        l = ends[j].0;
+        text += &format!(
+            " <- joint `{}` <- link `{}`",
+            robot.joints[j].name, robot.links[l].name
+        );
+        if l == first {
+            break;
+        }
+    }
+    text
+}
