@@ -53,8 +53,17 @@ fn body_joint_name(model: &Model, b: usize) -> String {
 }
 
 fn check_inertia(what: &str, ours: &mcmotion_core::Inertia, reference: &Value) {
-    close(&format!("{what} mass"), ours.mass, reference["mass"].as_f64().unwrap(), TOL);
-    close_slice(&format!("{what} com"), ours.com.as_slice(), vec3(&reference["lever"]).as_slice());
+    close(
+        &format!("{what} mass"),
+        ours.mass,
+        reference["mass"].as_f64().unwrap(),
+        TOL,
+    );
+    close_slice(
+        &format!("{what} com"),
+        ours.com.as_slice(),
+        vec3(&reference["lever"]).as_slice(),
+    );
     close_slice(
         &format!("{what} rotational inertia"),
         ours.rot.as_slice(),
@@ -78,8 +87,17 @@ fn check_against_reference(json: &Path) {
     let ctx = json.display();
 
     assert_eq!(model.nv() as u64, rm["nv"].as_u64().unwrap(), "{ctx}: nv");
-    assert_eq!(model.root_link, rm["root_link"].as_str().unwrap(), "{ctx}: root link");
-    close("total mass", model.total_mass(), rm["total_mass"].as_f64().unwrap(), TOL);
+    assert_eq!(
+        model.root_link,
+        rm["root_link"].as_str().unwrap(),
+        "{ctx}: root link"
+    );
+    close(
+        "total mass",
+        model.total_mass(),
+        rm["total_mass"].as_f64().unwrap(),
+        TOL,
+    );
 
     let ref_names: BTreeSet<&str> = rm["joint_names"]
         .as_array()
@@ -89,42 +107,102 @@ fn check_against_reference(json: &Path) {
         .filter(|&n| n != "root_joint")
         .collect();
     let names: BTreeSet<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names.len(), model.joints.len(), "{ctx}: duplicate joint names");
+    assert_eq!(
+        names.len(),
+        model.joints.len(),
+        "{ctx}: duplicate joint names"
+    );
     assert_eq!(names, ref_names, "{ctx}: moving joint names");
 
     for rj in rm["joints"].as_array().unwrap() {
         let name = rj["name"].as_str().unwrap();
         if rj["kind"] == "free_flyer" {
-            check_inertia(&format!("{ctx} root body"), &model.root_inertia, &rj["inertia"]);
+            check_inertia(
+                &format!("{ctx} root body"),
+                &model.root_inertia,
+                &rj["inertia"],
+            );
             continue;
         }
         let i = model.joint_id(name).unwrap();
         let j = &model.joints[i];
         let what = format!("{ctx} joint {name}");
-        assert_eq!(body_joint_name(&model, j.parent), rj["parent"].as_str().unwrap(), "{what}: parent");
+        assert_eq!(
+            body_joint_name(&model, j.parent),
+            rj["parent"].as_str().unwrap(),
+            "{what}: parent"
+        );
         check_placement(&what, &j.placement, &rj["placement"]);
-        let JointKind::Revolute { axis, continuous: false } = j.kind else {
+        let JointKind::Revolute {
+            axis,
+            continuous: false,
+        } = j.kind
+        else {
             panic!("{what}: expected a revolute joint, got {:?}", j.kind);
         };
-        close_slice(&format!("{what} axis"), axis.as_slice(), vec3(&rj["axis"]).as_slice());
+        close_slice(
+            &format!("{what} axis"),
+            axis.as_slice(),
+            vec3(&rj["axis"]).as_slice(),
+        );
         check_inertia(&what, &j.inertia, &rj["inertia"]);
         let limit = |key: &str| rj[key][0].as_f64().unwrap();
-        close(&format!("{what} lower"), j.limits.lower, limit("lower"), 0.0);
-        close(&format!("{what} upper"), j.limits.upper, limit("upper"), 0.0);
-        close(&format!("{what} velocity"), j.limits.velocity, limit("velocity_limit"), 0.0);
-        close(&format!("{what} effort"), j.limits.effort, limit("effort_limit"), 0.0);
+        close(
+            &format!("{what} lower"),
+            j.limits.lower,
+            limit("lower"),
+            0.0,
+        );
+        close(
+            &format!("{what} upper"),
+            j.limits.upper,
+            limit("upper"),
+            0.0,
+        );
+        close(
+            &format!("{what} velocity"),
+            j.limits.velocity,
+            limit("velocity_limit"),
+            0.0,
+        );
+        close(
+            &format!("{what} effort"),
+            j.limits.effort,
+            limit("effort_limit"),
+            0.0,
+        );
         assert_eq!(j.idx_v, base.ndof() + i, "{what}: idx_v");
-        assert_eq!(j.child_link, model.frames.iter().find(|f| f.is_link && f.body == i + 1 && f.placement == Placement::identity()).unwrap().name, "{what}: child link frame");
+        assert_eq!(
+            j.child_link,
+            model
+                .frames
+                .iter()
+                .find(|f| f.is_link && f.body == i + 1 && f.placement == Placement::identity())
+                .unwrap()
+                .name,
+            "{what}: child link frame"
+        );
     }
 
     let links: Vec<&Frame> = model.frames.iter().filter(|f| f.is_link).collect();
     let ref_frames = rm["body_frames"].as_array().unwrap();
-    assert_eq!(links.len(), ref_frames.len(), "{ctx}: number of link frames");
+    assert_eq!(
+        links.len(),
+        ref_frames.len(),
+        "{ctx}: number of link frames"
+    );
     for rf in ref_frames {
         let name = rf["name"].as_str().unwrap();
-        let f = links.iter().find(|f| f.name == name).unwrap_or_else(|| panic!("{ctx}: no frame {name}"));
+        let f = links
+            .iter()
+            .find(|f| f.name == name)
+            .unwrap_or_else(|| panic!("{ctx}: no frame {name}"));
         let what = format!("{ctx} frame {name}");
-        assert_eq!(body_joint_name(&model, f.body), rf["parent_joint"].as_str().unwrap(), "{what}: body");
+        assert_eq!(
+            body_joint_name(&model, f.body),
+            rf["parent_joint"].as_str().unwrap(),
+            "{what}: body"
+        );
         check_placement(&what, &f.placement, &rf["placement"]);
     }
     // Every joint is a frame too; a moving joint's is its body's frame.
@@ -132,7 +210,12 @@ fn check_against_reference(json: &Path) {
     assert_eq!(model.frames.len(), links.len() + joint_frames);
     for (i, j) in model.joints.iter().enumerate() {
         let f = &model.frames[model.frame_id(&j.name).unwrap()];
-        assert_eq!((f.body, f.placement, f.is_link), (i + 1, Placement::identity(), false), "{ctx}: joint frame {}", j.name);
+        assert_eq!(
+            (f.body, f.placement, f.is_link),
+            (i + 1, Placement::identity(), false),
+            "{ctx}: joint frame {}",
+            j.name
+        );
     }
 }
 

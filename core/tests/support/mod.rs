@@ -3,6 +3,7 @@
 //! Use from a test crate with `mod support;`.
 #![allow(dead_code)] // Each test crate uses a different subset.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 /// The repository's own test data (`tests/data/`, always present).
@@ -18,9 +19,9 @@ pub fn test_data_dir() -> PathBuf {
 /// folder: there, skipping would hide that the tests did not run.
 pub fn shared_reference_dir() -> Option<PathBuf> {
     let explicit = std::env::var_os("MCMOTION_REFERENCE_DIR").map(PathBuf::from);
-    let dir = explicit
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference"));
+    let dir = explicit.clone().unwrap_or_else(|| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference")
+    });
     if dir.is_dir() {
         return Some(dir);
     }
@@ -28,7 +29,9 @@ pub fn shared_reference_dir() -> Option<PathBuf> {
     if ci || explicit.is_some() {
         panic!("reference folder {} is missing", dir.display());
     }
-    eprintln!(
+    // Straight to stderr: libtest captures `eprintln!`, and the skip should be seen.
+    let _ = writeln!(
+        std::io::stderr(),
         "NOTICE: skipping, reference folder {} is missing (set MCMOTION_REFERENCE_DIR)",
         dir.display()
     );

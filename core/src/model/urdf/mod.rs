@@ -99,7 +99,10 @@ fn build(
             }
             Visit::Joint(j, parent_body, x_parent) => {
                 let uj = &robot.joints[j];
-                let x = x_parent.compose(&checks::origin(&format!("joint `{}`", uj.name), &uj.origin)?);
+                let x = x_parent.compose(&checks::origin(
+                    &format!("joint `{}`", uj.name),
+                    &uj.origin,
+                )?);
                 let child = tree.ends[j].1;
                 let Some(kind) = joint_kind(uj)? else {
                     frames.push(Frame {

@@ -122,8 +122,7 @@ fn cycle(
     // `l` is on the cycle: walk it once more to name it.
     let first = l;
     let mut text = format!("kinematic cycle: link `{}`", robot.links[l].name);
-    loop {
-        let Some(j) = parent_joint[l] else { break };
+    while let Some(j) = parent_joint[l] {
         l = ends[j].0;
         text += &format!(
             " <- joint `{}` <- link `{}`",
