@@ -59,9 +59,9 @@ fn from_xml(xml: &str, base: BaseKind, path: Option<&Path>) -> Result<Model, Mod
 
 /// Where the tree walk goes next.
 enum Visit {
-    /// A link, attached to `body` at `placement` (link frame in body frame).
+    /// `(link, body, placement)`: a link attached to `body`, link frame in body frame.
     Link(usize, usize, Placement),
-    /// A joint whose parent link is attached to `body` at `placement`.
+    /// `(joint, body, placement)`: a joint whose parent link is attached to `body` there.
     Joint(usize, usize, Placement),
 }
 
