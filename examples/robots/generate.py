@@ -20,7 +20,7 @@ ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
 
 
 def fmt(x):
-    s = "%.6g" % x
+    s = "%.9g" % x
     return "0" if s == "-0" else s
 
 
@@ -253,10 +253,11 @@ def hrp2c():
             r.joint("%sARM_JOINT%d" % (side, i), "revolute", parent, link,
                     (xyz[0], s * xyz[1], xyz[2]), axis, (lo, hi, vel, eff))
             parent = link
-        # Gripper finger on the inner face of the hand, rotating about x (opens inwards).
+        # Gripper finger on the inner face of the hand, rotating about x: 0 is closed
+        # against the palm, the left finger opens with negative angles (the right mirrors).
         finger = "%sHAND_LINK0" % side
         r.add_link(finger, ("box", (0.04, 0.015, 0.09)), 0.1, (0, 0, -0.045))
-        lo, hi = -10 * DEG, 60 * DEG
+        lo, hi = -60 * DEG, 0.0
         if s < 0:
             lo, hi = mirror_limit(lo, hi, AXES["roll"])
         r.joint("%sHAND_JOINT0" % side, "revolute", parent, finger, (0, -s * 0.035, -0.05),

@@ -10,7 +10,7 @@
     <inertial>
       <origin xyz="0 0 -0.02" rpy="0 0 0"/>
       <mass value="8"/>
-      <inertia ixx="0.0621333" ixy="0" ixz="0" iyy="0.0437333" iyz="0" izz="0.0717333"/>
+      <inertia ixx="0.0621333333" ixy="0" ixz="0" iyy="0.0437333333" iyz="0" izz="0.0717333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.02" rpy="0 0 0"/>
@@ -22,7 +22,7 @@
     <child link="LLEG_LINK0"/>
     <origin xyz="0 0.06 -0.05" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.523599" upper="0.785398" velocity="4" effort="80"/>
+    <limit lower="-0.523598776" upper="0.785398163" velocity="4" effort="80"/>
   </joint>
   <link name="LLEG_LINK0">
     <inertial>
@@ -40,7 +40,7 @@
     <child link="LLEG_LINK1"/>
     <origin xyz="0 0 -0.05" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.349066" upper="0.610865" velocity="4" effort="160"/>
+    <limit lower="-0.34906585" upper="0.610865238" velocity="4" effort="160"/>
   </joint>
   <link name="LLEG_LINK1">
     <inertial>
@@ -58,7 +58,7 @@
     <child link="LLEG_LINK2"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.18166" upper="0.733038" velocity="5" effort="200"/>
+    <limit lower="-2.18166156" upper="0.733038286" velocity="5" effort="200"/>
   </joint>
   <link name="LLEG_LINK2">
     <inertial>
@@ -76,13 +76,13 @@
     <child link="LLEG_LINK3"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.61799" velocity="5" effort="200"/>
+    <limit lower="0" upper="2.61799388" velocity="5" effort="200"/>
   </joint>
   <link name="LLEG_LINK3">
     <inertial>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
       <mass value="2.8"/>
-      <inertia ixx="0.0233333" ixy="0" ixz="0" iyy="0.0233333" iyz="0" izz="0.00466667"/>
+      <inertia ixx="0.0233333333" ixy="0" ixz="0" iyy="0.0233333333" iyz="0" izz="0.00466666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
@@ -94,7 +94,7 @@
     <child link="LLEG_LINK4"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.309" upper="0.733038" velocity="5" effort="150"/>
+    <limit lower="-1.30899694" upper="0.733038286" velocity="5" effort="150"/>
   </joint>
   <link name="LLEG_LINK4">
     <inertial>
@@ -103,7 +103,7 @@
       <inertia ixx="0.00058875" ixy="0" ixz="0" iyy="0.0003675" iyz="0" izz="0.00058875"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.035" length="0.09"/></geometry>
     </visual>
   </link>
@@ -112,7 +112,7 @@
     <child link="LLEG_LINK5"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.349066" upper="0.610865" velocity="5" effort="100"/>
+    <limit lower="-0.34906585" upper="0.610865238" velocity="5" effort="100"/>
   </joint>
   <link name="LLEG_LINK5">
     <inertial>
@@ -141,7 +141,7 @@
     <child link="RLEG_LINK0"/>
     <origin xyz="0 -0.06 -0.05" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398" upper="0.523599" velocity="4" effort="80"/>
+    <limit lower="-0.785398163" upper="0.523598776" velocity="4" effort="80"/>
   </joint>
   <link name="RLEG_LINK0">
     <inertial>
@@ -159,7 +159,7 @@
     <child link="RLEG_LINK1"/>
     <origin xyz="0 0 -0.05" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.610865" upper="0.349066" velocity="4" effort="160"/>
+    <limit lower="-0.610865238" upper="0.34906585" velocity="4" effort="160"/>
   </joint>
   <link name="RLEG_LINK1">
     <inertial>
@@ -177,7 +177,7 @@
     <child link="RLEG_LINK2"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.18166" upper="0.733038" velocity="5" effort="200"/>
+    <limit lower="-2.18166156" upper="0.733038286" velocity="5" effort="200"/>
   </joint>
   <link name="RLEG_LINK2">
     <inertial>
@@ -195,13 +195,13 @@
     <child link="RLEG_LINK3"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.61799" velocity="5" effort="200"/>
+    <limit lower="0" upper="2.61799388" velocity="5" effort="200"/>
   </joint>
   <link name="RLEG_LINK3">
     <inertial>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
       <mass value="2.8"/>
-      <inertia ixx="0.0233333" ixy="0" ixz="0" iyy="0.0233333" iyz="0" izz="0.00466667"/>
+      <inertia ixx="0.0233333333" ixy="0" ixz="0" iyy="0.0233333333" iyz="0" izz="0.00466666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
@@ -213,7 +213,7 @@
     <child link="RLEG_LINK4"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.309" upper="0.733038" velocity="5" effort="150"/>
+    <limit lower="-1.30899694" upper="0.733038286" velocity="5" effort="150"/>
   </joint>
   <link name="RLEG_LINK4">
     <inertial>
@@ -222,7 +222,7 @@
       <inertia ixx="0.00058875" ixy="0" ixz="0" iyy="0.0003675" iyz="0" izz="0.00058875"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.035" length="0.09"/></geometry>
     </visual>
   </link>
@@ -231,7 +231,7 @@
     <child link="RLEG_LINK5"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.610865" upper="0.349066" velocity="5" effort="100"/>
+    <limit lower="-0.610865238" upper="0.34906585" velocity="5" effort="100"/>
   </joint>
   <link name="RLEG_LINK5">
     <inertial>
@@ -260,7 +260,7 @@
     <child link="CHEST_LINK0"/>
     <origin xyz="0.03 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398" upper="0.785398" velocity="3" effort="100"/>
+    <limit lower="-0.785398163" upper="0.785398163" velocity="3" effort="100"/>
   </joint>
   <link name="CHEST_LINK0">
     <inertial>
@@ -278,13 +278,13 @@
     <child link="CHEST_LINK1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.0872665" upper="1.0472" velocity="3" effort="150"/>
+    <limit lower="-0.0872664626" upper="1.04719755" velocity="3" effort="150"/>
   </joint>
   <link name="CHEST_LINK1">
     <inertial>
       <origin xyz="-0.02 0 0.17" rpy="0 0 0"/>
       <mass value="12.2"/>
-      <inertia ixx="0.250913" ixy="0" ixz="0" iyy="0.205367" iyz="0" izz="0.162667"/>
+      <inertia ixx="0.250913333" ixy="0" ixz="0" iyy="0.205366667" iyz="0" izz="0.162666667"/>
     </inertial>
     <visual>
       <origin xyz="-0.02 0 0.17" rpy="0 0 0"/>
@@ -296,13 +296,13 @@
     <child link="HEAD_LINK0"/>
     <origin xyz="0 0 0.4" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398" upper="0.785398" velocity="4" effort="10"/>
+    <limit lower="-0.785398163" upper="0.785398163" velocity="4" effort="10"/>
   </joint>
   <link name="HEAD_LINK0">
     <inertial>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
       <mass value="0.4"/>
-      <inertia ixx="0.000243333" ixy="0" ixz="0" iyy="0.000243333" iyz="0" izz="0.000405"/>
+      <inertia ixx="0.000243333333" ixy="0" ixz="0" iyy="0.000243333333" iyz="0" izz="0.000405"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.0175" rpy="0 0 0"/>
@@ -314,13 +314,13 @@
     <child link="HEAD_LINK1"/>
     <origin xyz="0 0 0.035" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.523599" upper="0.785398" velocity="4" effort="10"/>
+    <limit lower="-0.523598776" upper="0.785398163" velocity="4" effort="10"/>
   </joint>
   <link name="HEAD_LINK1">
     <inertial>
       <origin xyz="0.01 0 0.1" rpy="0 0 0"/>
       <mass value="2"/>
-      <inertia ixx="0.0109333" ixy="0" ixz="0" iyy="0.0120667" iyz="0" izz="0.00966667"/>
+      <inertia ixx="0.0109333333" ixy="0" ixz="0" iyy="0.0120666667" iyz="0" izz="0.00966666667"/>
     </inertial>
     <visual>
       <origin xyz="0.01 0 0.1" rpy="0 0 0"/>
@@ -343,16 +343,16 @@
     <child link="LARM_LINK0"/>
     <origin xyz="0 0.22 0.33" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="1.0472" velocity="4" effort="80"/>
+    <limit lower="-3.14159265" upper="1.04719755" velocity="4" effort="80"/>
   </joint>
   <link name="LARM_LINK0">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.1"/>
-      <inertia ixx="0.00147354" ixy="0" ixz="0" iyy="0.00111375" iyz="0" izz="0.00147354"/>
+      <inertia ixx="0.00147354167" ixy="0" ixz="0" iyy="0.00111375" iyz="0" izz="0.00147354167"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.045" length="0.1"/></geometry>
     </visual>
   </link>
@@ -361,7 +361,7 @@
     <child link="LARM_LINK1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.174533" upper="1.65806" velocity="4" effort="80"/>
+    <limit lower="-0.174532925" upper="1.65806279" velocity="4" effort="80"/>
   </joint>
   <link name="LARM_LINK1">
     <inertial>
@@ -379,13 +379,13 @@
     <child link="LARM_LINK2"/>
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="4" effort="50"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="4" effort="50"/>
   </joint>
   <link name="LARM_LINK2">
     <inertial>
       <origin xyz="0 0 -0.075" rpy="0 0 0"/>
       <mass value="1.4"/>
-      <inertia ixx="0.00337167" ixy="0" ixz="0" iyy="0.00337167" iyz="0" izz="0.00149333"/>
+      <inertia ixx="0.00337166667" ixy="0" ixz="0" iyy="0.00337166667" iyz="0" izz="0.00149333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.075" rpy="0 0 0"/>
@@ -397,7 +397,7 @@
     <child link="LARM_LINK3"/>
     <origin xyz="0 0 -0.15" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.35619" upper="0" velocity="4" effort="60"/>
+    <limit lower="-2.35619449" upper="0" velocity="4" effort="60"/>
   </joint>
   <link name="LARM_LINK3">
     <inertial>
@@ -415,13 +415,13 @@
     <child link="LARM_LINK4"/>
     <origin xyz="0 0 -0.15" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="6" effort="20"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="6" effort="20"/>
   </joint>
   <link name="LARM_LINK4">
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <mass value="0.5"/>
-      <inertia ixx="0.000566667" ixy="0" ixz="0" iyy="0.000566667" iyz="0" izz="0.0003"/>
+      <inertia ixx="0.000566666667" ixy="0" ixz="0" iyy="0.000566666667" iyz="0" izz="0.0003"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
@@ -433,13 +433,13 @@
     <child link="LARM_LINK5"/>
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="6" effort="20"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="6" effort="20"/>
   </joint>
   <link name="LARM_LINK5">
     <inertial>
       <origin xyz="0 0 -0.07" rpy="0 0 0"/>
       <mass value="0.4"/>
-      <inertia ixx="0.000736667" ixy="0" ixz="0" iyy="0.000866667" iyz="0" izz="0.000296667"/>
+      <inertia ixx="0.000736666667" ixy="0" ixz="0" iyy="0.000866666667" iyz="0" izz="0.000296666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.07" rpy="0 0 0"/>
@@ -451,13 +451,13 @@
     <child link="LHAND_LINK0"/>
     <origin xyz="0 -0.035 -0.05" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.174533" upper="1.0472" velocity="3" effort="10"/>
+    <limit lower="-1.04719755" upper="0" velocity="3" effort="10"/>
   </joint>
   <link name="LHAND_LINK0">
     <inertial>
       <origin xyz="0 0 -0.045" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="6.9375e-05" ixy="0" ixz="0" iyy="8.08333e-05" iyz="0" izz="1.52083e-05"/>
+      <inertia ixx="6.9375e-05" ixy="0" ixz="0" iyy="8.08333333e-05" iyz="0" izz="1.52083333e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.045" rpy="0 0 0"/>
@@ -480,16 +480,16 @@
     <child link="RARM_LINK0"/>
     <origin xyz="0 -0.22 0.33" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="1.0472" velocity="4" effort="80"/>
+    <limit lower="-3.14159265" upper="1.04719755" velocity="4" effort="80"/>
   </joint>
   <link name="RARM_LINK0">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.1"/>
-      <inertia ixx="0.00147354" ixy="0" ixz="0" iyy="0.00111375" iyz="0" izz="0.00147354"/>
+      <inertia ixx="0.00147354167" ixy="0" ixz="0" iyy="0.00111375" iyz="0" izz="0.00147354167"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.045" length="0.1"/></geometry>
     </visual>
   </link>
@@ -498,7 +498,7 @@
     <child link="RARM_LINK1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.65806" upper="0.174533" velocity="4" effort="80"/>
+    <limit lower="-1.65806279" upper="0.174532925" velocity="4" effort="80"/>
   </joint>
   <link name="RARM_LINK1">
     <inertial>
@@ -516,13 +516,13 @@
     <child link="RARM_LINK2"/>
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="4" effort="50"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="4" effort="50"/>
   </joint>
   <link name="RARM_LINK2">
     <inertial>
       <origin xyz="0 0 -0.075" rpy="0 0 0"/>
       <mass value="1.4"/>
-      <inertia ixx="0.00337167" ixy="0" ixz="0" iyy="0.00337167" iyz="0" izz="0.00149333"/>
+      <inertia ixx="0.00337166667" ixy="0" ixz="0" iyy="0.00337166667" iyz="0" izz="0.00149333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.075" rpy="0 0 0"/>
@@ -534,7 +534,7 @@
     <child link="RARM_LINK3"/>
     <origin xyz="0 0 -0.15" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.35619" upper="0" velocity="4" effort="60"/>
+    <limit lower="-2.35619449" upper="0" velocity="4" effort="60"/>
   </joint>
   <link name="RARM_LINK3">
     <inertial>
@@ -552,13 +552,13 @@
     <child link="RARM_LINK4"/>
     <origin xyz="0 0 -0.15" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="6" effort="20"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="6" effort="20"/>
   </joint>
   <link name="RARM_LINK4">
     <inertial>
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <mass value="0.5"/>
-      <inertia ixx="0.000566667" ixy="0" ixz="0" iyy="0.000566667" iyz="0" izz="0.0003"/>
+      <inertia ixx="0.000566666667" ixy="0" ixz="0" iyy="0.000566666667" iyz="0" izz="0.0003"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
@@ -570,13 +570,13 @@
     <child link="RARM_LINK5"/>
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="6" effort="20"/>
+    <limit lower="-1.57079633" upper="1.57079633" velocity="6" effort="20"/>
   </joint>
   <link name="RARM_LINK5">
     <inertial>
       <origin xyz="0 0 -0.07" rpy="0 0 0"/>
       <mass value="0.4"/>
-      <inertia ixx="0.000736667" ixy="0" ixz="0" iyy="0.000866667" iyz="0" izz="0.000296667"/>
+      <inertia ixx="0.000736666667" ixy="0" ixz="0" iyy="0.000866666667" iyz="0" izz="0.000296666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.07" rpy="0 0 0"/>
@@ -588,13 +588,13 @@
     <child link="RHAND_LINK0"/>
     <origin xyz="0 0.035 -0.05" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.0472" upper="0.174533" velocity="3" effort="10"/>
+    <limit lower="0" upper="1.04719755" velocity="3" effort="10"/>
   </joint>
   <link name="RHAND_LINK0">
     <inertial>
       <origin xyz="0 0 -0.045" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="6.9375e-05" ixy="0" ixz="0" iyy="8.08333e-05" iyz="0" izz="1.52083e-05"/>
+      <inertia ixx="6.9375e-05" ixy="0" ixz="0" iyy="8.08333333e-05" iyz="0" izz="1.52083333e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.045" rpy="0 0 0"/>

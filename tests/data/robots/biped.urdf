@@ -45,7 +45,7 @@
     <inertial>
       <origin xyz="0 0 -0.11" rpy="0 0 0"/>
       <mass value="2.6"/>
-      <inertia ixx="0.0118733" ixy="0" ixz="0" iyy="0.0118733" iyz="0" izz="0.00277333"/>
+      <inertia ixx="0.0118733333" ixy="0" ixz="0" iyy="0.0118733333" iyz="0" izz="0.00277333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.11" rpy="0 0 0"/>
@@ -81,7 +81,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="8.33333e-05" ixy="0" ixz="0" iyy="8.33333e-05" iyz="0" izz="8.33333e-05"/>
+      <inertia ixx="8.33333333e-05" ixy="0" ixz="0" iyy="8.33333333e-05" iyz="0" izz="8.33333333e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -146,7 +146,7 @@
     <inertial>
       <origin xyz="0 0 -0.11" rpy="0 0 0"/>
       <mass value="2.6"/>
-      <inertia ixx="0.0118733" ixy="0" ixz="0" iyy="0.0118733" iyz="0" izz="0.00277333"/>
+      <inertia ixx="0.0118733333" ixy="0" ixz="0" iyy="0.0118733333" iyz="0" izz="0.00277333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.11" rpy="0 0 0"/>
@@ -182,7 +182,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="8.33333e-05" ixy="0" ixz="0" iyy="8.33333e-05" iyz="0" izz="8.33333e-05"/>
+      <inertia ixx="8.33333333e-05" ixy="0" ixz="0" iyy="8.33333333e-05" iyz="0" izz="8.33333333e-05"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
