@@ -886,3 +886,41 @@ fn static_standing_base_wrench_and_torques() {
         }
     }
 }
+
+/// URDF name of the link that is body `b`.
+fn body_link(m: &Model, b: usize) -> &str {
+    if b == 0 {
+        &m.root_link
+    } else {
+        &m.joints[b - 1].child_link
+    }
+}
+
+#[test]
+fn hrp2c_readme_joint_table_matches_the_urdf() {
+    let text = std::fs::read_to_string(repo_path("examples/robots/README.md")).unwrap();
+    let m = Robot::hrp2c().model;
+    let mut seen = Vec::new();
+    for line in text.lines().filter(|l| l.starts_with("| `")) {
+        let cols: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let name = cols[0].split('`').nth(1).unwrap();
+        let Ok(i) = m.joint_id(name) else {
+            continue; // a row of another table
+        };
+        assert_eq!(cols.len(), 8, "{line}");
+        let j = &m.joints[i];
+        assert_eq!(
+            cols[1],
+            format!("`{}`", body_link(&m, j.parent)),
+            "{name} parent"
+        );
+        assert_eq!(cols[2], format!("`{}`", j.child_link), "{name} child");
+        let num = |k: usize| cols[k].parse::<f64>().unwrap();
+        assert_close(&format!("{name} lower"), num(4) * DEG, j.limits.lower, 1e-8);
+        assert_close(&format!("{name} upper"), num(5) * DEG, j.limits.upper, 1e-8);
+        assert_eq!(num(6), j.limits.velocity, "{name} velocity");
+        assert_eq!(num(7), j.limits.effort, "{name} effort");
+        seen.push(name.to_string());
+    }
+    assert_eq!(seen.len(), 30, "README rows: {seen:?}");
+}
