@@ -122,7 +122,7 @@ impl<S: Scalar, const K: usize> FullProduct<S, K> {
                 acc.add_mul_assign(&a.c[i - 1], &a.c[m - i - 1]);
             }
             acc *= 2.0;
-            if m % 2 == 0 {
+            if m.is_multiple_of(2) {
                 acc.add_mul_assign(&a.c[m / 2 - 1], &a.c[m / 2 - 1]);
             }
             acc

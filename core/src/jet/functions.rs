@@ -47,7 +47,8 @@ impl<S: Scalar, const K: usize> Jet<S, K> {
         if K == 0 {
             return v;
         }
-        let inv_2v0 = S::from_f64(0.5) / &v.c0;
+        let mut inv_2v0 = S::one() / &v.c0;
+        inv_2v0 *= 0.5;
         for k in 1..=K {
             // -(sum_{j=1}^{k-1} v_j v_{k-j}), folding the symmetric pairs (half the products).
             let mut acc = S::zero();
@@ -55,7 +56,7 @@ impl<S: Scalar, const K: usize> Jet<S, K> {
                 acc.add_mul_assign(&v.c[j - 1], &v.c[k - j - 1]);
             }
             acc *= -2.0;
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 acc.sub_mul_assign(&v.c[k / 2 - 1], &v.c[k / 2 - 1]);
             }
             acc.add_scaled_assign(&self.c[k - 1], 1.0);

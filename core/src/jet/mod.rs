@@ -13,9 +13,13 @@
 //! than the coefficient count) matches how callers think about jets; hot loops index the two
 //! fields directly so they carry no per-term branch.
 
+#![warn(missing_docs)]
+
 mod calculus;
 mod functions;
 mod ops;
+#[cfg(test)]
+mod tests;
 
 use crate::Scalar;
 

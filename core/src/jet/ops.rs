@@ -59,13 +59,10 @@ pub(super) fn div_in_place<S: Scalar, const K: usize>(
     b: &Jet<S, K>,
     top: usize,
 ) {
-    // The constant term by a true division (so order 0 is plain scalar division); the rest
-    // multiply by one reciprocal, which is cheaper than a division per term for duals.
-    update(&mut q.c0, |a0| a0 / &b.c0);
-    if top == 0 {
-        return;
-    }
+    // One reciprocal, then products: cheaper than a division per term for duals, and the
+    // same rounding as num-dual's own division (`a * (1 / b)`), so f64 and dual jets agree.
     let inv = S::one() / &b.c0;
+    q.c0 = q.c0.mul_ref(&inv);
     for m in 0..top.min(K) {
         let (done, rest) = q.c.split_at_mut(m);
         let qk = &mut rest[0];
@@ -91,7 +88,7 @@ impl<S: Scalar, const K: usize> Jet<S, K> {
                     acc.add_mul_assign(&u[i - 1], &u[k - i - 1]);
                 }
                 acc *= 2.0;
-                if k % 2 == 0 {
+                if k.is_multiple_of(2) {
                     acc.add_mul_assign(&u[k / 2 - 1], &u[k / 2 - 1]);
                 }
                 acc
