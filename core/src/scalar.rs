@@ -193,7 +193,13 @@ where
     }
     #[inline]
     fn atan2(&self, x: &Self) -> Self {
-        DualNum::atan2(self, x.clone())
+        // num-dual differentiates atan2 through atan(y / x), which is NaN at x = 0; use
+        // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2) directly.
+        let r2 = self.re * self.re + x.re * x.re;
+        let mut eps = Derivative::none();
+        axpy(&mut eps, x.re / r2, &self.eps);
+        axpy(&mut eps, -self.re / r2, &x.eps);
+        DualVec::new(self.re.atan2(x.re), eps)
     }
     #[inline]
     fn exp(&self) -> Self {
@@ -310,6 +316,15 @@ mod tests {
         x.sub_mul_assign(&1.0, &0.5);
         x.add_scaled_assign(&4.0, 0.25);
         assert_eq!(x, 0.5 + 6.0 - 0.5 + 1.0);
+    }
+
+    #[test]
+    fn dual_atan2_is_finite_on_the_y_axis() {
+        let y = dual_variable(1.0, 2, 0);
+        let x = dual_variable(0.0, 2, 1);
+        let a = Scalar::atan2(&y, &x);
+        assert!((a.re - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(dual_gradient(&a, 2), vec![0.0, -1.0]);
     }
 
     #[test]

@@ -55,8 +55,8 @@ fn check_file(json_path: &Path, urdf_path: &Path) -> usize {
     let mut q_of = vec![usize::MAX; nv];
     for pj in pm["joints"].as_array().unwrap() {
         if pj["kind"] == "free_flyer" {
-            for k in 0..6 {
-                v_map[k] = k;
+            for (k, v) in v_map.iter_mut().take(6).enumerate() {
+                *v = k;
             }
             continue;
         }
@@ -129,9 +129,7 @@ fn check_file(json_path: &Path, urdf_path: &Path) -> usize {
         let mut a0 = DVector::<f64>::zeros(nv);
         if nb == 6 {
             let zero = base_acc_for_zero_qdd(&qp, &vp);
-            for k in 0..6 {
-                a0[k] = zero[k];
-            }
+            a0.rows_mut(0, 6).copy_from_slice(&zero);
         }
         let h_expected = t.transpose() * (&h_pin + &m_pin * a0);
         let h = nonlinear_effects(&model, &kin, &q, &qd);

@@ -48,10 +48,7 @@ fn load() -> Case {
 }
 
 /// Jets of q, q', q'' of the cubic trajectory expanded at `t0`, from coefficient values `c`.
-fn jets<S: Scalar, const K: usize>(
-    c: &[Vec<S>; 4],
-    t0: f64,
-) -> (Vec<Jet<S, K>>, Vec<Jet<S, K>>, Vec<Jet<S, K>>) {
+fn jets<S: Scalar, const K: usize>(c: &[Vec<S>; 4], t0: f64) -> [Vec<Jet<S, K>>; 3] {
     let n = c[0].len();
     let q: Vec<Jet<S, K>> = (0..n)
         .map(|d| {
@@ -61,18 +58,18 @@ fn jets<S: Scalar, const K: usize>(
             let mut p = t.clone();
             for cc in c.iter().skip(1) {
                 acc += p.scale(&cc[d]);
-                p = p * &t;
+                p *= &t;
             }
             acc
         })
         .collect();
     let qd: Vec<Jet<S, K>> = q.iter().map(|j| j.derivative()).collect();
     let qdd: Vec<Jet<S, K>> = qd.iter().map(|j| j.derivative()).collect();
-    (q, qd, qdd)
+    [q, qd, qdd]
 }
 
 fn tau_jets<S: Scalar, const K: usize>(m: &Model, c: &[Vec<S>; 4], t0: f64) -> Vec<Jet<S, K>> {
-    let (q, qd, qdd) = jets::<S, K>(c, t0);
+    let [q, qd, qdd] = jets::<S, K>(c, t0);
     let kin = forward_kinematics(m, &q);
     rnea(m, &kin, &q, &qd, &qdd, &[]).tau
 }

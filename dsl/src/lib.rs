@@ -1,7 +1,14 @@
 //! mcmotion: whole-body multi-contact motion generation by optimisation.
 //!
 //! The numeric core lives in [`mcmotion_core`], re-exported here as [`core`].
+// `!(x > 0.0)` is deliberate throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub use mcmotion_core as core;
 
+pub mod ctrl;
 pub mod enclosure;
+pub mod interval;
+pub mod layout;
+pub mod problem;
 pub mod solver;

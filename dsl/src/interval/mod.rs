@@ -1,0 +1,4 @@
+//! Per-interval evaluation: jets of q, q', q'' from four control points per dof, then
+//! kinematics, dynamics, contact forces and torques as Taylor series.
+
+pub mod contact_forces;

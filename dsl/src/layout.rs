@@ -1,0 +1,223 @@
+//! The decision vector (paper Eq. 11): `[control points | beta | durations | floating]`.
+//!
+//! Control points are stored phase by phase, dof by dof. Phase 0 owns all `m_0 = n_0 + 3`
+//! control points of each dof; every later phase owns only its last `m_j - 3 = n_j`, because
+//! its first three are computed from the previous phase (C2 junction). One beta per active
+//! contact per phase except the first of each phase (the forces are invariant to scaling all
+//! betas, so one is fixed at 1 to remove that direction). One duration per free-duration
+//! phase. One variable per floating component per stance.
+
+use crate::problem::{Beta, Component, Duration, InitialGuess, ProblemError, Resolved};
+
+/// A named block of the decision vector, for summaries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block {
+    /// Block name.
+    pub name: String,
+    /// First index.
+    pub start: usize,
+    /// Number of variables.
+    pub len: usize,
+}
+
+/// Initial point and variable bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    /// Initial decision vector.
+    pub x: Vec<f64>,
+    /// Lower bounds.
+    pub lower: Vec<f64>,
+    /// Upper bounds.
+    pub upper: Vec<f64>,
+}
+
+/// Where each unknown of the problem sits in the decision vector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Number of variables.
+    pub n: usize,
+    /// Number of dofs.
+    pub nv: usize,
+    /// Knot spans per phase.
+    pub spans: Vec<usize>,
+    /// Index of the first owned control point of (phase, dof 0).
+    ctrl_start: Vec<usize>,
+    /// `beta[phase][slot]`: variable of the slot-th active contact's beta, if optimised.
+    pub beta: Vec<Vec<Option<usize>>>,
+    /// `duration[phase]`: variable of the duration, if free.
+    pub duration: Vec<Option<usize>>,
+    /// `floating[stance][component]`: variable of a floating component.
+    pub floating: Vec<[Option<usize>; 6]>,
+    /// The blocks, in order.
+    pub blocks: Vec<Block>,
+}
+
+impl Layout {
+    /// Lays out the variables of a resolved problem.
+    pub fn new(r: &Resolved) -> Layout {
+        let nv = r.model.nv();
+        let spans: Vec<usize> = r.phases.iter().map(|p| p.intervals).collect();
+        let mut n = 0;
+        let mut blocks = Vec::new();
+        let mut ctrl_start = Vec::new();
+        for (j, p) in r.phases.iter().enumerate() {
+            let owned = if j == 0 { spans[0] + 3 } else { spans[j] };
+            ctrl_start.push(n);
+            blocks.push(Block {
+                name: format!("control points of {}", p.name),
+                start: n,
+                len: owned * nv,
+            });
+            n += owned * nv;
+        }
+        let mut beta = Vec::new();
+        let start = n;
+        for contacts in &r.phase_contacts {
+            let row: Vec<Option<usize>> = (0..contacts.len())
+                .map(|slot| match r.options.beta {
+                    Beta::Optimised { .. } if slot > 0 => {
+                        n += 1;
+                        Some(n - 1)
+                    }
+                    _ => None,
+                })
+                .collect();
+            beta.push(row);
+        }
+        blocks.push(Block {
+            name: "beta".into(),
+            start,
+            len: n - start,
+        });
+        let start = n;
+        let duration = r
+            .phases
+            .iter()
+            .map(|p| match p.duration {
+                Duration::Free { .. } => {
+                    n += 1;
+                    Some(n - 1)
+                }
+                Duration::Fixed(_) => None,
+            })
+            .collect();
+        blocks.push(Block {
+            name: "durations".into(),
+            start,
+            len: n - start,
+        });
+        let start = n;
+        let floating = r
+            .stances
+            .iter()
+            .map(|s| {
+                std::array::from_fn(|k| {
+                    r.contacts[s.contact].target[k].is_floating().then(|| {
+                        n += 1;
+                        n - 1
+                    })
+                })
+            })
+            .collect();
+        blocks.push(Block {
+            name: "floating contact components".into(),
+            start,
+            len: n - start,
+        });
+        Layout {
+            n,
+            nv,
+            spans,
+            ctrl_start,
+            beta,
+            duration,
+            floating,
+            blocks,
+        }
+    }
+
+    /// Number of control points of each dof in phase `j`.
+    pub fn n_ctrl(&self, j: usize) -> usize {
+        self.spans[j] + 3
+    }
+
+    /// The variable of control point `i` of dof `d` in phase `j`, or `None` if the C2
+    /// junction computes it.
+    pub fn ctrl_var(&self, j: usize, d: usize, i: usize) -> Option<usize> {
+        let first = if j == 0 { 0 } else { 3 };
+        (i >= first).then(|| {
+            let owned = self.n_ctrl(j) - first;
+            self.ctrl_start[j] + d * owned + (i - first)
+        })
+    }
+
+    /// The initial decision vector and the variable bounds.
+    pub fn initial(&self, r: &Resolved) -> Result<Start, ProblemError> {
+        let mut x = vec![0.0; self.n];
+        let mut lo = vec![f64::NEG_INFINITY; self.n];
+        let mut hi = vec![f64::INFINITY; self.n];
+        let base = r.model.base.ndof();
+        for j in 0..self.spans.len() {
+            for d in 0..self.nv {
+                for i in 0..self.n_ctrl(j) {
+                    if let Some(v) = self.ctrl_var(j, d, i) {
+                        if let InitialGuess::Posture(q) = &r.initial {
+                            x[v] = q[d];
+                        }
+                        // A clamped B-spline stays in the hull of its control points, so
+                        // bounding owned control points bounds the trajectory exactly.
+                        if r.options.position_limits && d >= base {
+                            let l = r.model.joints[d - base].limits;
+                            lo[v] = l.lower;
+                            hi[v] = l.upper;
+                        }
+                    }
+                }
+            }
+        }
+        for row in &self.beta {
+            for v in row.iter().flatten() {
+                x[*v] = 1.0;
+                if let Beta::Optimised { lower, upper } = r.options.beta {
+                    lo[*v] = lower;
+                    hi[*v] = upper;
+                }
+            }
+        }
+        for (j, v) in self.duration.iter().enumerate() {
+            if let (Some(v), Duration::Free { lower, upper, init }) = (v, r.phases[j].duration) {
+                x[*v] = init;
+                lo[*v] = lower;
+                hi[*v] = upper;
+            }
+        }
+        for (s, comps) in self.floating.iter().enumerate() {
+            let target = &r.contacts[r.stances[s].contact].target;
+            for (k, v) in comps.iter().enumerate() {
+                if let (Some(v), Component::Floating { lower, upper, init }) = (v, target[k]) {
+                    x[*v] = init;
+                    lo[*v] = lower;
+                    hi[*v] = upper;
+                }
+            }
+        }
+        if let InitialGuess::Warm(w) = &r.initial {
+            if w.len() != self.n {
+                return Err(ProblemError::Invalid(format!(
+                    "warm start has {} values, the problem has {} variables",
+                    w.len(),
+                    self.n
+                )));
+            }
+            x.clone_from(w);
+        }
+        for k in 0..self.n {
+            x[k] = x[k].clamp(lo[k], hi[k]);
+        }
+        Ok(Start {
+            x,
+            lower: lo,
+            upper: hi,
+        })
+    }
+}

@@ -1,0 +1,82 @@
+//! Constraint specifications beyond the built-in families (limits, friction, contacts).
+
+/// Which phases a continuous constraint covers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Scope {
+    /// Every phase.
+    All,
+    /// The named phases.
+    Phases(Vec<String>),
+}
+
+/// An instant of the motion.
+#[derive(Clone, Debug, PartialEq)]
+pub enum At {
+    /// The start of the named phase.
+    Start(String),
+    /// The end of the named phase.
+    End(String),
+}
+
+/// A continuous quantity of the motion that can be bounded over a phase.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Quantity {
+    /// Component of the base wrench D2 at the world origin, world axes: 0..3 moment x, y, z;
+    /// 3..6 force x, y, z (the paper's Eq. 16 bounds F_z = component 5).
+    BaseWrench(usize),
+    /// World position component (0, 1, 2 = x, y, z) of a robot frame's origin.
+    FramePosition {
+        /// Frame name.
+        frame: String,
+        /// Axis index.
+        axis: usize,
+    },
+    /// ZYX Euler angle (0, 1, 2 = roll, pitch, yaw) of a robot frame in the world.
+    FrameOrientation {
+        /// Frame name.
+        frame: String,
+        /// Angle index.
+        axis: usize,
+    },
+    /// World centre-of-mass component (0, 1, 2).
+    Com(usize),
+    /// A joint (or base) coordinate.
+    Dof(String),
+}
+
+/// A constraint the user adds to the problem.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConstraintSpec {
+    /// `lower <= quantity(t) <= upper` for every t of the scoped phases.
+    Bound {
+        /// What is bounded.
+        quantity: Quantity,
+        /// Lower bound (may be `-inf`).
+        lower: f64,
+        /// Upper bound (may be `inf`).
+        upper: f64,
+        /// Phases it covers.
+        scope: Scope,
+    },
+    /// Coordinates equal given values at an instant (`(dof name, value)`).
+    Posture {
+        /// When.
+        at: At,
+        /// Dof names and values.
+        dofs: Vec<(String, f64)>,
+    },
+    /// Every coordinate's velocity is zero at an instant (the robot is at rest).
+    Rest {
+        /// When.
+        at: At,
+    },
+    /// Some world position components of a frame equal given values at an instant.
+    FrameAt {
+        /// When.
+        at: At,
+        /// Frame name.
+        frame: String,
+        /// Target x, y, z; `None` leaves a component free.
+        position: [Option<f64>; 3],
+    },
+}

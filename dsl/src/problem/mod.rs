@@ -1,0 +1,130 @@
+//! The motion problem as a user states it: robot, surfaces, contacts, phases, constraints,
+//! cost and options (paper Sections II-III), and its validation into resolved indices.
+//!
+//! ```text
+//! let mut p = Problem::new(model);
+//! p.surface(Surface::ground(0.8))
+//!  .contact(Contact::new("left", "l_sole", "ground", Contact::rectangle([0.0; 3], 0.2, 0.1)))
+//!  .phase(Phase::new("stand", Duration::free(0.5, 2.0), 8, &["left", "right"]));
+//! ```
+
+mod constraint;
+mod contact;
+mod environment;
+mod error;
+mod options;
+mod phase;
+mod resolve;
+
+pub use constraint::{At, ConstraintSpec, Quantity, Scope};
+pub use contact::{Component, Contact, COMPONENT_NAMES};
+pub use environment::Surface;
+pub(crate) use error::finite;
+pub use error::ProblemError;
+pub use options::{Beta, CostWeights, Options};
+pub use phase::{Duration, Phase};
+pub use resolve::{
+    DiscreteKind, Resolved, ResolvedBound, ResolvedContact, ResolvedDiscrete, ResolvedQuantity,
+    Stance,
+};
+
+use mcmotion_core::{BaseKind, Model};
+use std::sync::Arc;
+
+/// Where the solver starts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitialGuess {
+    /// Every coordinate held constant at this posture (length `nv`).
+    Posture(Vec<f64>),
+    /// A decision vector from an earlier solve of a problem with the same layout.
+    Warm(Vec<f64>),
+}
+
+/// A multi-contact motion problem, built step by step and checked by [`Problem::resolve`].
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// Name used in reports and output folders.
+    pub name: String,
+    /// The robot.
+    pub model: Arc<Model>,
+    /// Environment surfaces.
+    pub surfaces: Vec<Surface>,
+    /// Contacts.
+    pub contacts: Vec<Contact>,
+    /// Phases in time order.
+    pub phases: Vec<Phase>,
+    /// User constraints.
+    pub constraints: Vec<ConstraintSpec>,
+    /// Options.
+    pub options: Options,
+    /// Initial guess (default: every coordinate zero).
+    pub initial: InitialGuess,
+}
+
+impl Problem {
+    /// An empty problem for `model`.
+    pub fn new(model: Model) -> Self {
+        let nv = model.nv();
+        Problem {
+            name: model.name.clone(),
+            model: Arc::new(model),
+            surfaces: vec![],
+            contacts: vec![],
+            phases: vec![],
+            constraints: vec![],
+            options: Options::default(),
+            initial: InitialGuess::Posture(vec![0.0; nv]),
+        }
+    }
+    /// Reads the robot from a URDF file.
+    pub fn from_urdf(
+        path: impl AsRef<std::path::Path>,
+        base: BaseKind,
+    ) -> Result<Self, ProblemError> {
+        Ok(Problem::new(Model::from_urdf_file(path, base)?))
+    }
+    /// Renames the problem.
+    pub fn named(&mut self, name: &str) -> &mut Self {
+        self.name = name.to_string();
+        self
+    }
+    /// Adds a surface.
+    pub fn surface(&mut self, s: Surface) -> &mut Self {
+        self.surfaces.push(s);
+        self
+    }
+    /// Adds a contact.
+    pub fn contact(&mut self, c: Contact) -> &mut Self {
+        self.contacts.push(c);
+        self
+    }
+    /// Appends a phase.
+    pub fn phase(&mut self, p: Phase) -> &mut Self {
+        self.phases.push(p);
+        self
+    }
+    /// Adds a constraint.
+    pub fn constrain(&mut self, c: ConstraintSpec) -> &mut Self {
+        self.constraints.push(c);
+        self
+    }
+    /// Replaces the options.
+    pub fn with_options(&mut self, o: Options) -> &mut Self {
+        self.options = o;
+        self
+    }
+    /// Starts from a posture held constant (length `nv`, model coordinates).
+    pub fn initial_posture(&mut self, q: Vec<f64>) -> &mut Self {
+        self.initial = InitialGuess::Posture(q);
+        self
+    }
+    /// Starts from the decision vector of an earlier solve.
+    pub fn warm_start(&mut self, x: Vec<f64>) -> &mut Self {
+        self.initial = InitialGuess::Warm(x);
+        self
+    }
+    /// Checks everything and resolves names to indices.
+    pub fn resolve(&self) -> Result<Resolved, ProblemError> {
+        resolve::resolve(self)
+    }
+}

@@ -1,0 +1,82 @@
+//! Problem options: Taylor order, enclosure mode, cost weights, built-in families.
+
+use crate::enclosure::Enclosure;
+
+/// Weights of the cost (paper Eq. 15):
+/// `a * sum T_j + integral( b * |Gamma|^2 + c * |jerk|^2 ) dt`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostWeights {
+    /// Weight on the total duration.
+    pub a: f64,
+    /// Weight on squared joint torques.
+    pub b: f64,
+    /// Weight on squared jerks of every coordinate.
+    pub c: f64,
+}
+
+impl Default for CostWeights {
+    fn default() -> Self {
+        CostWeights {
+            a: 5.0,
+            b: 1e-2,
+            c: 1e-6,
+        }
+    }
+}
+
+/// How the force-distribution coefficients beta (one per contact per phase) are treated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Beta {
+    /// All fixed at 1 (forces are the plain weighted least-norm ones).
+    Fixed,
+    /// Optimised within `[lower, upper]`; the first contact of each phase stays at 1
+    /// because the forces do not change when every beta is scaled alike.
+    Optimised {
+        /// Lower bound (> 0).
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+}
+
+/// Options of a motion problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Order of the per-interval Taylor series (default 4; 3 to 8).
+    pub order: usize,
+    /// Contact equalities hold on Taylor coefficients `0..=ne` (default 2).
+    pub ne: usize,
+    /// How "for all t" becomes finite constraints (default Bernstein).
+    pub enclosure: Enclosure,
+    /// Cost weights.
+    pub cost: CostWeights,
+    /// Impose the URDF position limits (on control points).
+    pub position_limits: bool,
+    /// Impose the URDF velocity limits (on velocity control points).
+    pub velocity_limits: bool,
+    /// Impose the URDF effort limits on the joint torques.
+    pub torque_limits: bool,
+    /// Beta handling.
+    pub beta: Beta,
+    /// Samples per interval of the dense verifier.
+    pub verifier_samples: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            order: 4,
+            ne: 2,
+            enclosure: Enclosure::Bernstein,
+            cost: CostWeights::default(),
+            position_limits: true,
+            velocity_limits: true,
+            torque_limits: true,
+            beta: Beta::Optimised {
+                lower: 0.05,
+                upper: 20.0,
+            },
+            verifier_samples: 200,
+        }
+    }
+}
