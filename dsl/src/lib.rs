@@ -6,9 +6,11 @@
 
 pub use mcmotion_core as core;
 
+pub mod constraints;
 pub mod ctrl;
 pub mod enclosure;
 pub mod interval;
 pub mod layout;
+pub mod nlp;
 pub mod problem;
 pub mod solver;

@@ -1,0 +1,116 @@
+//! Constraint families, one file each. Continuous families yield a quantity `g(t)` with
+//! bounds; the optimiser turns each into finite rows with an [`Enclosure`] (see
+//! [`enclosed`]), the verifier samples it densely.
+
+mod contact_geometry;
+mod discrete;
+mod enclosed;
+mod friction_cone;
+mod joint_limits;
+mod quantity_bounds;
+mod torque_limits;
+
+pub use contact_geometry::{contact_rows, ContactRow};
+pub use discrete::discrete_rows;
+pub use enclosed::{enclosed, margin};
+pub use friction_cone::{friction_cone, friction_cones};
+pub use joint_limits::{limit_rows, LimitRow};
+pub use quantity_bounds::quantity_bounds;
+pub use torque_limits::torque_limits;
+
+use crate::enclosure::Enclosure;
+use crate::interval::quantities::Quantities;
+use crate::problem::Resolved;
+use mcmotion_core::Scalar;
+
+/// What a constraint row belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Family {
+    /// Joint position limits on control points (item: dof).
+    PositionLimit,
+    /// Joint velocity limits on velocity control points (item: dof).
+    VelocityLimit,
+    /// Joint torque limits (item: dof).
+    Torque,
+    /// Friction cone of a contact point (item: point of the phase).
+    FrictionCone,
+    /// Fixed contact pose component (item: slot * 6 + component).
+    ContactGeometry,
+    /// Floating contact pose component (item: slot * 6 + component).
+    FloatingContact,
+    /// A user bound (item: index in `Resolved::bounds`).
+    Bound,
+    /// A discrete constraint at an instant (item: index in `Resolved::discrete`).
+    Discrete,
+}
+
+impl Family {
+    /// Short name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::PositionLimit => "joint position limits",
+            Family::VelocityLimit => "joint velocity limits",
+            Family::Torque => "torque limits",
+            Family::FrictionCone => "friction cones",
+            Family::ContactGeometry => "contact geometry",
+            Family::FloatingContact => "floating contacts",
+            Family::Bound => "bounds",
+            Family::Discrete => "discrete constraints",
+        }
+    }
+}
+
+/// Where a constraint row comes from and its bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowInfo {
+    /// Family.
+    pub family: Family,
+    /// Phase.
+    pub phase: usize,
+    /// Interval within the phase (None for control-point rows).
+    pub interval: Option<usize>,
+    /// Family-specific item (dof, point, slot component, bound index).
+    pub item: usize,
+    /// Coefficient, sample or control-point index within the item.
+    pub index: usize,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+}
+
+/// A continuous quantity with its bounds, before enclosure.
+#[derive(Clone, Debug)]
+pub struct Continuous<T> {
+    /// Family.
+    pub family: Family,
+    /// Item (see [`Family`]).
+    pub item: usize,
+    /// The quantity.
+    pub value: T,
+    /// Lower bound (may be `-inf`).
+    pub lower: f64,
+    /// Upper bound (may be `inf`).
+    pub upper: f64,
+}
+
+/// Every continuous inequality of phase `j` at the given quantities.
+pub fn continuous<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>) -> Vec<Continuous<T>> {
+    let mut out = Vec::new();
+    if r.options.torque_limits {
+        torque_limits(r, q, &mut out);
+    }
+    friction_cones(r, j, q, &mut out);
+    quantity_bounds(r, j, q, &mut out);
+    out
+}
+
+/// Rows a continuous constraint yields under `mode` (used for counting and reports).
+pub fn rows_per_quantity(mode: Enclosure, order: usize, lower: f64, upper: f64) -> usize {
+    let per = crate::enclosure::count(mode, order);
+    match (mode, lower.is_finite(), upper.is_finite()) {
+        (_, false, false) => 0,
+        (Enclosure::Bernstein, true, true) => 2 * per,
+        _ => per,
+    }
+}

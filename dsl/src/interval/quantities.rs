@@ -1,0 +1,148 @@
+//! Everything a constraint or the cost needs at one configuration, generic over the scalar:
+//! on `Jet<Dual, K>` it gives Taylor series with exact gradients (the optimiser), on `f64` the
+//! plain values at one instant (the dense verifier).
+
+use super::contact_forces::{distribute, world_force, ContactPoint};
+use crate::problem::{Resolved, ResolvedQuantity};
+use mcmotion_core::dynamics::{
+    center_of_mass, forward_kinematics, point_force_torques, rnea, Kinematics, PointForce,
+};
+use mcmotion_core::spatial::{Force, Mat3, Vec3};
+use mcmotion_core::Scalar;
+use std::ops::Range;
+
+/// Derived quantities of one phase at one configuration (or one interval, as series).
+#[derive(Clone, Debug)]
+pub struct Quantities<T> {
+    /// Kinematics of every body.
+    pub kin: Kinematics<T>,
+    /// Generalised forces with the contact forces applied: joint torques (base rows are the
+    /// balance residual, zero up to round-off).
+    pub tau: Vec<T>,
+    /// Base wrench D2 at the world origin (free-flyer only).
+    pub d2: Option<Force<T>>,
+    /// Contact points of the phase, slot after slot.
+    pub points: Vec<ContactPoint<T>>,
+    /// Force of each point in its contact frame (x, y tangential, z normal).
+    pub forces: Vec<Vec3<T>>,
+    /// Points of each slot (active contact) in `points`.
+    pub slot_points: Vec<Range<usize>>,
+    /// Pose of each slot's robot frame in its surface frame: x, y, z, roll, pitch, yaw.
+    pub contact_pose: Vec<[T; 6]>,
+    /// Value of each bound active in the phase, in `Resolved::bounds` order (filtered).
+    pub bound_values: Vec<T>,
+}
+
+/// Why a configuration could not be evaluated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvalFailure(pub String);
+
+/// ZYX Euler angles `[roll, pitch, yaw]` of a rotation matrix.
+pub fn rpy_of<T: Scalar>(r: &Mat3<T>) -> [T; 3] {
+    let m = &r.0;
+    let roll = m[2][1].atan2(&m[2][2]);
+    let pitch = (-m[2][0].clone()).atan2(&(m[2][1].sq() + m[2][2].sq()).sqrt());
+    let yaw = m[1][0].atan2(&m[0][0]);
+    [roll, pitch, yaw]
+}
+
+/// Bounds of `r` active in phase `j`, as indices into `r.bounds`.
+pub fn phase_bounds(r: &Resolved, j: usize) -> Vec<usize> {
+    (0..r.bounds.len()).filter(|&b| r.bounds[b].phases.contains(&j)).collect()
+}
+
+/// Evaluates phase `j`'s quantities at `q, qd, qdd` with force-distribution weights `betas`
+/// (one per active contact).
+pub fn quantities<T: Scalar>(
+    r: &Resolved,
+    j: usize,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    betas: &[T],
+) -> Result<Quantities<T>, EvalFailure> {
+    let model = &r.model;
+    let kin = forward_kinematics(model, q);
+    let out = rnea(model, &kin, q, qd, qdd, &[]);
+    let mut tau = out.tau;
+    let mut points = Vec::new();
+    let mut slot_points = Vec::new();
+    let mut contact_pose = Vec::new();
+    for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
+        let rc = &r.contacts[c];
+        let rs = rc.surface_pose.rot;
+        let axes = [rs.column(0).into(), rs.column(1).into(), rs.column(2).into()];
+        let inv_wn = T::one() / &betas[slot];
+        let inv_wt = inv_wn.clone() * (1.0 / rc.alpha);
+        let start = points.len();
+        for pb in &rc.points_body {
+            points.push(ContactPoint {
+                p: kin.point(rc.body, pb),
+                axes,
+                inv_wt: inv_wt.clone(),
+                inv_wn: inv_wn.clone(),
+            });
+        }
+        slot_points.push(start..points.len());
+        let (rot, pos) = kin.frame_pose(model, rc.frame);
+        let rst = rs.transpose();
+        let p_rel = pos.sub(&Vec3::from_f64(&rc.surface_pose.trans)).rotated_by_f64(&rst);
+        let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
+        let [x, y, z] = p_rel.0;
+        contact_pose.push([x, y, z, roll, pitch, yaw]);
+    }
+    let forces = match &out.base_wrench {
+        Some(d2) if !points.is_empty() => {
+            let f = distribute(d2, &points).ok_or_else(|| {
+                EvalFailure(format!(
+                    "phase `{}`: the contact points cannot carry the base wrench (Omega is singular)",
+                    r.phases[j].name
+                ))
+            })?;
+            let fext: Vec<PointForce<T>> = r.phase_contacts[j]
+                .iter()
+                .enumerate()
+                .flat_map(|(slot, &c)| slot_points[slot].clone().map(move |i| (i, r.contacts[c].body)))
+                .map(|(i, body)| PointForce {
+                    body,
+                    point: points[i].p.clone(),
+                    force: world_force(&points[i], &f[i]),
+                })
+                .collect();
+            let jtf = point_force_torques(model, &kin, q, &fext);
+            for (t, g) in tau.iter_mut().zip(jtf) {
+                *t -= g;
+            }
+            f
+        }
+        _ => vec![],
+    };
+    let mut bound_values = Vec::new();
+    for b in phase_bounds(r, j) {
+        let v = match &r.bounds[b].quantity {
+            ResolvedQuantity::BaseWrench(k) => {
+                let d2 = out.base_wrench.as_ref().expect("checked: free-flyer");
+                if *k < 3 {
+                    d2.n.0[*k].clone()
+                } else {
+                    d2.f.0[*k - 3].clone()
+                }
+            }
+            ResolvedQuantity::FramePosition(f, a) => kin.frame_pose(model, *f).1 .0[*a].clone(),
+            ResolvedQuantity::FrameOrientation(f, a) => rpy_of(&kin.frame_pose(model, *f).0)[*a].clone(),
+            ResolvedQuantity::Com(a) => center_of_mass(model, &kin).0 .0[*a].clone(),
+            ResolvedQuantity::Dof(d) => q[*d].clone(),
+        };
+        bound_values.push(v);
+    }
+    Ok(Quantities {
+        kin,
+        tau,
+        d2: out.base_wrench,
+        points,
+        forces,
+        slot_points,
+        contact_pose,
+        bound_values,
+    })
+}

@@ -1,0 +1,178 @@
+//! Evaluation of the whole program at a point: every interval in parallel (rayon), then the
+//! chain rule from each interval's local parameters to the decision vector. Results are
+//! assembled in a fixed order, so they do not depend on the number of threads.
+
+use super::plan::{IntervalPlan, Plan};
+use crate::constraints::limit_rows;
+use crate::ctrl::{self, CtrlValues};
+use crate::interval::eval::{evaluate as eval_interval, IntervalInput, IntervalRows};
+use crate::interval::quantities::EvalFailure;
+use crate::layout::Layout;
+use crate::problem::Resolved;
+use mcmotion_core::bspline::SpanMatrix;
+use mcmotion_core::scalar::{dual_gradient, dual_variable};
+use mcmotion_core::Scalar;
+use num_dual::DualDVec64;
+use rayon::prelude::*;
+
+/// Values (and optionally derivatives) of the program at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Objective.
+    pub objective: f64,
+    /// Constraint rows.
+    pub g: Vec<f64>,
+    /// Objective gradient (with derivatives).
+    pub grad: Option<Vec<f64>>,
+    /// Jacobian values in `Plan::jacobian_structure` order (with derivatives).
+    pub jac: Option<Vec<f64>>,
+}
+
+/// Evaluates one interval on any scalar, dispatching on the Taylor order.
+pub fn interval_rows<S: Scalar>(
+    r: &Resolved,
+    layout: &Layout,
+    j: usize,
+    k: usize,
+    span: &SpanMatrix,
+    input: &IntervalInput<S>,
+) -> Result<IntervalRows<S>, EvalFailure> {
+    match r.options.order {
+        3 => eval_interval::<S, 3>(r, layout, j, k, span, input),
+        4 => eval_interval::<S, 4>(r, layout, j, k, span, input),
+        5 => eval_interval::<S, 5>(r, layout, j, k, span, input),
+        6 => eval_interval::<S, 6>(r, layout, j, k, span, input),
+        7 => eval_interval::<S, 7>(r, layout, j, k, span, input),
+        8 => eval_interval::<S, 8>(r, layout, j, k, span, input),
+        o => Err(EvalFailure(format!("Taylor order {o} is not supported"))),
+    }
+}
+
+/// The f64 local parameters of interval `ip` at `x`.
+pub fn interval_input(layout: &Layout, cv: &CtrlValues, j: usize, k: usize, x: &[f64]) -> IntervalInput<f64> {
+    IntervalInput {
+        ctrl: (0..layout.nv).map(|d| std::array::from_fn(|s| cv.value[d][j][k + s])).collect(),
+        duration: cv.durations[j],
+        betas: layout.beta[j].iter().map(|b| b.map_or(1.0, |v| x[v])).collect(),
+    }
+}
+
+/// Local parameters as duals: 4 control points per dof, the duration, then the betas.
+fn dual_input(v: &IntervalInput<f64>) -> IntervalInput<DualDVec64> {
+    let nv = v.ctrl.len();
+    let p = 4 * nv + 1 + v.betas.len();
+    IntervalInput {
+        ctrl: v.ctrl.iter().enumerate().map(|(d, c)| std::array::from_fn(|s| dual_variable(c[s], p, 4 * d + s))).collect(),
+        duration: dual_variable(v.duration, p, 4 * nv),
+        betas: v.betas.iter().enumerate().map(|(i, b)| dual_variable(*b, p, 4 * nv + 1 + i)).collect(),
+    }
+}
+
+/// Maps a local gradient to the interval's dependency columns (adds into `out`).
+fn chain(ip: &IntervalPlan, cv: &CtrlValues, local: &[f64], out: &mut [f64]) {
+    let nv = ip.ctrl_pos.len();
+    let (j, k) = (ip.phase, ip.span);
+    for d in 0..nv {
+        for s in 0..4 {
+            let g = local[4 * d + s];
+            if g == 0.0 {
+                continue;
+            }
+            for (pos, dg) in ip.ctrl_pos[d][s].iter().zip(&cv.grad[d][j][k + s]) {
+                out[*pos] += g * dg;
+            }
+        }
+    }
+    if let Some(p) = ip.t_pos {
+        out[p] += local[4 * nv];
+    }
+    for (i, b) in ip.beta_pos.iter().enumerate() {
+        if let Some(p) = b {
+            out[*p] += local[4 * nv + 1 + i];
+        }
+    }
+}
+
+struct Block {
+    values: Vec<f64>,
+    jac: Vec<f64>,
+    cost: f64,
+    cost_grad: Vec<f64>,
+}
+
+fn block(r: &Resolved, layout: &Layout, plan: &Plan, ip: &IntervalPlan, cv: &CtrlValues, x: &[f64], derivatives: bool) -> Result<Block, EvalFailure> {
+    let (j, k) = (ip.phase, ip.span);
+    let span = &plan.span_matrices[j][k];
+    let input = interval_input(layout, cv, j, k, x);
+    let nd = ip.deps.len();
+    let (mut values, jac, cost, cost_grad) = if derivatives {
+        let rows = interval_rows(r, layout, j, k, span, &dual_input(&input))?;
+        let p = 4 * layout.nv + 1 + input.betas.len();
+        let mut jac = vec![0.0; rows.values.len() * nd];
+        for (i, v) in rows.values.iter().enumerate() {
+            chain(ip, cv, &dual_gradient(v, p), &mut jac[i * nd..(i + 1) * nd]);
+        }
+        let mut cg = vec![0.0; nd];
+        chain(ip, cv, &dual_gradient(&rows.cost, p), &mut cg);
+        (rows.values.iter().map(|v| v.re).collect::<Vec<f64>>(), jac, rows.cost.re, cg)
+    } else {
+        let rows = interval_rows(r, layout, j, k, span, &input)?;
+        (rows.values, vec![], rows.cost, vec![])
+    };
+    if values.len() != ip.info.len() {
+        return Err(EvalFailure(format!("interval {k} of phase {j}: {} rows, expected {}", values.len(), ip.info.len())));
+    }
+    let mut jac = jac;
+    for &(row, pos) in &ip.floating {
+        values[row] -= x[ip.deps[pos]];
+        if derivatives {
+            jac[row * nd + pos] -= 1.0;
+        }
+    }
+    Ok(Block { values, jac, cost, cost_grad })
+}
+
+/// Evaluates the program at `x`; with `derivatives`, also the gradient and the Jacobian.
+pub fn evaluate(r: &Resolved, layout: &Layout, plan: &Plan, x: &[f64], derivatives: bool) -> Result<Evaluation, EvalFailure> {
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Err(EvalFailure(format!("x[{i}] = {} is not finite", x[i])));
+    }
+    let cv = ctrl::evaluate(layout, &plan.ctrl_deps, &plan.fixed_durations, x);
+    let blocks: Vec<Result<Block, EvalFailure>> = plan
+        .intervals
+        .par_iter()
+        .map(|ip| block(r, layout, plan, ip, &cv, x, derivatives))
+        .collect();
+    let mut g = vec![0.0; plan.m];
+    let mut objective = 0.0;
+    let mut grad = derivatives.then(|| vec![0.0; layout.n]);
+    let mut jac = derivatives.then(|| Vec::with_capacity(plan.nnz));
+    for (ip, b) in plan.intervals.iter().zip(blocks) {
+        let b = b?;
+        g[ip.row_start..ip.row_start + b.values.len()].copy_from_slice(&b.values);
+        objective += b.cost;
+        if let (Some(gr), Some(jv)) = (grad.as_mut(), jac.as_mut()) {
+            for (pos, v) in ip.deps.iter().zip(&b.cost_grad) {
+                gr[*pos] += v;
+            }
+            jv.extend_from_slice(&b.jac);
+        }
+    }
+    let limits = limit_rows(r, layout, &plan.ctrl_deps, &cv);
+    for (i, lr) in limits.iter().enumerate() {
+        g[plan.limit_start + i] = lr.value;
+        if let Some(jv) = jac.as_mut() {
+            if lr.deps != plan.limits[i].1 {
+                return Err(EvalFailure("control-point row structure changed".into()));
+            }
+            jv.extend_from_slice(&lr.grad);
+        }
+    }
+    if !objective.is_finite() {
+        return Err(EvalFailure(format!("the objective is not finite ({objective})")));
+    }
+    if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+        return Err(EvalFailure(format!("constraint row {i} is not finite ({})", g[i])));
+    }
+    Ok(Evaluation { objective, g, grad, jac })
+}
