@@ -167,9 +167,10 @@ impl Layout {
                         // A clamped B-spline stays in the hull of its control points, so
                         // bounding owned control points bounds the trajectory exactly.
                         if r.options.position_limits && d >= base {
-                            let l = r.model.joints[d - base].limits;
-                            lo[v] = l.lower;
-                            hi[v] = l.upper;
+                            if let Some((l, u)) = r.model.joints[d - base].limits.position() {
+                                lo[v] = l;
+                                hi[v] = u;
+                            }
                         }
                     }
                 }

@@ -154,6 +154,20 @@ impl Limits {
             effort: f64::INFINITY,
         }
     }
+    /// The usable position range: `None` when unbounded or degenerate (`lower >= upper`, as
+    /// in URDFs that write `lower="0" upper="0"` for "no limit").
+    pub fn position(&self) -> Option<(f64, f64)> {
+        (self.lower < self.upper && (self.lower.is_finite() || self.upper.is_finite()))
+            .then_some((self.lower, self.upper))
+    }
+    /// The usable velocity limit: `None` when infinite or zero (a zero limit means unset).
+    pub fn velocity_limit(&self) -> Option<f64> {
+        (self.velocity.is_finite() && self.velocity > 0.0).then_some(self.velocity)
+    }
+    /// The usable effort limit: `None` when infinite or zero (a zero limit means unset).
+    pub fn effort_limit(&self) -> Option<f64> {
+        (self.effort.is_finite() && self.effort > 0.0).then_some(self.effort)
+    }
 }
 
 /// The motion a 1-dof joint allows, about or along a unit axis of the joint frame.

@@ -3,6 +3,14 @@
 //! `X_k(t) - X^e_k` equal to zero on every interval of the phase; a floating component has
 //! coefficient 0 equal to the stance's shared variable (so the contact does not drift between
 //! intervals) and coefficients `1..=Ne` zero.
+//!
+//! Rows are `a_i w^i` (the coefficient's contribution over the half-width `w`, in metres or
+//! radians) within `+-Options::contact_tolerance`. Exact equalities (tolerance 0) are the
+//! paper's form, but the equalities of consecutive intervals are linearly dependent (each
+//! pose component is locally a spline with `n + 3` coefficients, constrained at `(Ne + 1) n`
+//! points) and for multi-contact stances they outnumber the variables, which Ipopt rejects
+//! as having too few degrees of freedom; a small band keeps the problem regular, and the
+//! verifier reports the resulting drift.
 
 use super::Family;
 use crate::interval::quantities::Quantities;
@@ -10,7 +18,8 @@ use crate::layout::Layout;
 use crate::problem::{Component, Resolved};
 use mcmotion_core::{Jet, Scalar};
 
-/// One equality row: `value - x[floating] = 0` (or `value = 0` without a floating variable).
+/// One row: `value - x[floating]` (or `value` without a floating variable) within the contact
+/// tolerance.
 #[derive(Clone, Debug)]
 pub struct ContactRow<S> {
     /// Fixed or floating.
@@ -19,7 +28,7 @@ pub struct ContactRow<S> {
     pub item: usize,
     /// Taylor coefficient index.
     pub index: usize,
-    /// The coefficient (minus the fixed target for coefficient 0).
+    /// `a_i w^i` (for coefficient 0: minus the fixed target).
     pub value: S,
     /// The floating variable subtracted from coefficient 0.
     pub floating: Option<usize>,
@@ -31,15 +40,21 @@ pub fn contact_rows<S: Scalar, const K: usize>(
     layout: &Layout,
     j: usize,
     q: &Quantities<Jet<S, K>>,
+    w: &S,
     out: &mut Vec<ContactRow<S>>,
 ) {
     let ne = r.options.ne;
+    let mut wi = Vec::with_capacity(ne + 1);
+    wi.push(S::one());
+    for i in 1..=ne {
+        wi.push(wi[i - 1].mul_ref(w));
+    }
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let stance = r.stance_of[j][slot];
         for (k, comp) in r.contacts[c].target.iter().enumerate() {
             let pose = &q.contact_pose[slot][k];
             for i in 0..=ne {
-                let mut value = pose.coeff(i).clone();
+                let mut value = pose.coeff(i).mul_ref(&wi[i]);
                 let (family, floating) = match *comp {
                     Component::Fixed(v) => {
                         if i == 0 {

@@ -32,20 +32,20 @@ pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlVal
         let d = base + i;
         let lim = joint.limits;
         for j in 0..layout.spans.len() {
-            if r.options.position_limits && (lim.lower.is_finite() || lim.upper.is_finite()) {
+            if let (true, Some((lower, upper))) = (r.options.position_limits, lim.position()) {
                 for c in 0..layout.n_ctrl(j) {
                     if layout.ctrl_var(j, d, c).is_some() {
                         continue; // a variable bound does it
                     }
                     rows.push(LimitRow {
-                        info: RowInfo { family: Family::PositionLimit, phase: j, interval: None, item: d, index: c, lower: lim.lower, upper: lim.upper },
+                        info: RowInfo { family: Family::PositionLimit, phase: j, interval: None, item: d, index: c, lower, upper },
                         value: ctrl.value[d][j][c],
                         deps: deps.deps[d][j][c].clone(),
                         grad: ctrl.grad[d][j][c].clone(),
                     });
                 }
             }
-            if r.options.velocity_limits && lim.velocity.is_finite() {
+            if let (true, Some(vmax)) = (r.options.velocity_limits, lim.velocity_limit()) {
                 let spline = ClampedCubic::new(layout.spans[j]);
                 let t = ctrl.durations[j];
                 for c in 0..layout.n_ctrl(j) - 1 {
@@ -75,7 +75,7 @@ pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlVal
                         }
                     }
                     rows.push(LimitRow {
-                        info: RowInfo { family: Family::VelocityLimit, phase: j, interval: None, item: d, index: c, lower: -lim.velocity, upper: lim.velocity },
+                        info: RowInfo { family: Family::VelocityLimit, phase: j, interval: None, item: d, index: c, lower: -vmax, upper: vmax },
                         value,
                         deps: dv,
                         grad: gv,

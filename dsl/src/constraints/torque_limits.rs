@@ -1,4 +1,5 @@
-//! Torque limits: `-effort <= Gamma_k(t) <= effort` for every joint with a finite URDF effort.
+//! Torque limits: `-effort <= Gamma_k(t) <= effort` for every joint with a usable URDF effort
+//! limit (finite and positive).
 
 use super::{Continuous, Family};
 use crate::interval::quantities::Quantities;
@@ -9,8 +10,7 @@ use mcmotion_core::Scalar;
 pub fn torque_limits<T: Scalar>(r: &Resolved, q: &Quantities<T>, out: &mut Vec<Continuous<T>>) {
     let base = r.model.base.ndof();
     for (i, joint) in r.model.joints.iter().enumerate() {
-        let e = joint.limits.effort;
-        if e.is_finite() {
+        if let Some(e) = joint.limits.effort_limit() {
             out.push(Continuous {
                 family: Family::Torque,
                 item: base + i,

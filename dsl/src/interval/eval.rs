@@ -77,13 +77,14 @@ pub fn evaluate<S: Scalar, const K: usize>(
         }
     }
     let mut crows = Vec::new();
-    contact_rows(r, layout, j, &qty, &mut crows);
+    contact_rows(r, layout, j, &qty, &w, &mut crows);
     for c in crows {
         if let Some(var) = c.floating {
             floating.push((values.len(), var));
         }
         values.push(c.value);
-        info.push(row(c.family, c.item, c.index, 0.0, 0.0));
+        let tol = r.options.contact_tolerance;
+        info.push(row(c.family, c.item, c.index, -tol, tol));
     }
     let mut drows = Vec::new();
     for (at_end, s) in [(false, -w.clone()), (true, w.clone())] {

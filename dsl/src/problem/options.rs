@@ -46,6 +46,9 @@ pub struct Options {
     pub order: usize,
     /// Contact equalities hold on Taylor coefficients `0..=ne` (default 2).
     pub ne: usize,
+    /// Band (m or rad) within which each contact coefficient row `a_i w^i` must lie
+    /// (default 1e-4; 0 gives the paper's exact equalities, see `constraints::contact_rows`).
+    pub contact_tolerance: f64,
     /// How "for all t" becomes finite constraints (default Bernstein).
     pub enclosure: Enclosure,
     /// Cost weights.
@@ -67,6 +70,7 @@ impl Default for Options {
         Options {
             order: 4,
             ne: 2,
+            contact_tolerance: 1e-4,
             enclosure: Enclosure::Bernstein,
             cost: CostWeights::default(),
             position_limits: true,

@@ -167,6 +167,9 @@ fn check_options(o: &Options) -> Result<(), ProblemError> {
             o.ne, o.order
         )));
     }
+    if !(finite(|| "contact tolerance".to_string(), o.contact_tolerance)? >= 0.0) {
+        return Err(ProblemError::Invalid("the contact tolerance must not be negative".into()));
+    }
     if let Enclosure::Grid(0) = o.enclosure {
         return Err(ProblemError::Invalid("Grid(0) has no sample".into()));
     }

@@ -1,0 +1,297 @@
+//! Results as files: `motion.json` (everything) and `trajectory.csv` (the sampled motion),
+//! each written atomically (temporary file in the same folder, then rename), so a reader
+//! never sees a half-written file.
+
+use crate::problem::ProblemError;
+use crate::solve::{FloatingValue, Solution, Violation};
+use crate::verify::{sample, VerifierReport};
+use serde::Serialize;
+use std::io::Write;
+use std::path::Path;
+
+/// A phase of the solved motion.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PhaseRecord {
+    /// Name.
+    pub name: String,
+    /// Start time (s).
+    pub start: f64,
+    /// Duration (s).
+    pub duration: f64,
+    /// Intervals.
+    pub intervals: usize,
+    /// Active contacts.
+    pub contacts: Vec<String>,
+}
+
+/// One contact point's force at a sample.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ForceRecord {
+    /// Contact name.
+    pub contact: String,
+    /// Point index within the contact.
+    pub point: usize,
+    /// World position (m).
+    pub position: [f64; 3],
+    /// Force in the contact frame (N; z is the normal).
+    pub local: [f64; 3],
+    /// Force in world axes (N).
+    pub world: [f64; 3],
+}
+
+/// The motion at one instant.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SampleRecord {
+    /// Motion time (s).
+    pub t: f64,
+    /// Phase index.
+    pub phase: usize,
+    /// Coordinates.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub qd: Vec<f64>,
+    /// Accelerations.
+    pub qdd: Vec<f64>,
+    /// Generalised forces with contacts (joint torques; base rows are the balance residual).
+    pub tau: Vec<f64>,
+    /// Base wrench D2 `[Mx, My, Mz, Fx, Fy, Fz]` at the world origin.
+    pub d2: Option<[f64; 6]>,
+    /// Contact point forces.
+    pub forces: Vec<ForceRecord>,
+}
+
+/// A contact as declared.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactRecord {
+    /// Name.
+    pub name: String,
+    /// Robot frame.
+    pub frame: String,
+    /// Surface.
+    pub surface: String,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Points in the robot frame.
+    pub points: Vec<[f64; 3]>,
+}
+
+/// An environment surface.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SurfaceRecord {
+    /// Name.
+    pub name: String,
+    /// Origin in the world.
+    pub translation: [f64; 3],
+    /// Rotation, row-major.
+    pub rotation: [[f64; 3]; 3],
+    /// Display extent, if any.
+    pub extent: Option<[f64; 3]>,
+}
+
+/// Everything about a solved motion, as written to `motion.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MotionRecord {
+    /// Problem name.
+    pub name: String,
+    /// Robot name.
+    pub robot: String,
+    /// Dof names (the order of every vector).
+    pub dof_names: Vec<String>,
+    /// Ipopt status.
+    pub status: String,
+    /// Ipopt iterations.
+    pub iterations: usize,
+    /// Solve wall time (s).
+    pub solve_time: f64,
+    /// Objective.
+    pub objective: f64,
+    /// Number of variables.
+    pub variables: usize,
+    /// Number of constraint rows.
+    pub constraints: usize,
+    /// Jacobian non-zeros.
+    pub jacobian_nonzeros: usize,
+    /// Total intervals.
+    pub intervals: usize,
+    /// Enclosure mode.
+    pub enclosure: String,
+    /// Phases.
+    pub phases: Vec<PhaseRecord>,
+    /// Contacts.
+    pub contacts: Vec<ContactRecord>,
+    /// Surfaces.
+    pub surfaces: Vec<SurfaceRecord>,
+    /// Floating contact components.
+    pub floating: Vec<FloatingValue>,
+    /// Verifier report.
+    pub verifier: VerifierReport,
+    /// Worst violated rows at the returned point.
+    pub worst_rows: Vec<Violation>,
+    /// Samples.
+    pub samples: Vec<SampleRecord>,
+    /// Decision vector.
+    pub x: Vec<f64>,
+}
+
+fn arr(v: nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Samples the solution every `dt` seconds (and at the very end).
+pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
+    let t = &sol.transcription;
+    let r = &t.resolved;
+    let traj = &sol.trajectory;
+    let total = traj.duration();
+    let count = (total / dt).ceil().max(1.0) as usize;
+    let mut samples = Vec::with_capacity(count + 1);
+    for i in 0..=count {
+        let time = (i as f64 * dt).min(total);
+        let (j, tl) = traj.locate(time);
+        let st = traj.state_in(j, tl);
+        let qty = sample(t, &sol.x, j, &st).map_err(ProblemError::Solver)?;
+        let mut forces = Vec::new();
+        for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
+            for (pi, i) in qty.slot_points[slot].clone().enumerate() {
+                let p = &qty.points[i];
+                let f = qty.forces[i].re();
+                forces.push(ForceRecord {
+                    contact: r.contacts[c].name.clone(),
+                    point: pi,
+                    position: arr(p.p.re()),
+                    local: arr(f),
+                    world: arr(p.axes[0] * f.x + p.axes[1] * f.y + p.axes[2] * f.z),
+                });
+            }
+        }
+        samples.push(SampleRecord {
+            t: time,
+            phase: j,
+            d2: qty.d2.as_ref().map(|w| {
+                let (n, f) = (w.n.re(), w.f.re());
+                [n.x, n.y, n.z, f.x, f.y, f.z]
+            }),
+            tau: qty.tau,
+            q: st.q,
+            qd: st.qd,
+            qdd: st.qdd,
+            forces,
+        });
+    }
+    Ok(MotionRecord {
+        name: r.name.clone(),
+        robot: r.model.name.clone(),
+        dof_names: r.model.dof_names(),
+        status: format!("{:?}", sol.status),
+        iterations: sol.iterations,
+        solve_time: sol.solve_time,
+        objective: sol.objective,
+        variables: t.layout.n,
+        constraints: t.plan.m,
+        jacobian_nonzeros: t.plan.nnz,
+        intervals: t.plan.intervals.len(),
+        enclosure: format!("{:?}", r.options.enclosure),
+        phases: traj
+            .phases
+            .iter()
+            .enumerate()
+            .map(|(j, p)| PhaseRecord {
+                name: r.phases[j].name.clone(),
+                start: p.start,
+                duration: p.duration,
+                intervals: t.layout.spans[j],
+                contacts: r.phases[j].contacts.clone(),
+            })
+            .collect(),
+        contacts: r
+            .contacts
+            .iter()
+            .map(|c| ContactRecord {
+                name: c.name.clone(),
+                frame: r.model.frames[c.frame].name.clone(),
+                surface: r.surfaces[c.surface].name.clone(),
+                mu: c.mu,
+                points: c.points.iter().map(|p| arr(*p)).collect(),
+            })
+            .collect(),
+        surfaces: r
+            .surfaces
+            .iter()
+            .map(|s| SurfaceRecord {
+                name: s.name.clone(),
+                translation: arr(s.pose.trans),
+                rotation: std::array::from_fn(|i| std::array::from_fn(|k| s.pose.rot[(i, k)])),
+                extent: s.extent,
+            })
+            .collect(),
+        floating: sol.floating.clone(),
+        verifier: sol.report.clone(),
+        worst_rows: sol.worst_rows.clone(),
+        samples,
+        x: sol.x.clone(),
+    })
+}
+
+/// Writes `bytes` to `path` atomically (creating the folder if needed).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ProblemError> {
+    let err = |e: std::io::Error| ProblemError::Io { path: path.display().to_string(), reason: e.to_string() };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(err)?;
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let mut f = std::fs::File::create(&tmp).map_err(err)?;
+    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(err)?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
+}
+
+/// The sampled trajectory as CSV: `t, phase`, then q, qd, qdd, tau of every dof, D2, and the
+/// contact-frame force of every contact point (empty when the contact is inactive).
+pub fn csv(rec: &MotionRecord) -> String {
+    let mut cols: Vec<String> = vec!["t".into(), "phase".into()];
+    for pre in ["q", "qd", "qdd", "tau"] {
+        cols.extend(rec.dof_names.iter().map(|d| format!("{pre}_{d}")));
+    }
+    cols.extend(["d2_mx", "d2_my", "d2_mz", "d2_fx", "d2_fy", "d2_fz"].map(String::from));
+    let mut force_cols: Vec<(String, usize)> = Vec::new();
+    for c in &rec.contacts {
+        for p in 0..c.points.len() {
+            force_cols.push((c.name.clone(), p));
+            cols.extend(["fx", "fy", "fz"].map(|a| format!("{}_{p}_{a}", c.name)));
+        }
+    }
+    let mut out = cols.join(",");
+    out.push('\n');
+    for s in &rec.samples {
+        let mut row: Vec<String> = vec![format!("{}", s.t), rec.phases[s.phase].name.clone()];
+        for v in [&s.q, &s.qd, &s.qdd, &s.tau] {
+            row.extend(v.iter().map(|x| format!("{x}")));
+        }
+        match s.d2 {
+            Some(d) => row.extend(d.iter().map(|x| format!("{x}"))),
+            None => row.extend(std::iter::repeat_n(String::new(), 6)),
+        }
+        for (c, p) in &force_cols {
+            match s.forces.iter().find(|f| &f.contact == c && f.point == *p) {
+                Some(f) => row.extend(f.local.iter().map(|x| format!("{x}"))),
+                None => row.extend(std::iter::repeat_n(String::new(), 3)),
+            }
+        }
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes `motion.json` and `trajectory.csv` into `dir` (samples every `dt` seconds).
+pub fn write_results(dir: &Path, sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
+    let rec = record(sol, dt)?;
+    let json = serde_json::to_vec_pretty(&rec).map_err(|e| ProblemError::Io { path: dir.join("motion.json").display().to_string(), reason: e.to_string() })?;
+    write_atomic(&dir.join("motion.json"), &json)?;
+    write_atomic(&dir.join("trajectory.csv"), csv(&rec).as_bytes())?;
+    Ok(rec)
+}

@@ -1,0 +1,208 @@
+//! Solving a motion problem: transcription, Ipopt, then the dense verifier. Every solve
+//! returns Ipopt's status and the verifier's report; a failed solve also names the worst
+//! violated constraints at the last iterate.
+
+use crate::constraints::{Family, RowInfo};
+use crate::nlp::{MotionNlp, Transcription};
+use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
+use crate::solver::{IpoptSolver, IpoptStatus, Progress};
+use crate::trajectory::Trajectory;
+use crate::verify::{verify, VerifierReport};
+use serde::Serialize;
+use std::time::Instant;
+
+/// How to solve.
+#[derive(Clone, Debug)]
+pub struct SolveSettings {
+    /// The Ipopt backend with its options.
+    pub solver: IpoptSolver,
+    /// Print one progress line per iteration (iteration, objective, infeasibility, elapsed).
+    pub progress: bool,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        SolveSettings { solver: default_solver(), progress: false }
+    }
+}
+
+/// Ipopt quiet, limited-memory Hessian, and a stall-based acceptable stop: with a
+/// quasi-Newton Hessian the dual infeasibility of these problems decreases slowly while the
+/// motion no longer changes, so a feasible point whose objective has stopped moving for 10
+/// iterations is accepted (status `SolvedToAcceptableLevel`).
+pub fn default_solver() -> IpoptSolver {
+    IpoptSolver::new()
+        .print_level(0)
+        .option_str("sb", "yes")
+        .tol(1e-6)
+        .max_iter(500)
+        .option_num("acceptable_tol", 1e10)
+        .option_num("acceptable_dual_inf_tol", 1e10)
+        .option_num("acceptable_constr_viol_tol", 1e-6)
+        .option_num("acceptable_compl_inf_tol", 1e-3)
+        .option_num("acceptable_obj_change_tol", 1e-6)
+        .option_int("acceptable_iter", 10)
+}
+
+/// A constraint row and by how much it is violated.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Violation {
+    /// Family, phase, interval, item.
+    pub what: String,
+    /// Amount beyond the bound (in the row's units).
+    pub amount: f64,
+}
+
+/// A floating contact component as optimised.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FloatingValue {
+    /// Contact name.
+    pub contact: String,
+    /// First and last phase of the stance.
+    pub phases: (String, String),
+    /// Component name (x, y, z, roll, pitch, yaw).
+    pub component: String,
+    /// Value.
+    pub value: f64,
+    /// Bounds.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+}
+
+/// Everything a solve produces.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// The problem as transcribed.
+    pub transcription: Transcription,
+    /// Ipopt's return status.
+    pub status: IpoptStatus,
+    /// Iterations.
+    pub iterations: usize,
+    /// Wall-clock solve time (s).
+    pub solve_time: f64,
+    /// Objective at the solution.
+    pub objective: f64,
+    /// Decision vector (usable as a warm start).
+    pub x: Vec<f64>,
+    /// The motion.
+    pub trajectory: Trajectory,
+    /// Floating contact components.
+    pub floating: Vec<FloatingValue>,
+    /// The dense verifier's report.
+    pub report: VerifierReport,
+    /// The worst violated rows at the returned point (empty when all hold).
+    pub worst_rows: Vec<Violation>,
+    /// Error raised inside a solver callback, if any.
+    pub callback_error: Option<String>,
+}
+
+impl Solution {
+    /// Whether Ipopt reports success (optimal, acceptable or feasible point found).
+    pub fn succeeded(&self) -> bool {
+        self.status.is_success()
+    }
+}
+
+/// Human-readable description of a row.
+pub fn describe(t: &Transcription, row: &RowInfo) -> String {
+    let r = &t.resolved;
+    let names = r.model.dof_names();
+    let phase = &r.phases[row.phase].name;
+    let at = match row.interval {
+        Some(k) => format!("phase `{phase}` interval {k}"),
+        None => format!("phase `{phase}` control point {}", row.index),
+    };
+    let item = match row.family {
+        Family::PositionLimit | Family::VelocityLimit | Family::Torque => names.get(row.item).cloned().unwrap_or_default(),
+        Family::FrictionCone => format!("contact point {}", row.item),
+        Family::ContactGeometry | Family::FloatingContact => {
+            let c = &r.contacts[r.phase_contacts[row.phase][row.item / 6]];
+            format!("{} {} coefficient {}", c.name, COMPONENT_NAMES[row.item % 6], row.index)
+        }
+        Family::Bound => r.bounds[row.item].label.clone(),
+        Family::Discrete => r.discrete[row.item].label.clone(),
+    };
+    format!("{}: {at}, {item}", row.family.name())
+}
+
+/// The `count` most violated rows of `g` (amount > `tol`), worst first.
+pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<Violation> {
+    let mut v: Vec<(f64, RowInfo)> = t
+        .plan
+        .rows()
+        .into_iter()
+        .zip(g)
+        .map(|(row, &val)| ((val - row.upper).max(row.lower - val), row))
+        .filter(|(a, _)| *a > tol)
+        .collect();
+    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+    v.into_iter().take(count).map(|(amount, row)| Violation { what: describe(t, &row), amount }).collect()
+}
+
+/// Validates, transcribes and solves `problem`, then verifies the result.
+pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, ProblemError> {
+    let t = Transcription::new(problem.resolve()?)?;
+    solve_transcription(t, settings)
+}
+
+/// Solves an existing transcription.
+pub fn solve_transcription(t: Transcription, settings: &SolveSettings) -> Result<Solution, ProblemError> {
+    let mut nlp = MotionNlp::new(t);
+    let start = Instant::now();
+    let print = settings.progress;
+    let result = settings
+        .solver
+        .solve_with_progress(&mut nlp, |p: &Progress| {
+            if print {
+                println!(
+                    "iter {:4}  objective {:12.6e}  inf_pr {:9.2e}  inf_du {:9.2e}  {:7.2}s",
+                    p.iteration,
+                    p.objective,
+                    p.inf_pr,
+                    p.inf_du,
+                    p.elapsed.as_secs_f64()
+                );
+            }
+            true
+        })
+        .map_err(|e| ProblemError::Solver(e.to_string()))?;
+    let solve_time = start.elapsed().as_secs_f64();
+    let t = nlp.t;
+    let x = result.x.clone();
+    let g = t.evaluate(&x, false).map(|e| e.g).unwrap_or_else(|_| result.g.clone());
+    let tol = 1e-6;
+    let worst = worst_rows(&t, &g, 10, tol);
+    let r = &t.resolved;
+    let mut floating = Vec::new();
+    for (s, st) in r.stances.iter().enumerate() {
+        let c = &r.contacts[st.contact];
+        for (k, v) in t.layout.floating[s].iter().enumerate() {
+            if let (Some(v), crate::problem::Component::Floating { lower, upper, .. }) = (v, c.target[k]) {
+                floating.push(FloatingValue {
+                    contact: c.name.clone(),
+                    phases: (r.phases[st.first].name.clone(), r.phases[st.last].name.clone()),
+                    component: COMPONENT_NAMES[k].into(),
+                    value: x[*v],
+                    lower,
+                    upper,
+                });
+            }
+        }
+    }
+    let report = verify(&t, &x, r.options.verifier_samples);
+    let trajectory = Trajectory::from_x(&t, &x);
+    Ok(Solution {
+        status: result.status,
+        iterations: result.iterations,
+        solve_time,
+        objective: result.objective,
+        trajectory,
+        floating,
+        report,
+        worst_rows: worst,
+        callback_error: result.callback_error,
+        x,
+        transcription: t,
+    })
+}

@@ -1,0 +1,272 @@
+//! The dense verifier: the proof that the solved motion satisfies its constraints for every
+//! t, not only where the optimiser looked. Every interval is resampled (default 200 points)
+//! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
+//! recomputed, and the worst violation of each family is reported with where it happens.
+
+use crate::constraints::{continuous, Family};
+use crate::interval::quantities::{quantities, Quantities};
+use crate::nlp::Transcription;
+use crate::problem::{Component, DiscreteKind};
+use crate::trajectory::{State, Trajectory};
+use mcmotion_core::dynamics::forward_kinematics;
+use mcmotion_core::Placement;
+use serde::Serialize;
+
+/// Where a worst value was found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Where {
+    /// Phase name.
+    pub phase: String,
+    /// Interval within the phase.
+    pub interval: usize,
+    /// Motion time (s).
+    pub t: f64,
+    /// Dof, contact point or bound the value belongs to.
+    pub item: String,
+}
+
+/// The worst violation of one constraint family.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FamilyReport {
+    /// Family name.
+    pub family: String,
+    /// Worst violation relative to its bound (`(v - upper) / max(1, |upper|)` or the lower
+    /// counterpart); `<= 0` means satisfied everywhere, and how much room was left.
+    pub worst: f64,
+    /// The same in the quantity's units.
+    pub worst_abs: f64,
+    /// Where.
+    pub at: Option<Where>,
+    /// Number of checked values.
+    pub checked: usize,
+}
+
+/// How far a contact's points moved from their targets.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DriftReport {
+    /// Contact name.
+    pub contact: String,
+    /// Phase name.
+    pub phase: String,
+    /// Largest distance of a contact point from its target (mm).
+    pub max_mm: f64,
+    /// When (motion time, s).
+    pub t: f64,
+}
+
+/// The verifier's findings.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VerifierReport {
+    /// Samples per interval.
+    pub samples_per_interval: usize,
+    /// Per family.
+    pub families: Vec<FamilyReport>,
+    /// Per contact and phase.
+    pub drift: Vec<DriftReport>,
+    /// Largest `|sum_i G_i F_i - D2|` over the samples (N or N m): the forces balance D2.
+    pub balance_residual: f64,
+    /// The cost recomputed by Simpson quadrature of the sampled torques and jerks.
+    pub cost: f64,
+}
+
+impl VerifierReport {
+    /// The report of a family, if it was checked.
+    pub fn family(&self, f: Family) -> Option<&FamilyReport> {
+        self.families.iter().find(|r| r.family == f.name())
+    }
+    /// Worst relative violation over every family (<= 0: all satisfied).
+    pub fn worst(&self) -> f64 {
+        self.families.iter().map(|f| f.worst).fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Largest contact drift (mm).
+    pub fn max_drift_mm(&self) -> f64 {
+        self.drift.iter().map(|d| d.max_mm).fold(0.0, f64::max)
+    }
+}
+
+struct Acc {
+    fams: Vec<FamilyReport>,
+}
+
+impl Acc {
+    fn record(&mut self, f: Family, v: f64, lo: f64, hi: f64, scale: f64, at: impl FnOnce() -> Where) {
+        let (rel, abs) = {
+            let side = |excess: f64, bound: f64| {
+                if bound.is_finite() {
+                    excess / scale.max(bound.abs()).max(1.0)
+                } else {
+                    f64::NEG_INFINITY
+                }
+            };
+            let up = side(v - hi, hi);
+            let dn = side(lo - v, lo);
+            if up >= dn {
+                (up, v - hi)
+            } else {
+                (dn, lo - v)
+            }
+        };
+        let idx = match self.fams.iter().position(|r| r.family == f.name()) {
+            Some(i) => i,
+            None => {
+                self.fams.push(FamilyReport { family: f.name().into(), worst: f64::NEG_INFINITY, worst_abs: f64::NEG_INFINITY, at: None, checked: 0 });
+                self.fams.len() - 1
+            }
+        };
+        let r = &mut self.fams[idx];
+        r.checked += 1;
+        if rel > r.worst {
+            r.worst = rel;
+            r.worst_abs = abs;
+            r.at = Some(at());
+        }
+    }
+}
+
+/// Target placement (surface frame composed with the target pose) of a contact's frame.
+pub fn target_placement(t: &Transcription, x: &[f64], stance: usize) -> Placement {
+    let r = &t.resolved;
+    let c = &r.contacts[r.stances[stance].contact];
+    let v = |k: usize| match c.target[k] {
+        Component::Fixed(v) => v,
+        Component::Floating { .. } => x[t.layout.floating[stance][k].expect("floating variable")],
+    };
+    c.surface_pose.compose(&Placement::from_xyz_rpy([v(0), v(1), v(2)], [v(3), v(4), v(5)]))
+}
+
+/// Betas of phase `j`'s active contacts at `x`.
+pub fn betas(t: &Transcription, x: &[f64], j: usize) -> Vec<f64> {
+    t.layout.beta[j].iter().map(|b| b.map_or(1.0, |v| x[v])).collect()
+}
+
+/// Quantities of phase `j` at an instant.
+pub fn sample(t: &Transcription, x: &[f64], j: usize, s: &State) -> Result<Quantities<f64>, String> {
+    quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &betas(t, x, j)).map_err(|e| e.0)
+}
+
+/// Verifies the motion encoded by `x` with `samples` points per interval.
+pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
+    let r = &t.resolved;
+    let traj = Trajectory::from_x(t, x);
+    let names = r.model.dof_names();
+    let base = r.model.base.ndof();
+    let mut acc = Acc { fams: Vec::new() };
+    let mut drift: Vec<DriftReport> = Vec::new();
+    let mut balance: f64 = 0.0;
+    let cw = r.options.cost;
+    let mut cost = cw.a * traj.duration();
+    for (j, ph) in traj.phases.iter().enumerate() {
+        let n = t.layout.spans[j];
+        let h = ph.duration / n as f64;
+        let targets: Vec<Placement> = r.stance_of[j].iter().map(|&st| target_placement(t, x, st)).collect();
+        let mut slot_drift = vec![(0.0f64, 0.0f64); targets.len()];
+        for k in 0..n {
+            let mut integrand = Vec::with_capacity(samples);
+            for i in 0..samples {
+                let tl = h * (k as f64 + i as f64 / (samples - 1) as f64);
+                let time = ph.start + tl;
+                let st = traj.state_in(j, tl);
+                let at = |item: String| Where { phase: r.phases[j].name.clone(), interval: k, t: time, item };
+                for (d, joint) in r.model.joints.iter().enumerate() {
+                    let dof = base + d;
+                    let l = joint.limits;
+                    if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
+                        acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || at(names[dof].clone()));
+                    }
+                    if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
+                        acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || at(names[dof].clone()));
+                    }
+                }
+                let qty = match sample(t, x, j, &st) {
+                    Ok(q) => q,
+                    Err(e) => {
+                        acc.record(Family::FrictionCone, f64::INFINITY, 0.0, 0.0, 1.0, || at(e));
+                        continue;
+                    }
+                };
+                for c in continuous(r, j, &qty) {
+                    let (label, scale) = match c.family {
+                        Family::Torque => (names[c.item].clone(), 1.0),
+                        Family::FrictionCone => {
+                            let fz = qty.forces[c.item].0[2];
+                            let slot = qty.slot_points.iter().position(|rg| rg.contains(&c.item)).unwrap_or(0);
+                            let mu = r.contacts[r.phase_contacts[j][slot]].mu;
+                            (format!("{} point {}", r.contacts[r.phase_contacts[j][slot]].name, c.item - qty.slot_points[slot].start), (mu * fz).powi(2))
+                        }
+                        _ => (r.bounds[c.item].label.clone(), 1.0),
+                    };
+                    acc.record(c.family, c.value, c.lower, c.upper, scale, || at(label));
+                }
+                if let Some(d2) = &qty.d2 {
+                    let w = crate::interval::contact_forces::total_wrench(&qty.points, &qty.forces);
+                    let res = (w.n.re() - d2.n.re()).abs().max() .max((w.f.re() - d2.f.re()).abs().max());
+                    balance = balance.max(res);
+                }
+                for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
+                    let rc = &r.contacts[c];
+                    for (pi, pl) in rc.points.iter().enumerate() {
+                        let robot = qty.points[qty.slot_points[slot].start + pi].p.re();
+                        let target = targets[slot].rot * pl + targets[slot].trans;
+                        let dmm = (robot - target).norm() * 1000.0;
+                        if dmm > slot_drift[slot].0 {
+                            slot_drift[slot] = (dmm, time);
+                        }
+                    }
+                }
+                let tau2: f64 = qty.tau[base..].iter().map(|v| v * v).sum();
+                let jerk2: f64 = st.jerk.iter().map(|v| v * v).sum();
+                integrand.push(cw.b * tau2 + cw.c * jerk2);
+            }
+            cost += simpson(&integrand, h);
+        }
+        for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
+            drift.push(DriftReport { contact: r.contacts[c].name.clone(), phase: r.phases[j].name.clone(), max_mm: slot_drift[slot].0, t: slot_drift[slot].1 });
+        }
+    }
+    for d in &r.discrete {
+        let ph = &traj.phases[d.phase];
+        let tl = if d.end { ph.duration } else { 0.0 };
+        let st = traj.state_in(d.phase, tl);
+        let at = || Where { phase: r.phases[d.phase].name.clone(), interval: if d.end { t.layout.spans[d.phase] - 1 } else { 0 }, t: ph.start + tl, item: d.label.clone() };
+        match &d.kind {
+            DiscreteKind::Posture(dofs) => {
+                for (dof, v) in dofs {
+                    acc.record(Family::Discrete, st.q[*dof], *v, *v, 1.0, at);
+                }
+            }
+            DiscreteKind::Rest => {
+                for v in &st.qd {
+                    acc.record(Family::Discrete, *v, 0.0, 0.0, 1.0, at);
+                }
+            }
+            DiscreteKind::FrameAt(f, pos) => {
+                let kin = forward_kinematics(&r.model, &st.q);
+                let p = kin.frame_pose(&r.model, *f).1.re();
+                for (a, v) in pos.iter().enumerate() {
+                    if let Some(v) = v {
+                        acc.record(Family::Discrete, p[a], *v, *v, 1.0, at);
+                    }
+                }
+            }
+        }
+    }
+    VerifierReport { samples_per_interval: samples, families: acc.fams, drift, balance_residual: balance, cost }
+}
+
+/// Composite Simpson (trapezoid for an even count) of uniformly spaced samples over `width`.
+fn simpson(y: &[f64], width: f64) -> f64 {
+    let n = y.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let h = width / (n - 1) as f64;
+    if n % 2 == 1 {
+        let mut s = y[0] + y[n - 1];
+        for (i, v) in y.iter().enumerate().take(n - 1).skip(1) {
+            s += if i % 2 == 1 { 4.0 * v } else { 2.0 * v };
+        }
+        s * h / 3.0
+    } else {
+        y.windows(2).map(|w| 0.5 * (w[0] + w[1]) * h).sum()
+    }
+}

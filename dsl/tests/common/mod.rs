@@ -1,0 +1,59 @@
+//! Problems shared by the integration tests.
+#![allow(dead_code)]
+
+use mcmotion::problem::{At, ConstraintSpec, Contact, Duration, Phase, Problem, Surface};
+use mcmotion_core::dynamics::forward_kinematics;
+use mcmotion_core::{BaseKind, Model};
+use std::path::PathBuf;
+
+/// `tests/data/` of the repository.
+pub fn data() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data")
+}
+
+/// The test biped (16 dofs).
+pub fn biped() -> Model {
+    Model::from_urdf_file(data().join("robots/biped.urdf"), BaseKind::FreeFlyer).unwrap()
+}
+
+/// A crouched standing posture of the biped with both soles flat on z = 0.
+pub fn biped_posture(m: &Model) -> Vec<f64> {
+    let mut q = vec![0.0; m.nv()];
+    for side in ["l", "r"] {
+        q[m.dof_id(&format!("{side}_hip_pitch")).unwrap()] = -0.3;
+        q[m.dof_id(&format!("{side}_knee")).unwrap()] = 0.6;
+        q[m.dof_id(&format!("{side}_ankle_pitch")).unwrap()] = -0.3;
+    }
+    let kin = forward_kinematics(m, &q);
+    let sole = kin.frame_pose(m, m.frame_id("l_sole").unwrap()).1.re();
+    q[2] = -sole.z;
+    q
+}
+
+/// World position of a frame at posture `q`.
+pub fn frame_position(m: &Model, q: &[f64], frame: &str) -> [f64; 3] {
+    let kin = forward_kinematics(m, q);
+    let p = kin.frame_pose(m, m.frame_id(frame).unwrap()).1.re();
+    [p.x, p.y, p.z]
+}
+
+/// The biped standing on both feet (4 points each) and shifting its torso sideways over
+/// the left foot, at rest at both ends.
+pub fn biped_weight_shift(intervals: usize) -> Problem {
+    let m = biped();
+    let q0 = biped_posture(&m);
+    let l = frame_position(&m, &q0, "l_sole");
+    let r = frame_position(&m, &q0, "r_sole");
+    let mut p = Problem::new(m);
+    p.named("biped_weight_shift")
+        .surface(Surface::ground(0.7))
+        .contact(Contact::new("left", "l_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08)).at([l[0], l[1], 0.0], [0.0; 3]))
+        .contact(Contact::new("right", "r_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08)).at([r[0], r[1], 0.0], [0.0; 3]))
+        .phase(Phase::new("shift", Duration::free(0.6, 2.0), intervals, &["left", "right"]))
+        .constrain(ConstraintSpec::Rest { at: At::Start("shift".into()) })
+        .constrain(ConstraintSpec::Rest { at: At::End("shift".into()) })
+        .constrain(ConstraintSpec::FrameAt { at: At::Start("shift".into()), frame: "torso".into(), position: [Some(q0[0]), Some(q0[1]), None] })
+        .constrain(ConstraintSpec::FrameAt { at: At::End("shift".into()), frame: "torso".into(), position: [None, Some(0.6 * l[1]), None] })
+        .initial_posture(q0);
+    p
+}
