@@ -91,6 +91,10 @@ pub trait Scalar:
     fn add_scaled_assign(&mut self, a: &Self, k: f64) {
         *self += a.clone() * k;
     }
+    /// `self += a` without cloning `a` (heap duals add in place).
+    fn add_assign_ref(&mut self, a: &Self) {
+        self.add_scaled_assign(a, 1.0);
+    }
 }
 
 impl Scalar for f64 {
@@ -153,6 +157,10 @@ impl Scalar for f64 {
     #[inline]
     fn add_scaled_assign(&mut self, a: &Self, k: f64) {
         *self += a * k;
+    }
+    #[inline]
+    fn add_assign_ref(&mut self, a: &Self) {
+        *self += *a;
     }
 }
 
@@ -233,6 +241,15 @@ where
     fn add_scaled_assign(&mut self, a: &Self, k: f64) {
         self.re += a.re * k;
         axpy(&mut self.eps, k, &a.eps);
+    }
+    #[inline]
+    fn add_assign_ref(&mut self, a: &Self) {
+        self.re += a.re;
+        match (&mut self.eps.0, &a.eps.0) {
+            (Some(y), Some(x)) => *y += x,
+            (y @ None, Some(x)) => *y = Some(x.clone()),
+            (_, None) => {}
+        }
     }
 }
 

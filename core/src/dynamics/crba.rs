@@ -2,6 +2,7 @@
 
 use super::base::euler_rate_matrix;
 use super::inertia::SpatialInertia;
+use super::joint_frame::{add_const_cross, dot_const, LocalRot};
 use super::kinematics::Kinematics;
 use crate::spatial::{Force, Motion, Vec3};
 use crate::{BaseKind, JointKind, Model, Scalar};
@@ -30,23 +31,32 @@ pub fn crba<S: Scalar>(model: &Model, kin: &Kinematics<S>, q: &[S]) -> Vec<Vec<S
         m[col][col] = dot(&joint_subspace(&j.kind), &fb);
         let mut body = b;
         while body > 0 {
-            let (rl, pl) = (&kin.local_rot[body], &kin.local_trans[body]);
-            let ff = rl.mul_vec(&fb.f);
-            fb = Force {
-                n: rl.mul_vec(&fb.n).add(&pl.cross(&ff)),
-                f: ff,
-            };
-            body = model.parent(body);
-            let rows: Vec<(usize, Motion<S>)> = if body > 0 {
+            // fb <- X^* fb (child body to its parent), by the structured local rotation.
+            let jb = &model.joints[body - 1];
+            let lr = LocalRot::new(&jb.kind, &jb.placement.rot, &kin.local_rot[body]);
+            let Force { n, f } = fb;
+            let ff = lr.mul_vec(f);
+            let mut nn = lr.mul_vec(n);
+            match jb.kind {
+                JointKind::Revolute { .. } => add_const_cross(&mut nn, &jb.placement.trans, &ff),
+                JointKind::Prismatic { .. } => nn.add_assign(&kin.local_trans[body].cross(&ff)),
+            }
+            fb = Force { n: nn, f: ff };
+            body = jb.parent;
+            if body > 0 {
                 let pj = &model.joints[body - 1];
-                vec![(pj.idx_v, joint_subspace(&pj.kind))]
+                let e = match pj.kind {
+                    JointKind::Revolute { axis, .. } => dot_const(&axis, &fb.n),
+                    JointKind::Prismatic { axis } => dot_const(&axis, &fb.f),
+                };
+                m[col][pj.idx_v] = e.clone();
+                m[pj.idx_v][col] = e;
             } else {
-                base.clone()
-            };
-            for (row, s) in rows {
-                let e = dot(&s, &fb);
-                m[col][row] = e.clone();
-                m[row][col] = e;
+                for (row, s) in &base {
+                    let e = dot(s, &fb);
+                    m[col][*row] = e.clone();
+                    m[*row][col] = e;
+                }
             }
         }
     }

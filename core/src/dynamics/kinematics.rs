@@ -1,6 +1,7 @@
 //! Forward kinematics: the pose of every body, frame and body point.
 
 use super::base::rpy_rotation;
+use super::joint_frame::{aligned_axis, dense, is_identity, lin3, mat_mul_axis, mat_mul_const, plane_of};
 use crate::spatial::{Mat3, Vec3};
 use crate::{BaseKind, JointKind, Model, Scalar};
 use nalgebra::Vector3;
@@ -41,23 +42,50 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Kinematics<S> {
     k.trans.push(p0);
     for j in &model.joints {
         let qj = &q[j.idx_v];
-        let (rl, pl) = match j.kind {
-            JointKind::Revolute { axis, .. } => (
-                axis_rotation(&axis, qj).premul_f64(&j.placement.rot),
-                Vec3::from_f64(&j.placement.trans),
-            ),
+        let p = &j.placement.rot;
+        let pr = &k.rot[j.parent];
+        let t = &j.placement.trans;
+        let (rl, pl, rot) = match j.kind {
+            JointKind::Revolute { axis, .. } => match aligned_axis(&axis).filter(|_| !dense::<S>()) {
+                Some((ax, sign)) => {
+                    // Ra about +-e_ax with exact zeros and one, then L = P Ra and
+                    // world_R = (parent_R P) Ra with 4 products per row.
+                    let (sn, c) = qj.sin_cos();
+                    let sn = if sign < 0.0 { -sn } else { sn };
+                    let (i, jj) = plane_of(ax);
+                    let mut ra = Mat3::identity();
+                    ra.0[i][i] = c.clone();
+                    ra.0[jj][jj] = c.clone();
+                    ra.0[i][jj] = -sn.clone();
+                    ra.0[jj][i] = sn.clone();
+                    let (rl, rot) = if is_identity(p) {
+                        let rot = mat_mul_axis(pr, ax, &c, &sn);
+                        (ra, rot)
+                    } else {
+                        let rot = mat_mul_axis(&mat_mul_const(pr, p), ax, &c, &sn);
+                        (ra.premul_f64(p), rot)
+                    };
+                    (rl, Vec3::from_f64(t), rot)
+                }
+                None => {
+                    let rl = axis_rotation(&axis, qj).premul_f64(p);
+                    let rot = pr.mul_mat(&rl);
+                    (rl, Vec3::from_f64(t), rot)
+                }
+            },
             JointKind::Prismatic { axis } => {
-                let ra = j.placement.rot * axis;
-                let t = j.placement.trans;
-                (
-                    Mat3::from_f64(&j.placement.rot),
-                    Vec3(std::array::from_fn(|i| qj.clone() * ra[i] + t[i])),
-                )
+                let ra = p * axis;
+                let pl = Vec3(std::array::from_fn(|i| qj.clone() * ra[i] + t[i]));
+                (Mat3::from_f64(p), pl, mat_mul_const(pr, p))
             }
         };
-        let pr = &k.rot[j.parent];
-        let rot = pr.mul_mat(&rl);
-        let trans = pr.mul_vec(&pl).add(&k.trans[j.parent]);
+        let mut trans = match j.kind {
+            JointKind::Revolute { .. } => Vec3(std::array::from_fn(|r| {
+                lin3([t[0], t[1], t[2]], &pr.0[r])
+            })),
+            JointKind::Prismatic { .. } => pr.mul_vec(&pl),
+        };
+        trans.add_assign(&k.trans[j.parent]);
         k.local_rot.push(rl);
         k.local_trans.push(pl);
         k.rot.push(rot);

@@ -10,6 +10,7 @@ mod base;
 mod com;
 mod crba;
 mod inertia;
+mod joint_frame;
 mod kinematics;
 pub mod pinocchio;
 mod point_forces;

@@ -1,7 +1,9 @@
 //! Recursive Newton-Euler inverse dynamics, with optional external point forces.
 
 use super::base::{euler_rate_matrix, euler_rate_matrix_dot_times};
-use super::inertia::SpatialInertia;
+use super::joint_frame::{
+    add_axis_scaled, add_const_cross, add_cross_const_scaled, dot_const, ConstInertia, LocalRot,
+};
 use super::kinematics::Kinematics;
 use crate::spatial::{Force, Motion, Vec3};
 use crate::{BaseKind, JointKind, Model, Scalar};
@@ -78,45 +80,49 @@ pub fn rnea<S: Scalar>(
     };
     v.push(v0);
     a.push(a0);
-    f.push(body_force(
-        &SpatialInertia::from_body(&model.root_inertia),
-        &v[0],
-        &a[0],
-    ));
-
+    f.push(body_force(&ConstInertia::new(&model.root_inertia), &v[0], &a[0]));
     for (i, j) in model.joints.iter().enumerate() {
         let b = i + 1;
-        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+        let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
         let (vp, ap) = (&v[j.parent], &a[j.parent]);
+        // X v_parent = L^T (v_p + w_p x p), with p constant for a revolute joint.
+        let shift = |m: &Motion<S>| -> Vec3<S> {
+            match j.kind {
+                JointKind::Revolute { .. } => {
+                    let mut lin = m.v.clone();
+                    add_const_cross(&mut lin, &(-j.placement.trans), &m.w);
+                    lin
+                }
+                JointKind::Prismatic { .. } => m.v.add(&m.w.cross(&kin.local_trans[b])),
+            }
+        };
         let mut vb = Motion {
-            w: rl.tr_mul_vec(&vp.w),
-            v: rl.tr_mul_vec(&vp.v.add(&vp.w.cross(pl))),
+            w: lr.tr_mul_vec(vp.w.clone()),
+            v: lr.tr_mul_vec(shift(vp)),
         };
         let mut ab = Motion {
-            w: rl.tr_mul_vec(&ap.w),
-            v: rl.tr_mul_vec(&ap.v.add(&ap.w.cross(pl))),
+            w: lr.tr_mul_vec(ap.w.clone()),
+            v: lr.tr_mul_vec(shift(ap)),
         };
         let (qdj, qddj) = (&qd[j.idx_v], &qdd[j.idx_v]);
         match j.kind {
             JointKind::Revolute { axis, .. } => {
-                let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
-                vb.w.add_assign(&sv);
-                ab.w.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
-                ab.w.add_assign(&vb.w.cross(&sv));
-                ab.v.add_assign(&vb.v.cross(&sv));
+                add_axis_scaled(&mut vb.w, &axis, qdj);
+                add_axis_scaled(&mut ab.w, &axis, qddj);
+                // v x (S qd) with S = [axis; 0].
+                add_cross_const_scaled(&mut ab.w, &vb.w, &axis, qdj);
+                add_cross_const_scaled(&mut ab.v, &vb.v, &axis, qdj);
             }
             JointKind::Prismatic { axis } => {
-                let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
-                vb.v.add_assign(&sv);
-                ab.v.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
-                ab.v.add_assign(&vb.w.cross(&sv));
+                add_axis_scaled(&mut vb.v, &axis, qdj);
+                add_axis_scaled(&mut ab.v, &axis, qddj);
+                add_cross_const_scaled(&mut ab.v, &vb.w, &axis, qdj);
             }
         }
-        f.push(body_force(&SpatialInertia::from_body(&j.inertia), &vb, &ab));
+        f.push(body_force(&ConstInertia::new(&j.inertia), &vb, &ab));
         v.push(vb);
         a.push(ab);
     }
-
     for pf in fext {
         // The force expressed in the body frame at its origin; it relieves the joints.
         let rb = &kin.rot[pf.body];
@@ -126,21 +132,23 @@ pub fn rnea<S: Scalar>(
         fb.n = fb.n.sub(&xl.cross(&fl));
         fb.f = fb.f.sub(&fl);
     }
-
     let mut tau = vec![S::zero(); nv];
     for (i, j) in model.joints.iter().enumerate().rev() {
         let b = i + 1;
-        let fb = f[b].clone();
+        let fb = std::mem::replace(&mut f[b], Force::zeros());
         tau[j.idx_v] = match j.kind {
-            JointKind::Revolute { axis, .. } => fb.n.dot_f64(&axis),
-            JointKind::Prismatic { axis } => fb.f.dot_f64(&axis),
+            JointKind::Revolute { axis, .. } => dot_const(&axis, &fb.n),
+            JointKind::Prismatic { axis } => dot_const(&axis, &fb.f),
         };
-        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
-        let ff = rl.mul_vec(&fb.f);
-        let nn = rl.mul_vec(&fb.n).add(&pl.cross(&ff));
+        let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
+        let ff = lr.mul_vec(fb.f);
+        let mut nn = lr.mul_vec(fb.n);
+        match j.kind {
+            JointKind::Revolute { .. } => add_const_cross(&mut nn, &j.placement.trans, &ff),
+            JointKind::Prismatic { .. } => nn.add_assign(&kin.local_trans[b].cross(&ff)),
+        }
         f[j.parent].add_assign(&Force { n: nn, f: ff });
     }
-
     let base_wrench = match model.base {
         BaseKind::Fixed => None,
         BaseKind::FreeFlyer => {
@@ -160,9 +168,11 @@ pub fn rnea<S: Scalar>(
 }
 
 /// `I a + v x* (I v)`: the net force body `b` needs for its motion.
-fn body_force<S: Scalar>(inertia: &SpatialInertia<S>, v: &Motion<S>, a: &Motion<S>) -> Force<S> {
-    let mut fb = inertia.apply(a);
-    fb.add_assign(&v.cross_force(&inertia.apply(v)));
+fn body_force<S: Scalar>(inertia: &ConstInertia, v: &Motion<S>, a: &Motion<S>) -> Force<S> {
+    let (n, f) = inertia.apply(&a.w, &a.v);
+    let mut fb = Force { n, f };
+    let (n, f) = inertia.apply(&v.w, &v.v);
+    fb.add_assign(&v.cross_force(&Force { n, f }));
     fb
 }
 

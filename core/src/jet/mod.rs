@@ -186,4 +186,10 @@ impl<S: Scalar, const K: usize> Scalar for Jet<S, K> {
             y.add_scaled_assign(x, k);
         }
     }
+    fn add_assign_ref(&mut self, a: &Self) {
+        self.c0.add_assign_ref(&a.c0);
+        for (y, x) in self.c.iter_mut().zip(&a.c) {
+            y.add_assign_ref(x);
+        }
+    }
 }

@@ -101,8 +101,8 @@ impl<S: Scalar, const K: usize> Jet<S, K> {
 
 impl<S: Scalar, const K: usize> AddAssign<&Jet<S, K>> for Jet<S, K> {
     fn add_assign(&mut self, rhs: &Jet<S, K>) {
-        // `add_scaled_assign(x, 1.0)` is the allocation-free `+= &x` (x * 1.0 is exact).
-        self.add_scaled_assign(rhs, 1.0);
+        // Coefficient-wise, in place: no clone of the right operand.
+        Scalar::add_assign_ref(self, rhs);
     }
 }
 

@@ -35,7 +35,7 @@ impl<S: Scalar> Vec3<S> {
     /// `self += o`.
     pub fn add_assign(&mut self, o: &Self) {
         for i in 0..3 {
-            self.0[i] += o.0[i].clone();
+            self.0[i].add_assign_ref(&o.0[i]);
         }
     }
     /// `-self`.
