@@ -1,7 +1,9 @@
 //! Forward kinematics: the pose of every body, frame and body point.
 
 use super::base::rpy_rotation;
-use super::joint_frame::{aligned_axis, dense, is_identity, lin3, mat_mul_axis, mat_mul_const, plane_of};
+use super::joint_frame::{
+    aligned_axis, dense, is_identity, lin3, mat_mul_axis, mat_mul_const, plane_of,
+};
 use crate::spatial::{Mat3, Vec3};
 use crate::{BaseKind, JointKind, Model, Scalar};
 use nalgebra::Vector3;
@@ -46,7 +48,8 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Kinematics<S> {
         let pr = &k.rot[j.parent];
         let t = &j.placement.trans;
         let (rl, pl, rot) = match j.kind {
-            JointKind::Revolute { axis, .. } => match aligned_axis(&axis).filter(|_| !dense::<S>()) {
+            JointKind::Revolute { axis, .. } => match aligned_axis(&axis).filter(|_| !dense::<S>())
+            {
                 Some((ax, sign)) => {
                     // Ra about +-e_ax with exact zeros and one, then L = P Ra and
                     // world_R = (parent_R P) Ra with 4 products per row.
@@ -80,9 +83,9 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Kinematics<S> {
             }
         };
         let mut trans = match j.kind {
-            JointKind::Revolute { .. } => Vec3(std::array::from_fn(|r| {
-                lin3([t[0], t[1], t[2]], &pr.0[r])
-            })),
+            JointKind::Revolute { .. } => {
+                Vec3(std::array::from_fn(|r| lin3([t[0], t[1], t[2]], &pr.0[r])))
+            }
             JointKind::Prismatic { .. } => pr.mul_vec(&pl),
         };
         trans.add_assign(&k.trans[j.parent]);

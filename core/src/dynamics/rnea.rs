@@ -80,7 +80,11 @@ pub fn rnea<S: Scalar>(
     };
     v.push(v0);
     a.push(a0);
-    f.push(body_force(&ConstInertia::new(&model.root_inertia), &v[0], &a[0]));
+    f.push(body_force(
+        &ConstInertia::new(&model.root_inertia),
+        &v[0],
+        &a[0],
+    ));
     for (i, j) in model.joints.iter().enumerate() {
         let b = i + 1;
         let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);

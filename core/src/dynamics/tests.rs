@@ -238,3 +238,51 @@ fn frame_pose_composes_the_body_pose() {
     assert!((r.re() - kin.rot[3].re() * f.placement.rot).norm() < 1e-14);
     assert!((r.re().transpose() * r.re() - Matrix3::identity()).norm() < 1e-12);
 }
+
+/// The structured (axis-aligned, constant-placement) paths that non-f64 scalars take agree
+/// with the dense f64 path, on every joint kind of the tree (skew, prismatic, rotated frames)
+/// and with external forces.
+#[test]
+fn structured_scalar_paths_match_f64() {
+    use crate::{Jet, Scalar};
+    for base in [BaseKind::Fixed, BaseKind::FreeFlyer] {
+        let m = tree(base);
+        let (q, qd, qdd) = state(m.nv(), 0.8);
+        let lift =
+            |x: &[f64]| -> Vec<Jet<f64, 1>> { x.iter().map(|&v| Jet::from_f64(v)).collect() };
+        let (qj, qdj, qddj) = (lift(&q), lift(&qd), lift(&qdd));
+        let kin = forward_kinematics(&m, &q);
+        let kinj = forward_kinematics(&m, &qj);
+        for b in 0..m.nbodies() {
+            assert!((kin.rot[b].re() - kinj.rot[b].re()).norm() < 1e-13);
+            assert!((kin.trans[b].re() - kinj.trans[b].re()).norm() < 1e-13);
+            assert!((kin.local_rot[b].re() - kinj.local_rot[b].re()).norm() < 1e-13);
+        }
+        let last = m.nbodies() - 1;
+        let pf = PointForce {
+            body: last,
+            point: kin.point(last, &Vector3::new(0.1, -0.2, 0.05)),
+            force: Vec3::from_f64(&Vector3::new(3.0, -1.0, 20.0)),
+        };
+        let pfj = PointForce {
+            body: last,
+            point: Vec3::from_f64(&pf.point.re()),
+            force: Vec3::from_f64(&pf.force.re()),
+        };
+        let t = rnea(&m, &kin, &q, &qd, &qdd, &[pf]).tau;
+        let tj = rnea(&m, &kinj, &qj, &qdj, &qddj, &[pfj]).tau;
+        let mm = crba(&m, &kin, &q);
+        let mj = crba(&m, &kinj, &qj);
+        for r in 0..m.nv() {
+            assert!(
+                (t[r] - tj[r].re()).abs() < 1e-11,
+                "tau[{r}]: {} vs {}",
+                t[r],
+                tj[r].re()
+            );
+            for c in 0..m.nv() {
+                assert!((mm[r][c] - mj[r][c].re()).abs() < 1e-12, "M[{r}][{c}]");
+            }
+        }
+    }
+}
