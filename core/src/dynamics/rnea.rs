@@ -2,7 +2,8 @@
 
 use super::base::{euler_rate_matrix, euler_rate_matrix_dot_times};
 use super::joint_frame::{
-    add_axis_scaled, add_const_cross, add_cross_const_scaled, dot_const, ConstInertia, LocalRot,
+    add_axis_scaled, add_const_cross, add_cross_const_scaled, dense, dot_const, ConstInertia,
+    LocalRot,
 };
 use super::kinematics::Kinematics;
 use crate::spatial::{Force, Motion, Vec3};
@@ -87,6 +88,22 @@ pub fn rnea<S: Scalar>(
     ));
     for (i, j) in model.joints.iter().enumerate() {
         let b = i + 1;
+        if dense::<S>() {
+            // f64: full 3x3 products vectorise; structure only pays for dual and jet scalars.
+            let (vb, ab) = dense_step(
+                j,
+                &kin.local_rot[b],
+                &kin.local_trans[b],
+                &v[j.parent],
+                &a[j.parent],
+                &qd[j.idx_v],
+                &qdd[j.idx_v],
+            );
+            f.push(body_force(&ConstInertia::new(&j.inertia), &vb, &ab));
+            v.push(vb);
+            a.push(ab);
+            continue;
+        }
         let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
         let (vp, ap) = (&v[j.parent], &a[j.parent]);
         // X v_parent = L^T (v_p + w_p x p), with p constant for a revolute joint.
@@ -144,13 +161,21 @@ pub fn rnea<S: Scalar>(
             JointKind::Revolute { axis, .. } => dot_const(&axis, &fb.n),
             JointKind::Prismatic { axis } => dot_const(&axis, &fb.f),
         };
-        let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
-        let ff = lr.mul_vec(fb.f);
-        let mut nn = lr.mul_vec(fb.n);
-        match j.kind {
-            JointKind::Revolute { .. } => add_const_cross(&mut nn, &j.placement.trans, &ff),
-            JointKind::Prismatic { .. } => nn.add_assign(&kin.local_trans[b].cross(&ff)),
-        }
+        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+        let (ff, nn) = if dense::<S>() {
+            let ff = rl.mul_vec(&fb.f);
+            let nn = rl.mul_vec(&fb.n).add(&pl.cross(&ff));
+            (ff, nn)
+        } else {
+            let lr = LocalRot::new(&j.kind, &j.placement.rot, rl);
+            let ff = lr.mul_vec(fb.f);
+            let mut nn = lr.mul_vec(fb.n);
+            match j.kind {
+                JointKind::Revolute { .. } => add_const_cross(&mut nn, &j.placement.trans, &ff),
+                JointKind::Prismatic { .. } => nn.add_assign(&pl.cross(&ff)),
+            }
+            (ff, nn)
+        };
         f[j.parent].add_assign(&Force { n: nn, f: ff });
     }
     let base_wrench = match model.base {
@@ -169,6 +194,42 @@ pub fn rnea<S: Scalar>(
         }
     };
     Rnea { tau, base_wrench }
+}
+
+/// One forward step of the original dense recursion (used for `f64`).
+fn dense_step<S: Scalar>(
+    j: &crate::Joint,
+    rl: &crate::spatial::Mat3<S>,
+    pl: &Vec3<S>,
+    vp: &Motion<S>,
+    ap: &Motion<S>,
+    qdj: &S,
+    qddj: &S,
+) -> (Motion<S>, Motion<S>) {
+    let mut vb = Motion {
+        w: rl.tr_mul_vec(&vp.w),
+        v: rl.tr_mul_vec(&vp.v.add(&vp.w.cross(pl))),
+    };
+    let mut ab = Motion {
+        w: rl.tr_mul_vec(&ap.w),
+        v: rl.tr_mul_vec(&ap.v.add(&ap.w.cross(pl))),
+    };
+    match j.kind {
+        JointKind::Revolute { axis, .. } => {
+            let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
+            vb.w.add_assign(&sv);
+            ab.w.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
+            ab.w.add_assign(&vb.w.cross(&sv));
+            ab.v.add_assign(&vb.v.cross(&sv));
+        }
+        JointKind::Prismatic { axis } => {
+            let sv = Vec3::<S>::from_f64(&axis).scale(qdj);
+            vb.v.add_assign(&sv);
+            ab.v.add_assign(&Vec3::<S>::from_f64(&axis).scale(qddj));
+            ab.v.add_assign(&vb.w.cross(&sv));
+        }
+    }
+    (vb, ab)
 }
 
 /// `I a + v x* (I v)`: the net force body `b` needs for its motion.
