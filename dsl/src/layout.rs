@@ -157,12 +157,23 @@ impl Layout {
         let mut lo = vec![f64::NEG_INFINITY; self.n];
         let mut hi = vec![f64::INFINITY; self.n];
         let base = r.model.base.ndof();
+        let durations: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
+        let total: f64 = durations.iter().sum();
+        let mut start = 0.0;
         for j in 0..self.spans.len() {
+            let spline = mcmotion_core::bspline::ClampedCubic::new(self.spans[j]);
             for d in 0..self.nv {
                 for i in 0..self.n_ctrl(j) {
                     if let Some(v) = self.ctrl_var(j, d, i) {
-                        if let InitialGuess::Posture(q) = &r.initial {
-                            x[v] = q[d];
+                        match &r.initial {
+                            InitialGuess::Posture(q) => x[v] = q[d],
+                            InitialGuess::Interpolate(a, b) => {
+                                // Control points at their Greville abscissae give the line.
+                                let g: f64 = (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0;
+                                let tau = (start + g * durations[j] / self.spans[j] as f64) / total;
+                                x[v] = a[d] + (b[d] - a[d]) * tau;
+                            }
+                            InitialGuess::Warm(_) => {}
                         }
                         // A clamped B-spline stays in the hull of its control points, so
                         // bounding owned control points bounds the trajectory exactly.
@@ -175,6 +186,7 @@ impl Layout {
                     }
                 }
             }
+            start += durations[j];
         }
         for row in &self.beta {
             for v in row.iter().flatten() {

@@ -188,10 +188,12 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
                     let (label, scale) = match c.family {
                         Family::Torque => (names[c.item].clone(), 1.0),
                         Family::FrictionCone => {
+                            // Relative to the normal force's own cone radius (rows are scaled by F_ref^2).
                             let fz = qty.forces[c.item].0[2];
                             let slot = qty.slot_points.iter().position(|rg| rg.contains(&c.item)).unwrap_or(0);
                             let mu = r.contacts[r.phase_contacts[j][slot]].mu;
-                            (format!("{} point {}", r.contacts[r.phase_contacts[j][slot]].name, c.item - qty.slot_points[slot].start), (mu * fz).powi(2))
+                            let fref = crate::constraints::reference_force(r, j);
+                            (format!("{} point {}", r.contacts[r.phase_contacts[j][slot]].name, c.item - qty.slot_points[slot].start), (mu * fz / fref).powi(2))
                         }
                         _ => (r.bounds[c.item].label.clone(), 1.0),
                     };

@@ -8,13 +8,18 @@ use super::Continuous;
 use crate::enclosure::{enclosure_values, Enclosure};
 use mcmotion_core::{Jet, Scalar};
 
-/// Smoothing of `|x|` in the margin (`sqrt(x^2 + e^2) - e`), so rows stay differentiable.
-const SMOOTHING: f64 = 1e-9;
+/// Relative width of the smoothing of `|x|` in the margin. The margin is
+/// `sqrt(x^2 + e^2) >= |x|` with `e = SMOOTHING * scale`: always conservative, and its
+/// curvature (`1 / e`) stays moderate so quasi-Newton updates are not thrown off where the
+/// top coefficient changes sign.
+const SMOOTHING: f64 = 1e-3;
 
-/// Smooth estimate of the truncation error of an order-`K` series on `[-w, w]`.
-pub fn margin<S: Scalar, const K: usize>(g: &Jet<S, K>, w: &S) -> S {
+/// Smooth upper estimate of the truncation error of an order-`K` series on `[-w, w]`
+/// (`|a_K| w^K`), for a quantity whose bounds have magnitude `scale`.
+pub fn margin<S: Scalar, const K: usize>(g: &Jet<S, K>, w: &S, scale: f64) -> S {
     let x = g.coeff(K).mul_ref(&w.powi(K as i32));
-    (x.sq() + SMOOTHING * SMOOTHING).sqrt() - SMOOTHING
+    let e = SMOOTHING * scale;
+    (x.sq() + e * e).sqrt()
 }
 
 /// Appends the rows `(value, lower, upper)` of one continuous quantity.
@@ -33,7 +38,8 @@ pub fn enclosed<S: Scalar, const K: usize>(
     enclosure_values(mode, &coeffs, w, &mut vals);
     match mode {
         Enclosure::Bernstein => {
-            let mu = margin(&c.value, w);
+            let scale = [lo, hi].iter().filter(|b| b.is_finite()).fold(1.0f64, |m, b| m.max(b.abs()));
+            let mu = margin(&c.value, w, scale);
             if hi.is_finite() {
                 for v in &vals {
                     out.push((v.clone() + &mu, f64::NEG_INFINITY, hi));

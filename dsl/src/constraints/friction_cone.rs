@@ -1,6 +1,9 @@
 //! Friction cones (paper Eq. 13): per contact point, in its contact frame,
 //! `F_x^2 + F_y^2 - (2/pi) atan(F_z) mu^2 F_z^2 <= 0`. The `atan` stands in for `sign(F_z)`,
 //! so the constraint also fails when the surface would have to pull (`F_z < 0`).
+//!
+//! The rows are divided by `F_ref^2`, `F_ref` the point's share of the robot's weight, so
+//! they are of order one whatever the robot (better scaling for the solver).
 
 use super::{Continuous, Family};
 use crate::interval::quantities::Quantities;
@@ -15,15 +18,22 @@ pub fn friction_cone<T: Scalar>(f: &Vec3<T>, mu: f64) -> T {
     fx.sq() + fy.sq() - normal
 }
 
-/// Appends one quantity per contact point of phase `j`.
+/// The force scale of phase `j`'s contact points: weight / number of points.
+pub fn reference_force(r: &Resolved, j: usize) -> f64 {
+    let points: usize = r.phase_contacts[j].iter().map(|&c| r.contacts[c].points.len()).sum();
+    r.model.total_mass() * r.model.gravity.norm() / points.max(1) as f64
+}
+
+/// Appends one quantity per contact point of phase `j` (scaled by `1 / F_ref^2`).
 pub fn friction_cones<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>, out: &mut Vec<Continuous<T>>) {
+    let inv = 1.0 / reference_force(r, j).powi(2).max(f64::MIN_POSITIVE);
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let mu = r.contacts[c].mu;
         for i in q.slot_points[slot].clone() {
             out.push(Continuous {
                 family: Family::FrictionCone,
                 item: i,
-                value: friction_cone(&q.forces[i], mu),
+                value: friction_cone(&q.forces[i], mu) * inv,
                 lower: f64::NEG_INFINITY,
                 upper: 0.0,
             });

@@ -13,7 +13,7 @@ mod torque_limits;
 pub use contact_geometry::{contact_rows, ContactRow};
 pub use discrete::discrete_rows;
 pub use enclosed::{enclosed, margin};
-pub use friction_cone::{friction_cone, friction_cones};
+pub use friction_cone::{friction_cone, friction_cones, reference_force};
 pub use joint_limits::{limit_rows, LimitRow};
 pub use quantity_bounds::quantity_bounds;
 pub use torque_limits::torque_limits;

@@ -310,12 +310,12 @@ fn grid_values_at_uniform_times() {
     let mut rng = Rng(6);
     let (a, w) = random_poly(&mut rng, 5);
     for k in [2, 3, 5, 11] {
-        assert_eq!(grid_fraction(k, 0), -1.0);
-        assert_eq!(grid_fraction(k, k - 1), 1.0);
+        assert!((grid_fraction(k, 0) - (1.0 / k as f64 - 1.0)).abs() < 1e-15);
+        assert!((grid_fraction(k, k - 1) - (1.0 - 1.0 / k as f64)).abs() < 1e-15);
         let v = values(Enclosure::Grid(k), &a, w);
         assert_eq!(v.len(), k);
         for (p, vp) in v.iter().enumerate() {
-            let s = -w + 2.0 * w * p as f64 / (k - 1) as f64;
+            let s = -w + w * (2 * p + 1) as f64 / k as f64;
             assert!((vp - eval_poly(&a, &s)).abs() <= 1e-13 * scale(&a, w));
         }
     }
@@ -324,16 +324,17 @@ fn grid_values_at_uniform_times() {
 
 #[test]
 fn grid_misses_bump_between_samples() {
-    // t^2 - t^4 vanishes at t = -1, 0, 1 but peaks at 1/4 in between.
+    // (t^2 - 4/9) t^2 vanishes at Grid(3)'s cell centres t = 0, +-2/3 but reaches 5/9 at the
+    // interval ends, which the grid never samples.
     let w = 1.3;
-    let a = unscale(&[0.0, 0.0, 1.0, 0.0, -1.0], w);
+    let a = unscale(&[0.0, 0.0, -4.0 / 9.0, 0.0, 1.0], w);
     let (gmax, _) = max_min(&values(Enclosure::Grid(3), &a, w));
     let (tmax, _) = max_min_on_interval(&a, w);
     assert!(gmax.abs() < 1e-15);
-    assert!((tmax - 0.25).abs() < 1e-15);
+    assert!((tmax - 5.0 / 9.0).abs() < 1e-14);
     // The guaranteed modes do see it.
-    assert!(max_min(&values(Enclosure::Bernstein, &a, w)).0 >= 0.25);
-    assert!((max_min(&values(Enclosure::Extrema, &a, w)).0 - 0.25).abs() < 1e-15);
+    assert!(max_min(&values(Enclosure::Bernstein, &a, w)).0 >= 5.0 / 9.0 - 1e-14);
+    assert!((max_min(&values(Enclosure::Extrema, &a, w)).0 - 5.0 / 9.0).abs() < 1e-14);
 }
 
 // ---------------------------------------------------------------- Gradients

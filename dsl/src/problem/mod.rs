@@ -36,6 +36,8 @@ use std::sync::Arc;
 pub enum InitialGuess {
     /// Every coordinate held constant at this posture (length `nv`).
     Posture(Vec<f64>),
+    /// Every coordinate moving linearly in time from the first posture to the second.
+    Interpolate(Vec<f64>, Vec<f64>),
     /// A decision vector from an earlier solve of a problem with the same layout.
     Warm(Vec<f64>),
 }
@@ -116,6 +118,11 @@ impl Problem {
     /// Starts from a posture held constant (length `nv`, model coordinates).
     pub fn initial_posture(&mut self, q: Vec<f64>) -> &mut Self {
         self.initial = InitialGuess::Posture(q);
+        self
+    }
+    /// Starts from a linear interpolation between two postures over the whole motion.
+    pub fn initial_interpolation(&mut self, from: Vec<f64>, to: Vec<f64>) -> &mut Self {
+        self.initial = InitialGuess::Interpolate(from, to);
         self
     }
     /// Starts from the decision vector of an earlier solve.

@@ -280,6 +280,16 @@ fn check_stance(phase: &str, pts: &[Vector3<f64>]) -> Result<(), ProblemError> {
     Ok(())
 }
 
+fn check_posture(what: &str, q: &[f64], nv: usize) -> Result<(), ProblemError> {
+    if q.len() != nv {
+        return Err(ProblemError::Invalid(format!("{what} has {} values, the model has {nv} dofs", q.len())));
+    }
+    for (k, v) in q.iter().enumerate() {
+        finite(|| format!("{what}[{k}]"), *v)?;
+    }
+    Ok(())
+}
+
 fn phase_index(names: &[&str], name: &str) -> Result<usize, ProblemError> {
     names
         .iter()
@@ -566,16 +576,10 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         }
     }
     match &p.initial {
-        InitialGuess::Posture(q) => {
-            if q.len() != nv {
-                return Err(ProblemError::Invalid(format!(
-                    "initial posture has {} values, the model has {nv} dofs",
-                    q.len()
-                )));
-            }
-            for (k, v) in q.iter().enumerate() {
-                finite(|| format!("initial posture[{k}]"), *v)?;
-            }
+        InitialGuess::Posture(q) => check_posture("initial posture", q, nv)?,
+        InitialGuess::Interpolate(a, b) => {
+            check_posture("initial start posture", a, nv)?;
+            check_posture("initial end posture", b, nv)?;
         }
         InitialGuess::Warm(x) => {
             for (k, v) in x.iter().enumerate() {
