@@ -12,3 +12,4 @@ pub mod interval;
 pub mod layout;
 pub mod problem;
 pub mod solver;
+pub use mcmotion_macros::motion;

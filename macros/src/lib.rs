@@ -1,2 +1,129 @@
-//! Proc-macro DSL of mcmotion. The `motion!` macro arrives with issue 4; the crate exists so
-//! the workspace layout is fixed from the start.
+//! The `motion!` proc-macro DSL of mcmotion: a multi-contact motion problem written like a
+//! problem statement, checked at compile time against the robot's URDF, and expanded into the
+//! builder calls of `mcmotion::problem::Problem`.
+//!
+//! Use it through the `mcmotion` crate (`mcmotion::motion!`); the expansion names `::mcmotion`.
+//!
+//! The pipeline is [`parse`] (syn, into the [`model`] tree) → [`check`] (against the model read
+//! from the URDF; every error spanned at the user's tokens) → [`expand`] (quote).
+
+mod check;
+mod expand;
+mod model;
+mod parse;
+
+#[cfg(test)]
+mod tests;
+
+use proc_macro2::TokenStream;
+use std::path::{Path, PathBuf};
+
+/// Environment variable that, when set, replaces `CARGO_MANIFEST_DIR` as the directory URDF
+/// paths are relative to. Only for the compile-fail tests, which trybuild builds from a
+/// generated crate elsewhere.
+const MANIFEST_OVERRIDE: &str = "MCMOTION_MACROS_MANIFEST_DIR";
+
+/// Parses, checks and expands `input`, with URDF paths relative to `manifest_dir`.
+fn run(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStream> {
+    let spec: model::Spec = syn::parse2(input)?;
+    let checked = check::check(&spec, manifest_dir)?;
+    Ok(expand::expand(&spec, &checked))
+}
+
+fn manifest_dir() -> PathBuf {
+    std::env::var_os(MANIFEST_OVERRIDE)
+        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
+        .map(PathBuf::from)
+        .unwrap_or_default()
+}
+
+/// Builds a `mcmotion::problem::Problem` from a problem statement.
+///
+/// The robot's URDF is read **at compile time** (its path is relative to the directory of the
+/// calling crate's `Cargo.toml`), every name is checked against it, and the URDF is embedded
+/// with `include_str!`, so editing it re-runs the checks and the program does not need the
+/// file at run time. Runtime validation (geometry of stances, ...) is still done by
+/// `Problem::resolve`.
+///
+/// ```
+/// let problem: mcmotion::problem::Problem = mcmotion::motion! {
+///     name "reach";
+///     robot "../tests/data/robots/ur5_robot.urdf" with free_flyer;
+///     surface ground at (0.0, 0.0, 0.0) friction 0.8;
+///     surface table at (0.6, 0.0, 0.4) friction 0.5 extent (0.5, 1.0, 0.4);
+///     contact base: base_link on ground, points rectangle(0.2, 0.2);
+///     contact tool: tool0 on table, points [(0.0, 0.0, 0.0)], x free(-0.2..0.2), y free(-0.3..0.3);
+///     phase settle: 0.5 s, 4 intervals, contacts [base];
+///     phase lean: 0.5..2.0 s, 8 intervals, contacts [base, tool];
+///     phase hold: 1.0 s, 4 intervals, contacts unchanged;
+///     constraint base_wrench.fz in 100.0..400.0 during [lean, hold];
+///     constraint com.z >= 0.1;
+///     constraint dof elbow_joint in -2.0..2.0;
+///     constraint rest at start of settle;
+///     constraint posture at end of settle { shoulder_lift_joint: -0.5, elbow_joint: 1.0 };
+///     constraint frame tool0.z at end of hold = 0.5;
+///     constraint frame ee_link at end of lean = (0.5, _, 0.45);
+///     cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
+///     options { order: 4, ne: 2, enclosure: grid(5), beta: free(0.05..20.0) };
+///     initial posture { elbow_joint: 1.0 };
+/// };
+/// assert_eq!(problem.phases.len(), 3);
+/// assert_eq!(problem.phases[2].contacts, ["base", "tool"]);
+/// ```
+///
+/// # Grammar
+///
+/// Items, each ending with `;`, in any order (phases in time order). `NAME` is an identifier
+/// or a string literal (for URDF names such as `"base_link-base_fixed_joint"`). `NUM` is a
+/// literal (`0.8`, `-2`, `1e-6`) or a braced Rust expression `{ 0.5 * L }` (evaluated at run
+/// time, not checked). A range `lo..hi` is **closed** (`lo <= v <= hi`); an end left out is
+/// unbounded (`lo..`, `..hi`).
+///
+/// ```text
+/// name        "problem name"                              (default: the URDF robot name)
+/// robot       "path.urdf" [with free_flyer | with fixed_base]        (required; free_flyer)
+/// surface     NAME at (x, y, z) [rpy (r, p, y)] friction NUM [extent (lx, ly, lz)]
+/// contact     NAME: FRAME on SURFACE, points POINTS {, CLAUSE}
+///   POINTS    rectangle(lx, ly) [centred (x, y, z)]  |  [(x, y, z), ...]
+///   CLAUSE    at (x, y, z) | rpy (r, p, y) | COMP = NUM | COMP free [(lo..hi)] | friction NUM
+///   COMP      x | y | z | roll | pitch | yaw        (target pose of FRAME in SURFACE's frame)
+/// phase       NAME: NUM s | lo..hi s, N intervals, contacts [CONTACT, ...] | contacts unchanged
+/// constraint  QUANTITY in lo..hi [during [PHASE, ...]]    (all phases without `during`)
+/// constraint  QUANTITY >= NUM [during [..]]   |   QUANTITY <= NUM [during [..]]
+///   QUANTITY  base_wrench.(mx|my|mz|fx|fy|fz) | com.(x|y|z) | frame FRAME.COMP | dof DOF
+/// constraint  rest at (start|end) of PHASE
+/// constraint  posture at (start|end) of PHASE { DOF: NUM, ... }
+/// constraint  dof DOF at (start|end) of PHASE = NUM
+/// constraint  frame FRAME.(x|y|z) at (start|end) of PHASE = NUM
+/// constraint  frame FRAME at (start|end) of PHASE = (NUM | _, NUM | _, NUM | _)
+/// cost        { time: NUM, torque: NUM, jerk: NUM }                   (any subset)
+/// options     { order: N, ne: N, enclosure: bernstein | extrema | grid(N),
+///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
+///               torque_limits: BOOL, verifier_samples: N }            (any subset)
+/// initial     posture { DOF: NUM, ... }                               (other dofs 0)
+/// solver      { ipopt_option: value, ... }     (parsed, but rejected until wired)
+/// ```
+///
+/// Dof names are the URDF joint names plus `base_x`, `base_y`, `base_z`, `base_roll`,
+/// `base_pitch`, `base_yaw` for a free-flyer base. A contact kept from one phase to the next is
+/// one stance (its floating components are shared), so two consecutive phases must have
+/// different contacts unless the second says `contacts unchanged`.
+///
+/// # Compile-time checks
+///
+/// Unknown robot frames, dofs, surfaces, contacts and phases (with the nearest valid names);
+/// duplicate surfaces, contacts, phases, contacts within a phase, dofs within a posture and
+/// pose components within a contact; empty ranges (`free(0.6..0.3)`, `in 5.0..1.0`,
+/// `2.0..0.5 s`) and `in ..`; non-positive durations, friction coefficients and rectangle
+/// sides; negative cost weights; zero intervals; a phase with no contact or fewer than three
+/// contact points; a phase with the same contacts as the one before it (without
+/// `contacts unchanged`); contacts or base-wrench bounds on a fixed base; option values
+/// (`order` in 3..=8, `ne <= order`, `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an
+/// unreadable or invalid URDF.
+#[proc_macro]
+pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    match run(input.into(), &manifest_dir()) {
+        Ok(ts) => ts.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}

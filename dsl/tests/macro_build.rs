@@ -1,0 +1,233 @@
+//! `motion!` builds the same `Problem` as the builder API, and it resolves.
+
+use mcmotion::enclosure::Enclosure;
+use mcmotion::problem::{
+    At, Beta, Component, ConstraintSpec, Contact, CostWeights, Duration, InitialGuess, Options,
+    Phase, Problem, Quantity, Scope, Surface,
+};
+use mcmotion::core::{BaseKind, Model};
+
+const BIPED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ui/biped.urdf");
+
+fn from_macro() -> Problem {
+    mcmotion::motion! {
+        name "lean on a table";
+        robot "tests/ui/biped.urdf" with free_flyer;
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        surface table at (0.5, 0.0, 0.7) rpy (0.0, 0.0, 0.1) friction 0.5 extent (0.6, 1.0, 0.7);
+        contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
+        contact right_foot: r_sole on ground, points rectangle(0.16, 0.08) centred (0.01, 0.0, 0.0),
+            at (0.0, -0.1, 0.0), rpy (0.0, 0.0, -0.05), friction 0.6;
+        contact hand: l_hand_tip on table, points [(0.0, 0.0, 0.0), (0.02, 0.0, 0.0)],
+            x free(-0.3..0.3), y free(-0.2..), yaw free, z = 0.0;
+        phase stand: 0.8 s, 6 intervals, contacts [left_foot, right_foot];
+        phase shift: 0.5..2.0 s, 8 intervals, contacts unchanged;
+        phase lean: 1.0 s, 8 intervals, contacts [left_foot, right_foot, hand];
+        constraint base_wrench.fz in 560.0..580.0 during [shift];
+        constraint com.z in 0.5..0.7;
+        constraint com.x >= -0.1;
+        constraint frame l_hand_tip.yaw <= 1.0 during [lean];
+        constraint frame pelvis.z in 0.6..1.0;
+        constraint dof knee_l in { -0.1 }..2.0 during [stand, shift];
+        constraint rest at start of stand;
+        constraint posture at end of shift { knee_l: 0.3, base_z: 0.85 };
+        constraint dof elbow_l at end of lean = -0.4;
+        constraint frame l_hand_tip.z at end of shift = 1.0;
+        constraint frame r_hand_tip at start of lean = (0.2, _, 0.8);
+        cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
+        options { order: 5, ne: 2, enclosure: grid(5), beta: free(0.1..10.0), torque_limits: false };
+        initial posture { base_z: 0.9, knee_l: 0.2, knee_r: 0.2 };
+    }
+}
+
+fn by_hand() -> Problem {
+    let model = Model::from_urdf_file(BIPED, BaseKind::FreeFlyer).unwrap();
+    let nv = model.nv();
+    let dof = |n: &str| model.dof_id(n).unwrap();
+    let mut q = vec![0.0; nv];
+    q[dof("base_z")] = 0.9;
+    q[dof("knee_l")] = 0.2;
+    q[dof("knee_r")] = 0.2;
+    let mut p = Problem::new(model);
+    p.named("lean on a table")
+        .surface(Surface::new("ground", [0.0; 3], [0.0; 3], 0.8))
+        .surface(Surface::new("table", [0.5, 0.0, 0.7], [0.0, 0.0, 0.1], 0.5).with_extent([0.6, 1.0, 0.7]))
+        .contact(
+            Contact::new("left_foot", "l_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08))
+                .at([0.0, 0.1, 0.0], [0.0; 3]),
+        )
+        .contact(
+            Contact::new(
+                "right_foot",
+                "r_sole",
+                "ground",
+                Contact::rectangle([0.01, 0.0, 0.0], 0.16, 0.08),
+            )
+            .at([0.0, -0.1, 0.0], [0.0, 0.0, -0.05])
+            .friction(0.6),
+        )
+        .contact(
+            Contact::new(
+                "hand",
+                "l_hand_tip",
+                "table",
+                vec![[0.0, 0.0, 0.0].into(), [0.02, 0.0, 0.0].into()],
+            )
+            .target(0, Component::free(-0.3, 0.3))
+            .target(1, Component::free(-0.2, f64::INFINITY))
+            .target(5, Component::free(f64::NEG_INFINITY, f64::INFINITY))
+            .target(2, Component::Fixed(0.0)),
+        )
+        .phase(Phase::new("stand", Duration::Fixed(0.8), 6, &["left_foot", "right_foot"]))
+        .phase(Phase::new("shift", Duration::free(0.5, 2.0), 8, &["left_foot", "right_foot"]))
+        .phase(Phase::new(
+            "lean",
+            Duration::Fixed(1.0),
+            8,
+            &["left_foot", "right_foot", "hand"],
+        ));
+    let phases = |v: &[&str]| Scope::Phases(v.iter().map(|s| s.to_string()).collect());
+    let bound = |quantity, lower, upper, scope| ConstraintSpec::Bound {
+        quantity,
+        lower,
+        upper,
+        scope,
+    };
+    let frame = |f: &str, axis| Quantity::FramePosition {
+        frame: f.to_string(),
+        axis,
+    };
+    p.constrain(bound(Quantity::BaseWrench(5), 560.0, 580.0, phases(&["shift"])))
+        .constrain(bound(Quantity::Com(2), 0.5, 0.7, Scope::All))
+        .constrain(bound(Quantity::Com(0), -0.1, f64::INFINITY, Scope::All))
+        .constrain(bound(
+            Quantity::FrameOrientation {
+                frame: "l_hand_tip".into(),
+                axis: 2,
+            },
+            f64::NEG_INFINITY,
+            1.0,
+            phases(&["lean"]),
+        ))
+        .constrain(bound(frame("pelvis", 2), 0.6, 1.0, Scope::All))
+        .constrain(bound(
+            Quantity::Dof("knee_l".into()),
+            -0.1,
+            2.0,
+            phases(&["stand", "shift"]),
+        ))
+        .constrain(ConstraintSpec::Rest {
+            at: At::Start("stand".into()),
+        })
+        .constrain(ConstraintSpec::Posture {
+            at: At::End("shift".into()),
+            dofs: vec![("knee_l".into(), 0.3), ("base_z".into(), 0.85)],
+        })
+        .constrain(ConstraintSpec::Posture {
+            at: At::End("lean".into()),
+            dofs: vec![("elbow_l".into(), -0.4)],
+        })
+        .constrain(ConstraintSpec::FrameAt {
+            at: At::End("shift".into()),
+            frame: "l_hand_tip".into(),
+            position: [None, None, Some(1.0)],
+        })
+        .constrain(ConstraintSpec::FrameAt {
+            at: At::Start("lean".into()),
+            frame: "r_hand_tip".into(),
+            position: [Some(0.2), None, Some(0.8)],
+        })
+        .with_options(Options {
+            order: 5,
+            ne: 2,
+            enclosure: Enclosure::Grid(5),
+            beta: Beta::Optimised {
+                lower: 0.1,
+                upper: 10.0,
+            },
+            torque_limits: false,
+            cost: CostWeights {
+                a: 5.0,
+                b: 1e-2,
+                c: 1e-6,
+            },
+            ..Options::default()
+        })
+        .initial_posture(q);
+    p
+}
+
+fn assert_same(a: &Problem, b: &Problem) {
+    assert_eq!(a.name, b.name);
+    assert_eq!(*a.model, *b.model);
+    assert_eq!(a.surfaces, b.surfaces);
+    assert_eq!(a.contacts, b.contacts);
+    assert_eq!(a.phases, b.phases);
+    assert_eq!(a.constraints, b.constraints);
+    assert_eq!(a.options, b.options);
+    assert_eq!(a.initial, b.initial);
+}
+
+#[test]
+fn macro_problem_equals_builder_problem() {
+    assert_same(&from_macro(), &by_hand());
+}
+
+#[test]
+fn macro_problem_resolves() {
+    let p = from_macro();
+    let r = p.resolve().expect("the macro's problem resolves");
+    assert_eq!(r.phase_contacts, vec![vec![0, 1], vec![0, 1], vec![0, 1, 2]]);
+    assert_eq!(r.bounds.len(), 6);
+    assert_eq!(r.discrete.len(), 5);
+}
+
+#[test]
+fn defaults_when_items_are_left_out() {
+    let p = mcmotion::motion! {
+        robot "tests/ui/biped.urdf";
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact feet: pelvis on ground, points rectangle(0.3, 0.2);
+        phase stand: 1.0 s, 4 intervals, contacts [feet];
+    };
+    assert_eq!(p.name, "tiny_biped");
+    assert_eq!(p.model.base, BaseKind::FreeFlyer);
+    assert_eq!(p.options, Options::default());
+    assert_eq!(p.initial, InitialGuess::Posture(vec![0.0; p.model.nv()]));
+    assert_eq!(p.contacts[0].target, [Component::Fixed(0.0); 6]);
+    p.resolve().unwrap();
+}
+
+#[test]
+fn braced_expressions_and_cost_subset() {
+    const MU: f64 = 0.7;
+    let half = 0.5;
+    let p = mcmotion::motion! {
+        robot "../tests/data/robots/ur5_robot.urdf" with free_flyer;
+        surface ground at (0.0, 0.0, { -half / 10.0 }) friction { MU };
+        contact base: "base_link" on ground, points rectangle({ 2.0 * half * 0.2 }, 0.2);
+        phase settle: { half }..{ 4.0 * half } s, 4 intervals, contacts [base];
+        cost { torque: 1e-3 };
+    };
+    assert_eq!(p.surfaces[0], Surface::new("ground", [0.0, 0.0, -0.05], [0.0; 3], 0.7));
+    assert_eq!(p.phases[0].duration, Duration::free(0.5, 2.0));
+    assert_eq!(
+        p.options.cost,
+        CostWeights {
+            b: 1e-3,
+            ..CostWeights::default()
+        }
+    );
+    p.resolve().unwrap();
+}
+
+#[test]
+fn fixed_base_without_contacts() {
+    let p = mcmotion::motion! {
+        robot "../tests/data/robots/double_pendulum_simple.urdf" with fixed_base;
+        phase swing: 1.0 s, 4 intervals, contacts [];
+        constraint rest at start of swing;
+    };
+    assert_eq!(p.model.base, BaseKind::Fixed);
+    p.resolve().unwrap();
+}

@@ -1,0 +1,345 @@
+//! Expansion of a checked [`Spec`] into builder calls on `mcmotion::problem::Problem`.
+
+use crate::check::Checked;
+use crate::model::*;
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::quote;
+
+fn f64_tokens(v: f64) -> TokenStream {
+    if v.is_infinite() {
+        return if v > 0.0 {
+            quote!(f64::INFINITY)
+        } else {
+            quote!(f64::NEG_INFINITY)
+        };
+    }
+    let lit = Literal::f64_unsuffixed(v.abs());
+    if v.is_sign_negative() {
+        quote!(-#lit)
+    } else {
+        quote!(#lit)
+    }
+}
+
+fn num(n: &Num) -> TokenStream {
+    match n {
+        Num::Lit { value, .. } => f64_tokens(*value),
+        Num::Expr(e) => quote!(((#e) as f64)),
+    }
+}
+
+fn opt_num(n: &Option<Num>, missing: f64) -> TokenStream {
+    n.as_ref().map_or_else(|| f64_tokens(missing), num)
+}
+
+fn vec3(v: &Vec3) -> TokenStream {
+    let [a, b, c] = &v.items;
+    let (a, b, c) = (num(a), num(b), num(c));
+    quote!([#a, #b, #c])
+}
+
+fn vec3_or_zero(v: &Option<Vec3>) -> TokenStream {
+    v.as_ref().map_or_else(|| quote!([0.0, 0.0, 0.0]), vec3)
+}
+
+fn bounds(r: &Range) -> (TokenStream, TokenStream) {
+    (
+        opt_num(&r.lo, f64::NEG_INFINITY),
+        opt_num(&r.hi, f64::INFINITY),
+    )
+}
+
+fn usize_lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+fn string(s: &str) -> TokenStream {
+    quote!(::std::string::String::from(#s))
+}
+
+fn at(i: &Instant) -> TokenStream {
+    let p = string(&i.phase.value);
+    if i.end {
+        quote!(::mcmotion::problem::At::End(#p))
+    } else {
+        quote!(::mcmotion::problem::At::Start(#p))
+    }
+}
+
+fn dofs(list: &[(Name, Num)]) -> TokenStream {
+    let items = list.iter().map(|(n, v)| {
+        let n = string(&n.value);
+        let v = num(v);
+        quote!((#n, #v))
+    });
+    quote!(::std::vec![#(#items),*])
+}
+
+fn contact(c: &Contact) -> TokenStream {
+    let (name, frame, surface) = (&c.name.value, &c.frame.value, &c.surface.value);
+    let points = match &c.points {
+        Points::Rectangle { lx, ly, centre, .. } => {
+            let (lx, ly, centre) = (num(lx), num(ly), vec3_or_zero(centre));
+            quote!(::mcmotion::problem::Contact::rectangle(#centre, #lx, #ly))
+        }
+        Points::List(v, _) => {
+            let items = v.iter().map(|p| {
+                let p = vec3(p);
+                quote!(::std::convert::Into::into(#p))
+            });
+            quote!(::std::vec![#(#items),*])
+        }
+    };
+    let mut out = quote!(::mcmotion::problem::Contact::new(#name, #frame, #surface, #points));
+    let xyz = c.targets.iter().rev().find_map(|t| match t {
+        Target::At(v) => Some(v.clone()),
+        _ => None,
+    });
+    let rpy = c.targets.iter().rev().find_map(|t| match t {
+        Target::Rpy(v) => Some(v.clone()),
+        _ => None,
+    });
+    if xyz.is_some() || rpy.is_some() {
+        let (xyz, rpy) = (vec3_or_zero(&xyz), vec3_or_zero(&rpy));
+        out = quote!(#out.at(#xyz, #rpy));
+    }
+    for t in &c.targets {
+        match t {
+            Target::Fixed(k, _, v) => {
+                let (k, v) = (usize_lit(*k), num(v));
+                out = quote!(#out.target(#k, ::mcmotion::problem::Component::Fixed(#v)));
+            }
+            Target::Free(k, _, r) => {
+                let k = usize_lit(*k);
+                let (lo, hi) = match r {
+                    Some(r) => bounds(r),
+                    None => (f64_tokens(f64::NEG_INFINITY), f64_tokens(f64::INFINITY)),
+                };
+                out = quote!(#out.target(#k, ::mcmotion::problem::Component::free(#lo, #hi)));
+            }
+            Target::At(_) | Target::Rpy(_) => {}
+        }
+    }
+    if let Some(mu) = &c.friction {
+        let mu = num(mu);
+        out = quote!(#out.friction(#mu));
+    }
+    out
+}
+
+fn quantity(q: &Quantity) -> TokenStream {
+    let q_ = quote!(::mcmotion::problem::Quantity);
+    match q {
+        Quantity::BaseWrench(k) => {
+            let k = usize_lit(*k);
+            quote!(#q_::BaseWrench(#k))
+        }
+        Quantity::Com(k) => {
+            let k = usize_lit(*k);
+            quote!(#q_::Com(#k))
+        }
+        Quantity::FramePosition(f, k) | Quantity::FrameOrientation(f, k) => {
+            let f = string(&f.value);
+            let k = usize_lit(*k);
+            if matches!(q, Quantity::FramePosition(..)) {
+                quote!(#q_::FramePosition { frame: #f, axis: #k })
+            } else {
+                quote!(#q_::FrameOrientation { frame: #f, axis: #k })
+            }
+        }
+        Quantity::Dof(d) => {
+            let d = string(&d.value);
+            quote!(#q_::Dof(#d))
+        }
+    }
+}
+
+fn constraint(c: &Constraint) -> TokenStream {
+    let cs = quote!(::mcmotion::problem::ConstraintSpec);
+    match c {
+        Constraint::Bound {
+            quantity: q,
+            range,
+            during,
+            ..
+        } => {
+            let q = quantity(q);
+            let (lower, upper) = bounds(range);
+            let scope = match during {
+                None => quote!(::mcmotion::problem::Scope::All),
+                Some(list) => {
+                    let names = list.iter().map(|n| string(&n.value));
+                    quote!(::mcmotion::problem::Scope::Phases(::std::vec![#(#names),*]))
+                }
+            };
+            quote!(#cs::Bound { quantity: #q, lower: #lower, upper: #upper, scope: #scope })
+        }
+        Constraint::Rest(i) => {
+            let at = at(i);
+            quote!(#cs::Rest { at: #at })
+        }
+        Constraint::Posture(i, list) => {
+            let (at, dofs) = (at(i), dofs(list));
+            quote!(#cs::Posture { at: #at, dofs: #dofs })
+        }
+        Constraint::DofAt(i, d, v) => {
+            let (at, dofs) = (at(i), dofs(&[(d.clone(), v.clone())]));
+            quote!(#cs::Posture { at: #at, dofs: #dofs })
+        }
+        Constraint::FrameAt(i, f, pos) => {
+            let at = at(i);
+            let f = string(&f.value);
+            let pos = pos.iter().map(|p| match p {
+                Some(v) => {
+                    let v = num(v);
+                    quote!(::std::option::Option::Some(#v))
+                }
+                None => quote!(::std::option::Option::None),
+            });
+            quote!(#cs::FrameAt { at: #at, frame: #f, position: [#(#pos),*] })
+        }
+    }
+}
+
+fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
+    if cost.is_none() && o.is_none() {
+        return None;
+    }
+    let mut fields = Vec::new();
+    if let Some(c) = cost {
+        let mut w = Vec::new();
+        for (name, v) in [("a", &c.time), ("b", &c.torque), ("c", &c.jerk)] {
+            if let Some(v) = v {
+                let name = Ident::new(name, Span::call_site());
+                let v = num(v);
+                w.push(quote!(#name: #v));
+            }
+        }
+        fields.push(quote!(cost: ::mcmotion::problem::CostWeights {
+            #(#w,)* ..::std::default::Default::default()
+        }));
+    }
+    if let Some(o) = o {
+        for (name, v) in [
+            ("order", o.order),
+            ("ne", o.ne),
+            ("verifier_samples", o.verifier_samples),
+        ] {
+            if let Some((v, _)) = v {
+                let name = Ident::new(name, Span::call_site());
+                let v = usize_lit(v);
+                fields.push(quote!(#name: #v));
+            }
+        }
+        for (name, v) in [
+            ("position_limits", o.position_limits),
+            ("velocity_limits", o.velocity_limits),
+            ("torque_limits", o.torque_limits),
+        ] {
+            if let Some(v) = v {
+                let name = Ident::new(name, Span::call_site());
+                fields.push(quote!(#name: #v));
+            }
+        }
+        if let Some(enc) = &o.enclosure {
+            let e = quote!(::mcmotion::enclosure::Enclosure);
+            let v = match enc {
+                Enclosure::Bernstein => quote!(#e::Bernstein),
+                Enclosure::Extrema => quote!(#e::Extrema),
+                Enclosure::Grid(k, _) => {
+                    let k = usize_lit(*k);
+                    quote!(#e::Grid(#k))
+                }
+            };
+            fields.push(quote!(enclosure: #v));
+        }
+        if let Some(b) = &o.beta {
+            let v = match b {
+                Beta::Fixed => quote!(::mcmotion::problem::Beta::Fixed),
+                Beta::Free(r) => {
+                    let (lower, upper) = bounds(r);
+                    quote!(::mcmotion::problem::Beta::Optimised { lower: #lower, upper: #upper })
+                }
+            };
+            fields.push(quote!(beta: #v));
+        }
+    }
+    Some(quote!(::mcmotion::problem::Options {
+        #(#fields,)* ..::std::default::Default::default()
+    }))
+}
+
+/// The expression that builds the problem.
+pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
+    let p = Ident::new("__motion_problem", Span::mixed_site());
+    let robot = spec.robot.as_ref().expect("checked: the robot is present");
+    let urdf = checked.urdf.display().to_string();
+    let shown = robot.path.value();
+    let base = match robot.base {
+        Base::FreeFlyer => quote!(::mcmotion::core::BaseKind::FreeFlyer),
+        Base::Fixed => quote!(::mcmotion::core::BaseKind::Fixed),
+    };
+    let expect = format!("motion!: the URDF `{shown}` no longer loads");
+    let mut body = Vec::new();
+    if let Some(name) = &spec.name {
+        body.push(quote!(#p.named(#name);));
+    }
+    for s in &spec.surfaces {
+        let name = &s.name.value;
+        let (xyz, rpy, mu) = (vec3(&s.xyz), vec3_or_zero(&s.rpy), num(&s.friction));
+        let mut e = quote!(::mcmotion::problem::Surface::new(#name, #xyz, #rpy, #mu));
+        if let Some(x) = &s.extent {
+            let x = vec3(x);
+            e = quote!(#e.with_extent(#x));
+        }
+        body.push(quote!(#p.surface(#e);));
+    }
+    for c in &spec.contacts {
+        let c = contact(c);
+        body.push(quote!(#p.contact(#c);));
+    }
+    for (ph, contacts) in spec.phases.iter().zip(&checked.phase_contacts) {
+        let name = &ph.name.value;
+        let d = match &ph.duration {
+            Duration::Fixed(t) => {
+                let t = num(t);
+                quote!(::mcmotion::problem::Duration::Fixed(#t))
+            }
+            Duration::Free(r) => {
+                let (lo, hi) = bounds(r);
+                quote!(::mcmotion::problem::Duration::free(#lo, #hi))
+            }
+        };
+        let n = usize_lit(ph.intervals.0);
+        body.push(quote!(#p.phase(::mcmotion::problem::Phase::new(#name, #d, #n, &[#(#contacts),*]));));
+    }
+    for c in &spec.constraints {
+        let c = constraint(c);
+        body.push(quote!(#p.constrain(#c);));
+    }
+    if let Some(o) = options(&spec.cost, &spec.options) {
+        body.push(quote!(#p.with_options(#o);));
+    }
+    if let Some(list) = &spec.initial {
+        let q = Ident::new("__motion_q", Span::mixed_site());
+        let nv = usize_lit(checked.nv);
+        let sets = list.iter().zip(&checked.initial).map(|((_, v), k)| {
+            let k = usize_lit(*k);
+            let v = num(v);
+            quote!(#q[#k] = #v;)
+        });
+        body.push(quote!(#p.initial_posture({
+            let mut #q = ::std::vec![0.0; #nv];
+            #(#sets)*
+            #q
+        });));
+    }
+    quote!({
+        let mut #p = ::mcmotion::problem::Problem::new(
+            ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
+                .expect(#expect),
+        );
+        #(#body)*
+        #p
+    })
+}
