@@ -1,11 +1,11 @@
 //! `motion!` builds the same `Problem` as the builder API, and it resolves.
 
+use mcmotion::core::{BaseKind, Model};
 use mcmotion::enclosure::Enclosure;
 use mcmotion::problem::{
     At, Beta, Component, ConstraintSpec, Contact, CostWeights, Duration, InitialGuess, Options,
     Phase, Problem, Quantity, Scope, Surface,
 };
-use mcmotion::core::{BaseKind, Model};
 
 const BIPED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ui/biped.urdf");
 
@@ -51,10 +51,18 @@ fn by_hand() -> Problem {
     let mut p = Problem::new(model);
     p.named("lean on a table")
         .surface(Surface::new("ground", [0.0; 3], [0.0; 3], 0.8))
-        .surface(Surface::new("table", [0.5, 0.0, 0.7], [0.0, 0.0, 0.1], 0.5).with_extent([0.6, 1.0, 0.7]))
+        .surface(
+            Surface::new("table", [0.5, 0.0, 0.7], [0.0, 0.0, 0.1], 0.5)
+                .with_extent([0.6, 1.0, 0.7]),
+        )
         .contact(
-            Contact::new("left_foot", "l_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08))
-                .at([0.0, 0.1, 0.0], [0.0; 3]),
+            Contact::new(
+                "left_foot",
+                "l_sole",
+                "ground",
+                Contact::rectangle([0.0; 3], 0.16, 0.08),
+            )
+            .at([0.0, 0.1, 0.0], [0.0; 3]),
         )
         .contact(
             Contact::new(
@@ -78,8 +86,18 @@ fn by_hand() -> Problem {
             .target(5, Component::free(f64::NEG_INFINITY, f64::INFINITY))
             .target(2, Component::Fixed(0.0)),
         )
-        .phase(Phase::new("stand", Duration::Fixed(0.8), 6, &["left_foot", "right_foot"]))
-        .phase(Phase::new("shift", Duration::free(0.5, 2.0), 8, &["left_foot", "right_foot"]))
+        .phase(Phase::new(
+            "stand",
+            Duration::Fixed(0.8),
+            6,
+            &["left_foot", "right_foot"],
+        ))
+        .phase(Phase::new(
+            "shift",
+            Duration::free(0.5, 2.0),
+            8,
+            &["left_foot", "right_foot"],
+        ))
         .phase(Phase::new(
             "lean",
             Duration::Fixed(1.0),
@@ -97,63 +115,68 @@ fn by_hand() -> Problem {
         frame: f.to_string(),
         axis,
     };
-    p.constrain(bound(Quantity::BaseWrench(5), 560.0, 580.0, phases(&["shift"])))
-        .constrain(bound(Quantity::Com(2), 0.5, 0.7, Scope::All))
-        .constrain(bound(Quantity::Com(0), -0.1, f64::INFINITY, Scope::All))
-        .constrain(bound(
-            Quantity::FrameOrientation {
-                frame: "l_hand_tip".into(),
-                axis: 2,
-            },
-            f64::NEG_INFINITY,
-            1.0,
-            phases(&["lean"]),
-        ))
-        .constrain(bound(frame("pelvis", 2), 0.6, 1.0, Scope::All))
-        .constrain(bound(
-            Quantity::Dof("knee_l".into()),
-            -0.1,
-            2.0,
-            phases(&["stand", "shift"]),
-        ))
-        .constrain(ConstraintSpec::Rest {
-            at: At::Start("stand".into()),
-        })
-        .constrain(ConstraintSpec::Posture {
-            at: At::End("shift".into()),
-            dofs: vec![("knee_l".into(), 0.3), ("base_z".into(), 0.85)],
-        })
-        .constrain(ConstraintSpec::Posture {
-            at: At::End("lean".into()),
-            dofs: vec![("elbow_l".into(), -0.4)],
-        })
-        .constrain(ConstraintSpec::FrameAt {
-            at: At::End("shift".into()),
+    p.constrain(bound(
+        Quantity::BaseWrench(5),
+        560.0,
+        580.0,
+        phases(&["shift"]),
+    ))
+    .constrain(bound(Quantity::Com(2), 0.5, 0.7, Scope::All))
+    .constrain(bound(Quantity::Com(0), -0.1, f64::INFINITY, Scope::All))
+    .constrain(bound(
+        Quantity::FrameOrientation {
             frame: "l_hand_tip".into(),
-            position: [None, None, Some(1.0)],
-        })
-        .constrain(ConstraintSpec::FrameAt {
-            at: At::Start("lean".into()),
-            frame: "r_hand_tip".into(),
-            position: [Some(0.2), None, Some(0.8)],
-        })
-        .with_options(Options {
-            order: 5,
-            ne: 2,
-            enclosure: Enclosure::Grid(5),
-            beta: Beta::Optimised {
-                lower: 0.1,
-                upper: 10.0,
-            },
-            torque_limits: false,
-            cost: CostWeights {
-                a: 5.0,
-                b: 1e-2,
-                c: 1e-6,
-            },
-            ..Options::default()
-        })
-        .initial_posture(q);
+            axis: 2,
+        },
+        f64::NEG_INFINITY,
+        1.0,
+        phases(&["lean"]),
+    ))
+    .constrain(bound(frame("pelvis", 2), 0.6, 1.0, Scope::All))
+    .constrain(bound(
+        Quantity::Dof("knee_l".into()),
+        -0.1,
+        2.0,
+        phases(&["stand", "shift"]),
+    ))
+    .constrain(ConstraintSpec::Rest {
+        at: At::Start("stand".into()),
+    })
+    .constrain(ConstraintSpec::Posture {
+        at: At::End("shift".into()),
+        dofs: vec![("knee_l".into(), 0.3), ("base_z".into(), 0.85)],
+    })
+    .constrain(ConstraintSpec::Posture {
+        at: At::End("lean".into()),
+        dofs: vec![("elbow_l".into(), -0.4)],
+    })
+    .constrain(ConstraintSpec::FrameAt {
+        at: At::End("shift".into()),
+        frame: "l_hand_tip".into(),
+        position: [None, None, Some(1.0)],
+    })
+    .constrain(ConstraintSpec::FrameAt {
+        at: At::Start("lean".into()),
+        frame: "r_hand_tip".into(),
+        position: [Some(0.2), None, Some(0.8)],
+    })
+    .with_options(Options {
+        order: 5,
+        ne: 2,
+        enclosure: Enclosure::Grid(5),
+        beta: Beta::Optimised {
+            lower: 0.1,
+            upper: 10.0,
+        },
+        torque_limits: false,
+        cost: CostWeights {
+            a: 5.0,
+            b: 1e-2,
+            c: 1e-6,
+        },
+        ..Options::default()
+    })
+    .initial_posture(q);
     p
 }
 
@@ -177,7 +200,10 @@ fn macro_problem_equals_builder_problem() {
 fn macro_problem_resolves() {
     let p = from_macro();
     let r = p.resolve().expect("the macro's problem resolves");
-    assert_eq!(r.phase_contacts, vec![vec![0, 1], vec![0, 1], vec![0, 1, 2]]);
+    assert_eq!(
+        r.phase_contacts,
+        vec![vec![0, 1], vec![0, 1], vec![0, 1, 2]]
+    );
     assert_eq!(r.bounds.len(), 6);
     assert_eq!(r.discrete.len(), 5);
 }
@@ -209,7 +235,10 @@ fn braced_expressions_and_cost_subset() {
         phase settle: { half }..{ 4.0 * half } s, 4 intervals, contacts [base];
         cost { torque: 1e-3 };
     };
-    assert_eq!(p.surfaces[0], Surface::new("ground", [0.0, 0.0, -0.05], [0.0; 3], 0.7));
+    assert_eq!(
+        p.surfaces[0],
+        Surface::new("ground", [0.0, 0.0, -0.05], [0.0; 3], 0.7)
+    );
     assert_eq!(p.phases[0].duration, Duration::free(0.5, 2.0));
     assert_eq!(
         p.options.cost,

@@ -47,12 +47,19 @@ impl Errors {
 }
 
 fn unknown(what: &str, name: &Name, names: &[&str]) -> syn::Error {
+    let (what, note) = match what {
+        "frame" => ("robot frame", " (frames are the URDF's links and joints)"),
+        w => (w, ""),
+    };
     let near = if names.is_empty() {
         format!("no {what} is defined")
     } else {
         format!("nearest: {}", nearest(&name.value, names))
     };
-    syn::Error::new(name.span, format!("unknown {what} `{}`; {near}", name.value))
+    syn::Error::new(
+        name.span,
+        format!("unknown {what} `{}`{note}; {near}", name.value),
+    )
 }
 
 fn fmt(v: f64) -> String {
@@ -80,7 +87,7 @@ fn check_range(e: &mut Errors, r: &Range, what: &str) {
 
 fn positive(e: &mut Errors, n: &Num, what: &str) {
     if let Some(v) = n.value() {
-        if !(v > 0.0) {
+        if v <= 0.0 {
             e.sp(n.span(), format!("{what} must be positive, got {}", fmt(v)));
         }
     }
@@ -89,19 +96,26 @@ fn positive(e: &mut Errors, n: &Num, what: &str) {
 fn non_negative(e: &mut Errors, n: &Num, what: &str) {
     if let Some(v) = n.value() {
         if v < 0.0 {
-            e.sp(n.span(), format!("{what} must not be negative, got {}", fmt(v)));
+            e.sp(
+                n.span(),
+                format!("{what} must not be negative, got {}", fmt(v)),
+            );
         }
     }
 }
 
 /// Names must be unique within a kind.
-fn unique<'a>(e: &mut Errors, what: &str, names: impl Iterator<Item = &'a Name>) {
+fn unique<'a>(e: &mut Errors, msg: impl Fn(&str) -> String, names: impl Iterator<Item = &'a Name>) {
     let mut seen = std::collections::HashSet::new();
     for n in names {
         if !seen.insert(n.value.as_str()) {
-            e.at(n.span, format!("duplicate {what} `{}`", n.value));
+            e.at(n.span, msg(&n.value));
         }
     }
+}
+
+fn duplicate(what: &'static str) -> impl Fn(&str) -> String {
+    move |n| format!("duplicate {what} `{n}`")
 }
 
 /// Resolves the URDF path against the calling crate's directory.
@@ -152,7 +166,7 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     let dofs: Vec<&str> = dof_names.iter().map(String::as_str).collect();
     let frame_ok = |e: &mut Errors, n: &Name| {
         if !frames.contains(&n.value.as_str()) {
-            e.0.push(unknown("robot frame (URDF link or joint)", n, &frames));
+            e.0.push(unknown("frame", n, &frames));
         }
     };
     let dof_idx = |e: &mut Errors, n: &Name| -> Option<usize> {
@@ -163,12 +177,20 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         i
     };
     let dof_list = |e: &mut Errors, list: &[(Name, Num)], what: &str| -> Vec<usize> {
-        unique(e, &format!("dof in {what}"), list.iter().map(|(n, _)| n));
+        unique(
+            e,
+            |n| format!("dof `{n}` is given twice in {what}"),
+            list.iter().map(|(n, _)| n),
+        );
         list.iter().filter_map(|(n, _)| dof_idx(e, n)).collect()
     };
 
     // Surfaces.
-    unique(&mut e, "surface", spec.surfaces.iter().map(|s| &s.name));
+    unique(
+        &mut e,
+        duplicate("surface"),
+        spec.surfaces.iter().map(|s| &s.name),
+    );
     for s in &spec.surfaces {
         positive(&mut e, &s.friction, "a friction coefficient");
         if let Some(x) = &s.extent {
@@ -177,10 +199,18 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
             }
         }
     }
-    let surfaces: Vec<&str> = spec.surfaces.iter().map(|s| s.name.value.as_str()).collect();
+    let surfaces: Vec<&str> = spec
+        .surfaces
+        .iter()
+        .map(|s| s.name.value.as_str())
+        .collect();
 
     // Contacts.
-    unique(&mut e, "contact", spec.contacts.iter().map(|c| &c.name));
+    unique(
+        &mut e,
+        duplicate("contact"),
+        spec.contacts.iter().map(|c| &c.name),
+    );
     let mut npoints: HashMap<&str, usize> = HashMap::new();
     for c in &spec.contacts {
         if robot.base == Base::Fixed {
@@ -220,7 +250,10 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                         _ => (&mut rpy, "rpy"),
                     };
                     if *flag {
-                        e.at(v.span, format!("`{word}` is given twice for contact `{}`", c.name.value));
+                        e.at(
+                            v.span,
+                            format!("`{word}` is given twice for contact `{}`", c.name.value),
+                        );
                     }
                     *flag = true;
                 }
@@ -240,14 +273,22 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                         check_range(
                             &mut e,
                             r,
-                            &format!("`{}` of contact `{}`", crate::parse::COMPONENTS[*k], c.name.value),
+                            &format!(
+                                "`{}` of contact `{}`",
+                                crate::parse::COMPONENTS[*k],
+                                c.name.value
+                            ),
                         );
                     }
                 }
             }
         }
     }
-    let contacts: Vec<&str> = spec.contacts.iter().map(|c| c.name.value.as_str()).collect();
+    let contacts: Vec<&str> = spec
+        .contacts
+        .iter()
+        .map(|c| c.name.value.as_str())
+        .collect();
 
     // Phases.
     if spec.phases.is_empty() {
@@ -256,7 +297,11 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
             "the motion has no phase: add `phase NAME: 1.0 s, 8 intervals, contacts [..];`",
         );
     }
-    unique(&mut e, "phase", spec.phases.iter().map(|p| &p.name));
+    unique(
+        &mut e,
+        duplicate("phase"),
+        spec.phases.iter().map(|p| &p.name),
+    );
     let mut phase_contacts: Vec<Vec<String>> = Vec::new();
     for (j, p) in spec.phases.iter().enumerate() {
         let pname = &p.name.value;
@@ -284,16 +329,21 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                 }
             },
             PhaseContacts::List(names, span) => {
-                unique(&mut e, &format!("contact in phase `{pname}`"), names.iter());
+                unique(
+                    &mut e,
+                    |n| format!("contact `{n}` is listed twice in phase `{pname}`"),
+                    names.iter(),
+                );
                 for n in names {
                     if !contacts.contains(&n.value.as_str()) {
                         e.0.push(unknown("contact", n, &contacts));
                     }
                 }
                 let v: Vec<String> = names.iter().map(|n| n.value.clone()).collect();
-                if let (Some(prev), Some(prev_phase)) =
-                    (phase_contacts.last(), j.checked_sub(1).map(|i| &spec.phases[i]))
-                {
+                if let (Some(prev), Some(prev_phase)) = (
+                    phase_contacts.last(),
+                    j.checked_sub(1).map(|i| &spec.phases[i]),
+                ) {
                     let mut a = prev.clone();
                     let mut b = v.clone();
                     a.sort();
@@ -309,13 +359,19 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                 }
                 if robot.base == Base::FreeFlyer {
                     if names.is_empty() {
-                        e.at(*span, format!("phase `{pname}` has no contact: flight phases are not supported"));
+                        e.at(
+                            *span,
+                            format!(
+                                "phase `{pname}` has no contact: flight phases are not supported"
+                            ),
+                        );
                     } else {
                         let total: usize = names
                             .iter()
                             .filter_map(|n| npoints.get(n.value.as_str()))
                             .sum();
-                        let all_known = names.iter().all(|n| npoints.contains_key(n.value.as_str()));
+                        let all_known =
+                            names.iter().all(|n| npoints.contains_key(n.value.as_str()));
                         if all_known && total < 3 {
                             e.at(*span, format!(
                                 "phase `{pname}` has {total} contact point(s): the contacts of a phase need at least 3 non-collinear points together"
@@ -346,7 +402,10 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
             } => {
                 match quantity {
                     Quantity::BaseWrench(_) if robot.base == Base::Fixed => {
-                        e.sp(*quantity_span, "a base-wrench bound needs a free-flyer base");
+                        e.sp(
+                            *quantity_span,
+                            "a base-wrench bound needs a free-flyer base",
+                        );
                     }
                     Quantity::FramePosition(f, _) | Quantity::FrameOrientation(f, _) => {
                         frame_ok(&mut e, f)

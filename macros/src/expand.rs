@@ -24,7 +24,8 @@ fn f64_tokens(v: f64) -> TokenStream {
 fn num(n: &Num) -> TokenStream {
     match n {
         Num::Lit { value, .. } => f64_tokens(*value),
-        Num::Expr(e) => quote!(((#e) as f64)),
+        // `identity::<f64>` types the expression without a cast or conversion lint.
+        Num::Expr(e) => quote!(::std::convert::identity::<f64>(#e)),
     }
 }
 
@@ -215,9 +216,8 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
                 w.push(quote!(#name: #v));
             }
         }
-        fields.push(quote!(cost: ::mcmotion::problem::CostWeights {
-            #(#w,)* ..::std::default::Default::default()
-        }));
+        let rest = (w.len() < 3).then(|| quote!(..::std::default::Default::default()));
+        fields.push(quote!(cost: ::mcmotion::problem::CostWeights { #(#w,)* #rest }));
     }
     if let Some(o) = o {
         for (name, v) in [
@@ -264,9 +264,9 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             fields.push(quote!(beta: #v));
         }
     }
-    Some(quote!(::mcmotion::problem::Options {
-        #(#fields,)* ..::std::default::Default::default()
-    }))
+    // `Options` has 9 fields; a full list takes no `..Default::default()`.
+    let rest = (fields.len() < 9).then(|| quote!(..::std::default::Default::default()));
+    Some(quote!(::mcmotion::problem::Options { #(#fields,)* #rest }))
 }
 
 /// The expression that builds the problem.
@@ -311,7 +311,9 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
             }
         };
         let n = usize_lit(ph.intervals.0);
-        body.push(quote!(#p.phase(::mcmotion::problem::Phase::new(#name, #d, #n, &[#(#contacts),*]));));
+        body.push(
+            quote!(#p.phase(::mcmotion::problem::Phase::new(#name, #d, #n, &[#(#contacts),*]));),
+        );
     }
     for c in &spec.constraints {
         let c = constraint(c);

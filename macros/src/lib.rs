@@ -47,36 +47,39 @@ fn manifest_dir() -> PathBuf {
 ///
 /// ```
 /// let problem: mcmotion::problem::Problem = mcmotion::motion! {
-///     name "reach";
-///     robot "../tests/data/robots/ur5_robot.urdf" with free_flyer;
+///     name "step onto a platform";
+///     robot "../tests/data/robots/biped.urdf" with free_flyer;
 ///     surface ground at (0.0, 0.0, 0.0) friction 0.8;
-///     surface table at (0.6, 0.0, 0.4) friction 0.5 extent (0.5, 1.0, 0.4);
-///     contact base: base_link on ground, points rectangle(0.2, 0.2);
-///     contact tool: tool0 on table, points [(0.0, 0.0, 0.0)], x free(-0.2..0.2), y free(-0.3..0.3);
-///     phase settle: 0.5 s, 4 intervals, contacts [base];
-///     phase lean: 0.5..2.0 s, 8 intervals, contacts [base, tool];
-///     phase hold: 1.0 s, 4 intervals, contacts unchanged;
-///     constraint base_wrench.fz in 100.0..400.0 during [lean, hold];
-///     constraint com.z >= 0.1;
-///     constraint dof elbow_joint in -2.0..2.0;
-///     constraint rest at start of settle;
-///     constraint posture at end of settle { shoulder_lift_joint: -0.5, elbow_joint: 1.0 };
-///     constraint frame tool0.z at end of hold = 0.5;
-///     constraint frame ee_link at end of lean = (0.5, _, 0.45);
+///     surface platform at (0.35, -0.1, 0.15) friction 0.6 extent (0.4, 0.6, 0.15);
+///     contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
+///     contact right_foot: r_sole on ground, points rectangle(0.16, 0.08), at (0.0, -0.1, 0.0);
+///     contact right_up: r_sole on platform, points rectangle(0.16, 0.08),
+///         x free(-0.1..0.1), y free(-0.1..0.1), yaw free(-0.3..0.3);
+///     phase stand: 0.8 s, 6 intervals, contacts [left_foot, right_foot];
+///     phase shift: 0.5..2.0 s, 8 intervals, contacts unchanged;
+///     phase swing: 0.5..1.5 s, 8 intervals, contacts [left_foot];
+///     phase land: 1.0 s, 6 intervals, contacts [left_foot, right_up];
+///     constraint base_wrench.fz in 300.0..400.0 during [shift];
+///     constraint com.z in 0.5..0.9;
+///     constraint frame torso.pitch <= 0.3;
+///     constraint dof l_knee in 0.0..2.0 during [swing, land];
+///     constraint rest at start of stand;
+///     constraint posture at end of shift { l_knee: 0.3, r_knee: 0.3 };
+///     constraint frame r_sole.z at end of swing = 0.25;
 ///     cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
-///     options { order: 4, ne: 2, enclosure: grid(5), beta: free(0.05..20.0) };
-///     initial posture { elbow_joint: 1.0 };
+///     options { order: 4, ne: 2, enclosure: bernstein /* extrema | grid(5) */ };
+///     initial posture { base_z: 0.75 };
 /// };
-/// assert_eq!(problem.phases.len(), 3);
-/// assert_eq!(problem.phases[2].contacts, ["base", "tool"]);
+/// assert_eq!(problem.phases.len(), 4);
+/// assert_eq!(problem.phases[1].contacts, ["left_foot", "right_foot"]);
 /// ```
 ///
 /// # Grammar
 ///
 /// Items, each ending with `;`, in any order (phases in time order). `NAME` is an identifier
 /// or a string literal (for URDF names such as `"base_link-base_fixed_joint"`). `NUM` is a
-/// literal (`0.8`, `-2`, `1e-6`) or a braced Rust expression `{ 0.5 * L }` (evaluated at run
-/// time, not checked). A range `lo..hi` is **closed** (`lo <= v <= hi`); an end left out is
+/// literal (`0.8`, `-2`, `1e-6`) or a braced `f64` expression `{ 0.5 * L }` (evaluated at
+/// run time, not checked). A range `lo..hi` is **closed** (`lo <= v <= hi`); an end left out is
 /// unbounded (`lo..`, `..hi`).
 ///
 /// ```text
@@ -124,6 +127,10 @@ fn manifest_dir() -> PathBuf {
 pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     match run(input.into(), &manifest_dir()) {
         Ok(ts) => ts.into(),
-        Err(e) => e.to_compile_error().into(),
+        // A block, so that several `compile_error!`s form one expression.
+        Err(e) => {
+            let errors = e.to_compile_error();
+            quote::quote!({ #errors }).into()
+        }
     }
 }

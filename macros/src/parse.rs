@@ -125,7 +125,10 @@ fn num(input: ParseStream) -> Result<Num> {
     } else if input.peek(LitInt) {
         let l: LitInt = input.parse()?;
         check_suffix(l.suffix(), l.span())?;
-        (l.base10_digits().parse::<f64>().unwrap_or(f64::NAN), l.span())
+        (
+            l.base10_digits().parse::<f64>().unwrap_or(f64::NAN),
+            l.span(),
+        )
     } else {
         return Err(input.error("expected a number (a literal such as `0.5`, or `{ expression }`)"));
     };
@@ -149,17 +152,20 @@ fn count(input: ParseStream, what: &str) -> Result<(usize, Span)> {
 fn range_after(input: ParseStream, lo: Option<Num>) -> Result<Range> {
     let dots: Token![..] = input.parse()?;
     if input.peek(Token![=]) {
-        return Err(input.error(
-            "a range in `motion!` is closed: write `lo..hi` (it means lo <= value <= hi)",
-        ));
+        return Err(input
+            .error("a range in `motion!` is closed: write `lo..hi` (it means lo <= value <= hi)"));
     }
     let hi = if starts_num(input) {
         Some(num(input)?)
     } else {
         None
     };
-    let first = lo.as_ref().map_or(Sp(dots.spans[0], dots.spans[1]), Num::span);
-    let last = hi.as_ref().map_or(Sp(dots.spans[0], dots.spans[1]), Num::span);
+    let first = lo
+        .as_ref()
+        .map_or(Sp(dots.spans[0], dots.spans[1]), Num::span);
+    let last = hi
+        .as_ref()
+        .map_or(Sp(dots.spans[0], dots.spans[1]), Num::span);
     Ok(Range {
         lo,
         hi,
@@ -195,9 +201,12 @@ fn vec3(input: ParseStream) -> Result<Vec3> {
         }
         content.parse::<Token![,]>()?;
     }
-    let items: [Num; 3] = items
-        .try_into()
-        .map_err(|v: Vec<Num>| syn::Error::new(span, format!("expected 3 numbers `(x, y, z)`, found {}", v.len())))?;
+    let items: [Num; 3] = items.try_into().map_err(|v: Vec<Num>| {
+        syn::Error::new(
+            span,
+            format!("expected 3 numbers `(x, y, z)`, found {}", v.len()),
+        )
+    })?;
     Ok(Vec3 { items, span })
 }
 
@@ -261,7 +270,8 @@ fn semi(input: ParseStream, item: &str) -> Result<()> {
 
 fn robot(input: ParseStream) -> Result<Robot> {
     if !input.peek(LitStr) {
-        return Err(input.error("expected the URDF path as a string literal: `robot \"path/to/robot.urdf\"`"));
+        return Err(input
+            .error("expected the URDF path as a string literal: `robot \"path/to/robot.urdf\"`"));
     }
     let path: LitStr = input.parse()?;
     let base = if opt_kw(input, "with")?.is_some() {
@@ -385,9 +395,9 @@ fn contact(input: ParseStream) -> Result<Contact> {
                     };
                     targets.push(Target::Free(k, clause.span(), r));
                 } else {
-                    return Err(input.error(format!(
-                        "expected `{c} = value` or `{c} free(lo..hi)`"
-                    )));
+                    return Err(
+                        input.error(format!("expected `{c} = value` or `{c} free(lo..hi)`"))
+                    );
                 }
             }
         }
@@ -420,7 +430,11 @@ fn phase(input: ParseStream) -> Result<Phase> {
     let intervals = count(input, "the number of intervals")?;
     kw(input, "intervals", "after the number of intervals")?;
     input.parse::<Token![,]>()?;
-    kw(input, "contacts", "and the active contacts `[a, b]` (or `unchanged`)")?;
+    kw(
+        input,
+        "contacts",
+        "and the active contacts `[a, b]` (or `unchanged`)",
+    )?;
     let contacts = if let Some(s) = opt_kw(input, "unchanged")? {
         PhaseContacts::Unchanged(s)
     } else {
@@ -565,7 +579,9 @@ fn constraint(input: ParseStream) -> Result<Constraint> {
             hi: Some(v),
         }
     } else {
-        return Err(input.error("expected `in lo..hi`, `>= value`, `<= value` or `at start|end of PHASE = value`"));
+        return Err(input.error(
+            "expected `in lo..hi`, `>= value`, `<= value` or `at start|end of PHASE = value`",
+        ));
     };
     let during = if opt_kw(input, "during")?.is_some() {
         Some(name_list(input, "phase")?.0)
@@ -590,12 +606,18 @@ fn cost(input: ParseStream) -> Result<Cost> {
             other => {
                 return Err(syn::Error::new(
                     k.span,
-                    format!("unknown cost term `{other}`: expected one of {}", one_of(COST_KEYS)),
+                    format!(
+                        "unknown cost term `{other}`: expected one of {}",
+                        one_of(COST_KEYS)
+                    ),
                 ))
             }
         };
         if slot.is_some() {
-            return Err(syn::Error::new(k.span, format!("cost term `{}` is given twice", k.value)));
+            return Err(syn::Error::new(
+                k.span,
+                format!("cost term `{}` is given twice", k.value),
+            ));
         }
         *slot = Some(num(v)?);
         Ok(())
@@ -615,7 +637,10 @@ fn options(input: ParseStream) -> Result<Options> {
     let mut seen: Vec<String> = Vec::new();
     map(input, "key: value, ...", |k, v| {
         if seen.contains(&k.value) {
-            return Err(syn::Error::new(k.span, format!("option `{}` is given twice", k.value)));
+            return Err(syn::Error::new(
+                k.span,
+                format!("option `{}` is given twice", k.value),
+            ));
         }
         seen.push(k.value.clone());
         match k.value.as_str() {
@@ -653,13 +678,21 @@ fn options(input: ParseStream) -> Result<Options> {
                         parenthesized!(content in v);
                         Beta::Free(range(&content)?)
                     }
-                    _ => return Err(syn::Error::new(i.span(), "expected `fixed` or `free(lo..hi)`")),
+                    _ => {
+                        return Err(syn::Error::new(
+                            i.span(),
+                            "expected `fixed` or `free(lo..hi)`",
+                        ))
+                    }
                 });
             }
             "max_iter" | "tol" | "print_level" => {
                 return Err(syn::Error::new(
                     k.span,
-                    format!("`{}` is a solver option: put it in `solver {{ {}: .. }}`", k.value, k.value),
+                    format!(
+                        "`{}` is a solver option: put it in `solver {{ {}: .. }}`",
+                        k.value, k.value
+                    ),
                 ))
             }
             other => {
@@ -701,7 +734,10 @@ fn solver(input: ParseStream) -> Result<Solver> {
             match num(v)? {
                 Num::Lit { value, .. } => SolverValue::Num(value),
                 Num::Expr(e) => {
-                    return Err(syn::Error::new_spanned(e, "solver options must be literals"))
+                    return Err(syn::Error::new_spanned(
+                        e,
+                        "solver options must be literals",
+                    ))
                 }
             }
         };
@@ -719,9 +755,9 @@ impl Parse for Spec {
     fn parse(input: ParseStream) -> Result<Self> {
         let mut spec = Spec::default();
         while !input.is_empty() {
-            let head = input.call(Ident::parse_any).map_err(|_| {
-                input.error(format!("expected an item: one of {}", one_of(ITEMS)))
-            })?;
+            let head = input
+                .call(Ident::parse_any)
+                .map_err(|_| input.error(format!("expected an item: one of {}", one_of(ITEMS))))?;
             let h = head.to_string();
             match h.as_str() {
                 "name" => {
@@ -768,10 +804,7 @@ impl Parse for Spec {
                 _ => {
                     return Err(syn::Error::new(
                         head.span(),
-                        format!(
-                            "unknown item `{h}`: expected one of {}",
-                            one_of(ITEMS)
-                        ),
+                        format!("unknown item `{h}`: expected one of {}", one_of(ITEMS)),
                     ))
                 }
             }

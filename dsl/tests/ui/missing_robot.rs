@@ -1,0 +1,5 @@
+fn main() {
+    let _ = mcmotion::motion! {
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+    };
+}

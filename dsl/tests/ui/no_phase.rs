@@ -1,0 +1,5 @@
+fn main() {
+    let _ = mcmotion::motion! {
+        robot "tests/ui/biped.urdf";
+    };
+}

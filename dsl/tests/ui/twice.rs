@@ -1,0 +1,6 @@
+fn main() {
+    let _ = mcmotion::motion! {
+        robot "tests/ui/biped.urdf";
+        robot "tests/ui/biped.urdf";
+    };
+}
