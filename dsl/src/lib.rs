@@ -12,6 +12,11 @@ pub mod enclosure;
 pub mod interval;
 pub mod layout;
 pub mod nlp;
+pub mod output;
 pub mod problem;
+pub mod solve;
 pub mod solver;
+pub mod trajectory;
+pub mod verify;
+
 pub use mcmotion_macros::motion;
