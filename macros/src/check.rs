@@ -462,6 +462,9 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                 e.at(s, format!("`ne` = {ne} exceeds the Taylor order {order}"));
             }
         }
+        if let Some(t) = &o.contact_tolerance {
+            non_negative(&mut e, t, "the contact tolerance");
+        }
         if let Some(Enclosure::Grid(0, s)) = o.enclosure {
             e.at(s, "`grid(k)` needs at least one sample");
         }

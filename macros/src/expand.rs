@@ -241,6 +241,10 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
                 fields.push(quote!(#name: #v));
             }
         }
+        if let Some(t) = &o.contact_tolerance {
+            let t = num(t);
+            fields.push(quote!(contact_tolerance: #t));
+        }
         if let Some(enc) = &o.enclosure {
             let e = quote!(::mcmotion::enclosure::Enclosure);
             let v = match enc {
@@ -264,9 +268,10 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             fields.push(quote!(beta: #v));
         }
     }
-    // `Options` has 9 fields; a full list takes no `..Default::default()`.
-    let rest = (fields.len() < 9).then(|| quote!(..::std::default::Default::default()));
-    Some(quote!(::mcmotion::problem::Options { #(#fields,)* #rest }))
+    // Fields the DSL has no key for (and any the runtime adds later) keep their defaults.
+    Some(quote!(::mcmotion::problem::Options {
+        #(#fields,)* ..::std::default::Default::default()
+    }))
 }
 
 /// The expression that builds the problem.

@@ -100,7 +100,7 @@ fn manifest_dir() -> PathBuf {
 /// constraint  frame FRAME.(x|y|z) at (start|end) of PHASE = NUM
 /// constraint  frame FRAME at (start|end) of PHASE = (NUM | _, NUM | _, NUM | _)
 /// cost        { time: NUM, torque: NUM, jerk: NUM }                   (any subset)
-/// options     { order: N, ne: N, enclosure: bernstein | extrema | grid(N),
+/// options     { order: N, ne: N, contact_tolerance: NUM, enclosure: bernstein | extrema | grid(N),
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
 ///               torque_limits: BOOL, verifier_samples: N }            (any subset)
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)

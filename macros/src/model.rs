@@ -288,6 +288,8 @@ pub struct Options {
     pub order: Option<(usize, Span)>,
     /// Contact equalities on coefficients `0..=ne`.
     pub ne: Option<(usize, Span)>,
+    /// Band of the contact coefficient rows (m or rad).
+    pub contact_tolerance: Option<Num>,
     /// Enclosure mode.
     pub enclosure: Option<Enclosure>,
     /// URDF position limits on or off.

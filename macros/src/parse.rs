@@ -33,6 +33,7 @@ pub const COST_KEYS: &[&str] = &["time", "torque", "jerk"];
 pub const OPTION_KEYS: &[&str] = &[
     "order",
     "ne",
+    "contact_tolerance",
     "enclosure",
     "position_limits",
     "velocity_limits",
@@ -646,6 +647,7 @@ fn options(input: ParseStream) -> Result<Options> {
         match k.value.as_str() {
             "order" => o.order = Some(count(v, "the Taylor order")?),
             "ne" => o.ne = Some(count(v, "the number of contact coefficients")?),
+            "contact_tolerance" => o.contact_tolerance = Some(num(v)?),
             "verifier_samples" => o.verifier_samples = Some(count(v, "the number of samples")?),
             "position_limits" => o.position_limits = Some(boolean(v)?),
             "velocity_limits" => o.velocity_limits = Some(boolean(v)?),
