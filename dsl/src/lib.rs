@@ -18,3 +18,5 @@ pub mod solve;
 pub mod solver;
 pub mod trajectory;
 pub mod verify;
+
+pub use mcmotion_macros::motion;
