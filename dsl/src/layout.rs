@@ -160,8 +160,8 @@ impl Layout {
         let durations: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
         let total: f64 = durations.iter().sum();
         let mut start = 0.0;
-        for j in 0..self.spans.len() {
-            let spline = mcmotion_core::bspline::ClampedCubic::new(self.spans[j]);
+        for (j, &spans) in self.spans.iter().enumerate() {
+            let spline = mcmotion_core::bspline::ClampedCubic::new(spans);
             for d in 0..self.nv {
                 for i in 0..self.n_ctrl(j) {
                     if let Some(v) = self.ctrl_var(j, d, i) {
@@ -169,8 +169,9 @@ impl Layout {
                             InitialGuess::Posture(q) => x[v] = q[d],
                             InitialGuess::Interpolate(a, b) => {
                                 // Control points at their Greville abscissae give the line.
-                                let g: f64 = (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0;
-                                let tau = (start + g * durations[j] / self.spans[j] as f64) / total;
+                                let g: f64 =
+                                    (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0;
+                                let tau = (start + g * durations[j] / spans as f64) / total;
                                 x[v] = a[d] + (b[d] - a[d]) * tau;
                             }
                             InitialGuess::Warm(_) => {}

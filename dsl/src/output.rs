@@ -234,11 +234,17 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
 
 /// Writes `bytes` to `path` atomically (creating the folder if needed).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ProblemError> {
-    let err = |e: std::io::Error| ProblemError::Io { path: path.display().to_string(), reason: e.to_string() };
+    let err = |e: std::io::Error| ProblemError::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(err)?;
     }
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     let mut f = std::fs::File::create(&tmp).map_err(err)?;
     f.write_all(bytes).and_then(|_| f.sync_all()).map_err(err)?;
@@ -290,7 +296,10 @@ pub fn csv(rec: &MotionRecord) -> String {
 /// Writes `motion.json` and `trajectory.csv` into `dir` (samples every `dt` seconds).
 pub fn write_results(dir: &Path, sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
     let rec = record(sol, dt)?;
-    let json = serde_json::to_vec_pretty(&rec).map_err(|e| ProblemError::Io { path: dir.join("motion.json").display().to_string(), reason: e.to_string() })?;
+    let json = serde_json::to_vec_pretty(&rec).map_err(|e| ProblemError::Io {
+        path: dir.join("motion.json").display().to_string(),
+        reason: e.to_string(),
+    })?;
     write_atomic(&dir.join("motion.json"), &json)?;
     write_atomic(&dir.join("trajectory.csv"), csv(&rec).as_bytes())?;
     Ok(rec)

@@ -22,7 +22,10 @@ pub struct SolveSettings {
 
 impl Default for SolveSettings {
     fn default() -> Self {
-        SolveSettings { solver: default_solver(), progress: false }
+        SolveSettings {
+            solver: default_solver(),
+            progress: false,
+        }
     }
 }
 
@@ -115,11 +118,18 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         None => format!("phase `{phase}` control point {}", row.index),
     };
     let item = match row.family {
-        Family::PositionLimit | Family::VelocityLimit | Family::Torque => names.get(row.item).cloned().unwrap_or_default(),
+        Family::PositionLimit | Family::VelocityLimit | Family::Torque => {
+            names.get(row.item).cloned().unwrap_or_default()
+        }
         Family::FrictionCone => format!("contact point {}", row.item),
         Family::ContactGeometry | Family::FloatingContact => {
             let c = &r.contacts[r.phase_contacts[row.phase][row.item / 6]];
-            format!("{} {} coefficient {}", c.name, COMPONENT_NAMES[row.item % 6], row.index)
+            format!(
+                "{} {} coefficient {}",
+                c.name,
+                COMPONENT_NAMES[row.item % 6],
+                row.index
+            )
         }
         Family::Bound => r.bounds[row.item].label.clone(),
         Family::Discrete => r.discrete[row.item].label.clone(),
@@ -138,7 +148,13 @@ pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<V
         .filter(|(a, _)| *a > tol)
         .collect();
     v.sort_by(|a, b| b.0.total_cmp(&a.0));
-    v.into_iter().take(count).map(|(amount, row)| Violation { what: describe(t, &row), amount }).collect()
+    v.into_iter()
+        .take(count)
+        .map(|(amount, row)| Violation {
+            what: describe(t, &row),
+            amount,
+        })
+        .collect()
 }
 
 /// Validates, transcribes and solves `problem`, then verifies the result.
@@ -148,7 +164,10 @@ pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, Pr
 }
 
 /// Solves an existing transcription.
-pub fn solve_transcription(t: Transcription, settings: &SolveSettings) -> Result<Solution, ProblemError> {
+pub fn solve_transcription(
+    t: Transcription,
+    settings: &SolveSettings,
+) -> Result<Solution, ProblemError> {
     let mut nlp = MotionNlp::new(t);
     let start = Instant::now();
     let print = settings.progress;
@@ -171,7 +190,10 @@ pub fn solve_transcription(t: Transcription, settings: &SolveSettings) -> Result
     let solve_time = start.elapsed().as_secs_f64();
     let t = nlp.t;
     let x = result.x.clone();
-    let g = t.evaluate(&x, false).map(|e| e.g).unwrap_or_else(|_| result.g.clone());
+    let g = t
+        .evaluate(&x, false)
+        .map(|e| e.g)
+        .unwrap_or_else(|_| result.g.clone());
     let tol = 1e-6;
     let worst = worst_rows(&t, &g, 10, tol);
     let r = &t.resolved;
@@ -179,10 +201,15 @@ pub fn solve_transcription(t: Transcription, settings: &SolveSettings) -> Result
     for (s, st) in r.stances.iter().enumerate() {
         let c = &r.contacts[st.contact];
         for (k, v) in t.layout.floating[s].iter().enumerate() {
-            if let (Some(v), crate::problem::Component::Floating { lower, upper, .. }) = (v, c.target[k]) {
+            if let (Some(v), crate::problem::Component::Floating { lower, upper, .. }) =
+                (v, c.target[k])
+            {
                 floating.push(FloatingValue {
                     contact: c.name.clone(),
-                    phases: (r.phases[st.first].name.clone(), r.phases[st.last].name.clone()),
+                    phases: (
+                        r.phases[st.first].name.clone(),
+                        r.phases[st.last].name.clone(),
+                    ),
                     component: COMPONENT_NAMES[k].into(),
                     value: x[*v],
                     lower,

@@ -78,9 +78,17 @@ impl Trajectory {
     pub fn state_in(&self, j: usize, tl: f64) -> State {
         let p = &self.phases[j];
         let d = |order: usize| -> Vec<f64> {
-            p.ctrl.iter().map(|c| p.spline.eval_deriv(c, p.duration, tl, order)).collect()
+            p.ctrl
+                .iter()
+                .map(|c| p.spline.eval_deriv(c, p.duration, tl, order))
+                .collect()
         };
-        State { q: d(0), qd: d(1), qdd: d(2), jerk: d(3) }
+        State {
+            q: d(0),
+            qd: d(1),
+            qdd: d(2),
+            jerk: d(3),
+        }
     }
 
     /// State at motion time `t`.

@@ -76,7 +76,10 @@ impl VerifierReport {
     }
     /// Worst relative violation over every family (<= 0: all satisfied).
     pub fn worst(&self) -> f64 {
-        self.families.iter().map(|f| f.worst).fold(f64::NEG_INFINITY, f64::max)
+        self.families
+            .iter()
+            .map(|f| f.worst)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
     /// Largest contact drift (mm).
     pub fn max_drift_mm(&self) -> f64 {
@@ -89,7 +92,15 @@ struct Acc {
 }
 
 impl Acc {
-    fn record(&mut self, f: Family, v: f64, lo: f64, hi: f64, scale: f64, at: impl FnOnce() -> Where) {
+    fn record(
+        &mut self,
+        f: Family,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        scale: f64,
+        at: impl FnOnce() -> Where,
+    ) {
         let (rel, abs) = {
             let side = |excess: f64, bound: f64| {
                 if bound.is_finite() {
@@ -109,7 +120,13 @@ impl Acc {
         let idx = match self.fams.iter().position(|r| r.family == f.name()) {
             Some(i) => i,
             None => {
-                self.fams.push(FamilyReport { family: f.name().into(), worst: f64::NEG_INFINITY, worst_abs: f64::NEG_INFINITY, at: None, checked: 0 });
+                self.fams.push(FamilyReport {
+                    family: f.name().into(),
+                    worst: f64::NEG_INFINITY,
+                    worst_abs: f64::NEG_INFINITY,
+                    at: None,
+                    checked: 0,
+                });
                 self.fams.len() - 1
             }
         };
@@ -131,16 +148,27 @@ pub fn target_placement(t: &Transcription, x: &[f64], stance: usize) -> Placemen
         Component::Fixed(v) => v,
         Component::Floating { .. } => x[t.layout.floating[stance][k].expect("floating variable")],
     };
-    c.surface_pose.compose(&Placement::from_xyz_rpy([v(0), v(1), v(2)], [v(3), v(4), v(5)]))
+    c.surface_pose.compose(&Placement::from_xyz_rpy(
+        [v(0), v(1), v(2)],
+        [v(3), v(4), v(5)],
+    ))
 }
 
 /// Betas of phase `j`'s active contacts at `x`.
 pub fn betas(t: &Transcription, x: &[f64], j: usize) -> Vec<f64> {
-    t.layout.beta[j].iter().map(|b| b.map_or(1.0, |v| x[v])).collect()
+    t.layout.beta[j]
+        .iter()
+        .map(|b| b.map_or(1.0, |v| x[v]))
+        .collect()
 }
 
 /// Quantities of phase `j` at an instant.
-pub fn sample(t: &Transcription, x: &[f64], j: usize, s: &State) -> Result<Quantities<f64>, String> {
+pub fn sample(
+    t: &Transcription,
+    x: &[f64],
+    j: usize,
+    s: &State,
+) -> Result<Quantities<f64>, String> {
     quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &betas(t, x, j)).map_err(|e| e.0)
 }
 
@@ -158,7 +186,10 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
     for (j, ph) in traj.phases.iter().enumerate() {
         let n = t.layout.spans[j];
         let h = ph.duration / n as f64;
-        let targets: Vec<Placement> = r.stance_of[j].iter().map(|&st| target_placement(t, x, st)).collect();
+        let targets: Vec<Placement> = r.stance_of[j]
+            .iter()
+            .map(|&st| target_placement(t, x, st))
+            .collect();
         let mut slot_drift = vec![(0.0f64, 0.0f64); targets.len()];
         for k in 0..n {
             let mut integrand = Vec::with_capacity(samples);
@@ -166,15 +197,24 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
                 let tl = h * (k as f64 + i as f64 / (samples - 1) as f64);
                 let time = ph.start + tl;
                 let st = traj.state_in(j, tl);
-                let at = |item: String| Where { phase: r.phases[j].name.clone(), interval: k, t: time, item };
+                let at = |item: String| Where {
+                    phase: r.phases[j].name.clone(),
+                    interval: k,
+                    t: time,
+                    item,
+                };
                 for (d, joint) in r.model.joints.iter().enumerate() {
                     let dof = base + d;
                     let l = joint.limits;
                     if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
-                        acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || at(names[dof].clone()));
+                        acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || {
+                            at(names[dof].clone())
+                        });
                     }
                     if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
-                        acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || at(names[dof].clone()));
+                        acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || {
+                            at(names[dof].clone())
+                        });
                     }
                 }
                 let qty = match sample(t, x, j, &st) {
@@ -190,10 +230,21 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
                         Family::FrictionCone => {
                             // Relative to the normal force's own cone radius (rows are scaled by F_ref^2).
                             let fz = qty.forces[c.item].0[2];
-                            let slot = qty.slot_points.iter().position(|rg| rg.contains(&c.item)).unwrap_or(0);
+                            let slot = qty
+                                .slot_points
+                                .iter()
+                                .position(|rg| rg.contains(&c.item))
+                                .unwrap_or(0);
                             let mu = r.contacts[r.phase_contacts[j][slot]].mu;
                             let fref = crate::constraints::reference_force(r, j);
-                            (format!("{} point {}", r.contacts[r.phase_contacts[j][slot]].name, c.item - qty.slot_points[slot].start), (mu * fz / fref).powi(2))
+                            (
+                                format!(
+                                    "{} point {}",
+                                    r.contacts[r.phase_contacts[j][slot]].name,
+                                    c.item - qty.slot_points[slot].start
+                                ),
+                                (mu * fz / fref).powi(2),
+                            )
                         }
                         _ => (r.bounds[c.item].label.clone(), 1.0),
                     };
@@ -201,7 +252,10 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
                 }
                 if let Some(d2) = &qty.d2 {
                     let w = crate::interval::contact_forces::total_wrench(&qty.points, &qty.forces);
-                    let res = (w.n.re() - d2.n.re()).abs().max() .max((w.f.re() - d2.f.re()).abs().max());
+                    let res = (w.n.re() - d2.n.re())
+                        .abs()
+                        .max()
+                        .max((w.f.re() - d2.f.re()).abs().max());
                     balance = balance.max(res);
                 }
                 for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
@@ -222,14 +276,28 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
             cost += simpson(&integrand, h);
         }
         for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
-            drift.push(DriftReport { contact: r.contacts[c].name.clone(), phase: r.phases[j].name.clone(), max_mm: slot_drift[slot].0, t: slot_drift[slot].1 });
+            drift.push(DriftReport {
+                contact: r.contacts[c].name.clone(),
+                phase: r.phases[j].name.clone(),
+                max_mm: slot_drift[slot].0,
+                t: slot_drift[slot].1,
+            });
         }
     }
     for d in &r.discrete {
         let ph = &traj.phases[d.phase];
         let tl = if d.end { ph.duration } else { 0.0 };
         let st = traj.state_in(d.phase, tl);
-        let at = || Where { phase: r.phases[d.phase].name.clone(), interval: if d.end { t.layout.spans[d.phase] - 1 } else { 0 }, t: ph.start + tl, item: d.label.clone() };
+        let at = || Where {
+            phase: r.phases[d.phase].name.clone(),
+            interval: if d.end {
+                t.layout.spans[d.phase] - 1
+            } else {
+                0
+            },
+            t: ph.start + tl,
+            item: d.label.clone(),
+        };
         match &d.kind {
             DiscreteKind::Posture(dofs) => {
                 for (dof, v) in dofs {
@@ -252,7 +320,13 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
             }
         }
     }
-    VerifierReport { samples_per_interval: samples, families: acc.fams, drift, balance_residual: balance, cost }
+    VerifierReport {
+        samples_per_interval: samples,
+        families: acc.fams,
+        drift,
+        balance_residual: balance,
+        cost,
+    }
 }
 
 /// Composite Simpson (trapezoid for an even count) of uniformly spaced samples over `width`.

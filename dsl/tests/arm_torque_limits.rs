@@ -12,42 +12,89 @@ use mcmotion::solve::{solve, Solution, SolveSettings};
 use mcmotion_core::{BaseKind, Model};
 
 pub fn arm(mode: Enclosure) -> Problem {
-    let model = Model::from_urdf_file(common::data().join("robots/ur5_robot.urdf"), BaseKind::Fixed).unwrap();
+    let model = Model::from_urdf_file(
+        common::data().join("robots/ur5_robot.urdf"),
+        BaseKind::Fixed,
+    )
+    .unwrap();
     let mut p = Problem::new(model);
     let mut o = p.options.clone();
     o.enclosure = mode;
     o.velocity_limits = false; // let the torques be the binding limit
     let start = vec![0.0, -1.6, 0.0, 0.0, 0.0, 0.0];
     let end = vec![0.0, 0.0, -1.2, 0.0, 0.0, 0.0];
-    let names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"];
-    let posture = |q: &[f64]| names.iter().zip(q).map(|(n, v)| (n.to_string(), *v)).collect::<Vec<_>>();
+    let names = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let posture = |q: &[f64]| {
+        names
+            .iter()
+            .zip(q)
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect::<Vec<_>>()
+    };
     p.named("ur5_point_to_point")
         .with_options(o)
         .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]))
-        .constrain(ConstraintSpec::Posture { at: At::Start("move".into()), dofs: posture(&start) })
-        .constrain(ConstraintSpec::Posture { at: At::End("move".into()), dofs: posture(&end) })
-        .constrain(ConstraintSpec::Rest { at: At::Start("move".into()) })
-        .constrain(ConstraintSpec::Rest { at: At::End("move".into()) })
+        .constrain(ConstraintSpec::Posture {
+            at: At::Start("move".into()),
+            dofs: posture(&start),
+        })
+        .constrain(ConstraintSpec::Posture {
+            at: At::End("move".into()),
+            dofs: posture(&end),
+        })
+        .constrain(ConstraintSpec::Rest {
+            at: At::Start("move".into()),
+        })
+        .constrain(ConstraintSpec::Rest {
+            at: At::End("move".into()),
+        })
         .initial_interpolation(start.clone(), end.clone());
     p
 }
 
 fn torque(sol: &Solution) -> f64 {
-    sol.report.family(Family::Torque).expect("torques verified").worst
+    sol.report
+        .family(Family::Torque)
+        .expect("torques verified")
+        .worst
 }
 
 #[test]
 fn bernstein_holds_torque_limits_everywhere_and_a_grid_does_not() {
     let settings = SolveSettings::default();
     let b = solve(&arm(Enclosure::Bernstein), &settings).unwrap();
-    assert!(b.succeeded(), "Bernstein solve: {:?} {:?}", b.status, b.worst_rows);
-    assert!(torque(&b) <= 0.0, "Bernstein: verified worst torque violation {}", torque(&b));
+    assert!(
+        b.succeeded(),
+        "Bernstein solve: {:?} {:?}",
+        b.status,
+        b.worst_rows
+    );
+    assert!(
+        torque(&b) <= 0.0,
+        "Bernstein: verified worst torque violation {}",
+        torque(&b)
+    );
     // The limit is really active: within 5% of the effort limit somewhere.
-    assert!(torque(&b) > -0.05, "torques are not near their limits: {}", torque(&b));
+    assert!(
+        torque(&b) > -0.05,
+        "torques are not near their limits: {}",
+        torque(&b)
+    );
 
     let g = solve(&arm(Enclosure::Grid(3)), &settings).unwrap();
     assert!(g.succeeded(), "Grid solve: {:?}", g.status);
-    assert!(torque(&g) > 1e-4, "the grid's verified torque violation between samples: {}", torque(&g));
+    assert!(
+        torque(&g) > 1e-4,
+        "the grid's verified torque violation between samples: {}",
+        torque(&g)
+    );
     // Seeing less of each interval, the grid allows a motion at least as fast.
     assert!(g.trajectory.duration() <= b.trajectory.duration() + 1e-9);
 }

@@ -12,7 +12,9 @@ fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
     let mut s = seed;
     x.iter()
         .map(|v| {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let u = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
             v + 0.02 * u
         })
@@ -40,10 +42,16 @@ fn jacobian_of_every_family_matches_finite_differences() {
         xp[c] += h;
         let mut xm = x.clone();
         xm[c] -= h;
-        let (gp, gm) = (t.evaluate(&xp, false).unwrap(), t.evaluate(&xm, false).unwrap());
+        let (gp, gm) = (
+            t.evaluate(&xp, false).unwrap(),
+            t.evaluate(&xm, false).unwrap(),
+        );
         let fd_obj = (gp.objective - gm.objective) / (2.0 * h);
         let g_obj = e.grad.as_ref().unwrap()[c];
-        assert!((fd_obj - g_obj).abs() <= 1e-5 * (1.0 + fd_obj.abs()), "cost gradient {c}: {g_obj} vs {fd_obj}");
+        assert!(
+            (fd_obj - g_obj).abs() <= 1e-5 * (1.0 + fd_obj.abs()),
+            "cost gradient {c}: {g_obj} vs {fd_obj}"
+        );
         for r in 0..t.plan.m {
             let fd = (gp.g[r] - gm.g[r]) / (2.0 * h);
             let err = (fd - dense[r][c]).abs() / (1.0 + fd.abs());
@@ -54,10 +62,24 @@ fn jacobian_of_every_family_matches_finite_differences() {
         }
     }
     for (fam, w) in &worst {
-        assert!(*w < 1e-5, "{}: worst relative Jacobian error {w:e}", fam.name());
+        assert!(
+            *w < 1e-5,
+            "{}: worst relative Jacobian error {w:e}",
+            fam.name()
+        );
     }
-    for fam in [Family::Torque, Family::FrictionCone, Family::ContactGeometry, Family::Discrete, Family::VelocityLimit] {
-        assert!(seen.contains_key(&fam), "family {} not exercised", fam.name());
+    for fam in [
+        Family::Torque,
+        Family::FrictionCone,
+        Family::ContactGeometry,
+        Family::Discrete,
+        Family::VelocityLimit,
+    ] {
+        assert!(
+            seen.contains_key(&fam),
+            "family {} not exercised",
+            fam.name()
+        );
     }
 }
 

@@ -2,7 +2,9 @@
 
 mod common;
 
-use mcmotion::problem::{At, Component, ConstraintSpec, Contact, Duration, Phase, Problem, ProblemError, Surface};
+use mcmotion::problem::{
+    At, Component, ConstraintSpec, Contact, Duration, Phase, Problem, ProblemError, Surface,
+};
 
 fn base() -> Problem {
     common::biped_weight_shift(2)
@@ -15,26 +17,52 @@ fn err(p: &Problem) -> String {
 #[test]
 fn unknown_frame_lists_the_nearest_names() {
     let mut p = base();
-    p.contact(Contact::new("hand", "l_sloe", "ground", Contact::rectangle([0.0; 3], 0.1, 0.1)));
+    p.contact(Contact::new(
+        "hand",
+        "l_sloe",
+        "ground",
+        Contact::rectangle([0.0; 3], 0.1, 0.1),
+    ));
     let e = err(&p);
-    assert!(e.contains("unknown frame `l_sloe`") && e.contains("l_sole"), "{e}");
+    assert!(
+        e.contains("unknown frame `l_sloe`") && e.contains("l_sole"),
+        "{e}"
+    );
 }
 
 #[test]
 fn unknown_contact_and_surface_and_phase_are_named() {
     let mut p = base();
-    p.phase(Phase::new("next", Duration::Fixed(1.0), 2, &["left", "rigth"]));
+    p.phase(Phase::new(
+        "next",
+        Duration::Fixed(1.0),
+        2,
+        &["left", "rigth"],
+    ));
     let e = err(&p);
-    assert!(e.contains("unknown contact `rigth`") && e.contains("right"), "{e}");
+    assert!(
+        e.contains("unknown contact `rigth`") && e.contains("right"),
+        "{e}"
+    );
 
     let mut p = base();
-    p.contact(Contact::new("x", "l_sole", "flor", Contact::rectangle([0.0; 3], 0.1, 0.1)));
+    p.contact(Contact::new(
+        "x",
+        "l_sole",
+        "flor",
+        Contact::rectangle([0.0; 3], 0.1, 0.1),
+    ));
     assert!(err(&p).contains("unknown surface `flor`"));
 
     let mut p = base();
-    p.constrain(ConstraintSpec::Rest { at: At::End("shfit".into()) });
+    p.constrain(ConstraintSpec::Rest {
+        at: At::End("shfit".into()),
+    });
     let e = err(&p);
-    assert!(e.contains("unknown phase `shfit`") && e.contains("shift"), "{e}");
+    assert!(
+        e.contains("unknown phase `shfit`") && e.contains("shift"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -46,11 +74,23 @@ fn contact_without_points_is_rejected() {
 
 #[test]
 fn duration_bounds_must_be_positive_and_ordered() {
-    for d in [Duration::Fixed(0.0), Duration::Fixed(-1.0), Duration::free(0.0, 1.0), Duration::Free { lower: 2.0, upper: 1.0, init: 1.5 }] {
+    for d in [
+        Duration::Fixed(0.0),
+        Duration::Fixed(-1.0),
+        Duration::free(0.0, 1.0),
+        Duration::Free {
+            lower: 2.0,
+            upper: 1.0,
+            init: 1.5,
+        },
+    ] {
         let mut p = base();
         p.phases[0].duration = d;
         let e = err(&p);
-        assert!(e.contains("phase `shift`") && e.contains("duration"), "{d:?}: {e}");
+        assert!(
+            e.contains("phase `shift`") && e.contains("duration"),
+            "{d:?}: {e}"
+        );
     }
 }
 
@@ -59,7 +99,10 @@ fn flight_phases_are_rejected_with_the_reason() {
     let mut p = base();
     p.phase(Phase::new("jump", Duration::Fixed(0.3), 2, &[]));
     let e = err(&p);
-    assert!(e.contains("phase `jump` has no active contact") && e.contains("flight"), "{e}");
+    assert!(
+        e.contains("phase `jump` has no active contact") && e.contains("flight"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -94,8 +137,14 @@ fn degenerate_stances_are_named() {
     p.contacts[0].points.truncate(1);
     p.contacts[1].points.truncate(1);
     let e = err(&p);
-    assert!(matches!(p.resolve(), Err(ProblemError::DegenerateStance { .. })));
-    assert!(e.contains("phase `shift`") && e.contains("2 contact point(s)"), "{e}");
+    assert!(matches!(
+        p.resolve(),
+        Err(ProblemError::DegenerateStance { .. })
+    ));
+    assert!(
+        e.contains("phase `shift`") && e.contains("2 contact point(s)"),
+        "{e}"
+    );
 
     // Four collinear points.
     let mut p = base();
@@ -115,7 +164,11 @@ fn inconsistent_options_and_bounds_are_rejected() {
     assert!(err(&p).contains("Taylor order 2 is outside 3..=8"));
 
     let mut p = base();
-    p.contacts[0].target[0] = Component::Floating { lower: 0.3, upper: 0.1, init: 0.2 };
+    p.contacts[0].target[0] = Component::Floating {
+        lower: 0.3,
+        upper: 0.1,
+        init: 0.2,
+    };
     assert!(err(&p).contains("lower bound 0.3 > upper bound 0.1"));
 
     let mut p = base();
@@ -123,7 +176,13 @@ fn inconsistent_options_and_bounds_are_rejected() {
     assert!(err(&p).contains("duplicate surface `ground`"));
 
     let mut p = base();
-    p.constrain(ConstraintSpec::Posture { at: At::End("shift".into()), dofs: vec![("l_kne".into(), 0.3)] });
+    p.constrain(ConstraintSpec::Posture {
+        at: At::End("shift".into()),
+        dofs: vec![("l_kne".into(), 0.3)],
+    });
     let e = err(&p);
-    assert!(e.contains("unknown dof `l_kne`") && e.contains("l_knee"), "{e}");
+    assert!(
+        e.contains("unknown dof `l_kne`") && e.contains("l_knee"),
+        "{e}"
+    );
 }

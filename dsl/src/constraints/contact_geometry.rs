@@ -53,8 +53,8 @@ pub fn contact_rows<S: Scalar, const K: usize>(
         let stance = r.stance_of[j][slot];
         for (k, comp) in r.contacts[c].target.iter().enumerate() {
             let pose = &q.contact_pose[slot][k];
-            for i in 0..=ne {
-                let mut value = pose.coeff(i).mul_ref(&wi[i]);
+            for (i, wpow) in wi.iter().enumerate() {
+                let mut value = pose.coeff(i).mul_ref(wpow);
                 let (family, floating) = match *comp {
                     Component::Fixed(v) => {
                         if i == 0 {
@@ -62,11 +62,22 @@ pub fn contact_rows<S: Scalar, const K: usize>(
                         }
                         (Family::ContactGeometry, None)
                     }
-                    Component::Floating { .. } => {
-                        (Family::FloatingContact, if i == 0 { layout.floating[stance][k] } else { None })
-                    }
+                    Component::Floating { .. } => (
+                        Family::FloatingContact,
+                        if i == 0 {
+                            layout.floating[stance][k]
+                        } else {
+                            None
+                        },
+                    ),
                 };
-                out.push(ContactRow { family, item: slot * 6 + k, index: i, value, floating });
+                out.push(ContactRow {
+                    family,
+                    item: slot * 6 + k,
+                    index: i,
+                    value,
+                    floating,
+                });
             }
         }
     }

@@ -38,7 +38,10 @@ pub fn enclosed<S: Scalar, const K: usize>(
     enclosure_values(mode, &coeffs, w, &mut vals);
     match mode {
         Enclosure::Bernstein => {
-            let scale = [lo, hi].iter().filter(|b| b.is_finite()).fold(1.0f64, |m, b| m.max(b.abs()));
+            let scale = [lo, hi]
+                .iter()
+                .filter(|b| b.is_finite())
+                .fold(1.0f64, |m, b| m.max(b.abs()));
             let mu = margin(&c.value, w, scale);
             if hi.is_finite() {
                 for v in &vals {

@@ -20,12 +20,20 @@ pub fn friction_cone<T: Scalar>(f: &Vec3<T>, mu: f64) -> T {
 
 /// The force scale of phase `j`'s contact points: weight / number of points.
 pub fn reference_force(r: &Resolved, j: usize) -> f64 {
-    let points: usize = r.phase_contacts[j].iter().map(|&c| r.contacts[c].points.len()).sum();
+    let points: usize = r.phase_contacts[j]
+        .iter()
+        .map(|&c| r.contacts[c].points.len())
+        .sum();
     r.model.total_mass() * r.model.gravity.norm() / points.max(1) as f64
 }
 
 /// Appends one quantity per contact point of phase `j` (scaled by `1 / F_ref^2`).
-pub fn friction_cones<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>, out: &mut Vec<Continuous<T>>) {
+pub fn friction_cones<T: Scalar>(
+    r: &Resolved,
+    j: usize,
+    q: &Quantities<T>,
+    out: &mut Vec<Continuous<T>>,
+) {
     let inv = 1.0 / reference_force(r, j).powi(2).max(f64::MIN_POSITIVE);
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let mu = r.contacts[c].mu;

@@ -25,7 +25,12 @@ pub struct LimitRow {
 }
 
 /// All control-point limit rows at the given control points.
-pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlValues) -> Vec<LimitRow> {
+pub fn limit_rows(
+    r: &Resolved,
+    layout: &Layout,
+    deps: &CtrlDeps,
+    ctrl: &CtrlValues,
+) -> Vec<LimitRow> {
     let mut rows = Vec::new();
     let base = r.model.base.ndof();
     for (i, joint) in r.model.joints.iter().enumerate() {
@@ -38,7 +43,15 @@ pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlVal
                         continue; // a variable bound does it
                     }
                     rows.push(LimitRow {
-                        info: RowInfo { family: Family::PositionLimit, phase: j, interval: None, item: d, index: c, lower, upper },
+                        info: RowInfo {
+                            family: Family::PositionLimit,
+                            phase: j,
+                            interval: None,
+                            item: d,
+                            index: c,
+                            lower,
+                            upper,
+                        },
                         value: ctrl.value[d][j][c],
                         deps: deps.deps[d][j][c].clone(),
                         grad: ctrl.grad[d][j][c].clone(),
@@ -50,7 +63,8 @@ pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlVal
                 let t = ctrl.durations[j];
                 for c in 0..layout.n_ctrl(j) - 1 {
                     // Q = k (P_{c+1} - P_c) / T with k = 3 n / (u_{c+4} - u_{c+1}) in knot units.
-                    let k = 3.0 * layout.spans[j] as f64 / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1));
+                    let k = 3.0 * layout.spans[j] as f64
+                        / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1));
                     let (p0, p1) = (ctrl.value[d][j][c], ctrl.value[d][j][c + 1]);
                     let value = k * (p1 - p0) / t;
                     let mut acc: Vec<(usize, f64)> = Vec::new();
@@ -75,7 +89,15 @@ pub fn limit_rows(r: &Resolved, layout: &Layout, deps: &CtrlDeps, ctrl: &CtrlVal
                         }
                     }
                     rows.push(LimitRow {
-                        info: RowInfo { family: Family::VelocityLimit, phase: j, interval: None, item: d, index: c, lower: -vmax, upper: vmax },
+                        info: RowInfo {
+                            family: Family::VelocityLimit,
+                            phase: j,
+                            interval: None,
+                            item: d,
+                            index: c,
+                            lower: -vmax,
+                            upper: vmax,
+                        },
                         value,
                         deps: dv,
                         grad: gv,

@@ -8,7 +8,12 @@ use crate::problem::Resolved;
 use mcmotion_core::Scalar;
 
 /// Appends one quantity per bound active in phase `j`.
-pub fn quantity_bounds<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>, out: &mut Vec<Continuous<T>>) {
+pub fn quantity_bounds<T: Scalar>(
+    r: &Resolved,
+    j: usize,
+    q: &Quantities<T>,
+    out: &mut Vec<Continuous<T>>,
+) {
     for (k, b) in phase_bounds(r, j).into_iter().enumerate() {
         let rb = &r.bounds[b];
         out.push(Continuous {

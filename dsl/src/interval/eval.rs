@@ -3,7 +3,7 @@
 //! parameters (4 control points per dof, the phase duration, the phase's betas).
 
 use super::quantities::{quantities, EvalFailure};
-use crate::constraints::{continuous, contact_rows, discrete_rows, enclosed, Family, RowInfo};
+use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Family, RowInfo};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 use mcmotion_core::bspline::{span_poly_centred, SpanMatrix};
@@ -54,19 +54,37 @@ pub fn evaluate<S: Scalar, const K: usize>(
     let mut polys = Vec::with_capacity(nv);
     for d in 0..nv {
         let p = span_poly_centred(span, &input.ctrl[d], &h);
-        q.push(Jet::<S, K>::from_fn(|i| p.q.get(i).cloned().unwrap_or_else(S::zero)));
-        qd.push(Jet::<S, K>::from_fn(|i| p.dq.get(i).cloned().unwrap_or_else(S::zero)));
-        qdd.push(Jet::<S, K>::from_fn(|i| p.ddq.get(i).cloned().unwrap_or_else(S::zero)));
+        q.push(Jet::<S, K>::from_fn(|i| {
+            p.q.get(i).cloned().unwrap_or_else(S::zero)
+        }));
+        qd.push(Jet::<S, K>::from_fn(|i| {
+            p.dq.get(i).cloned().unwrap_or_else(S::zero)
+        }));
+        qdd.push(Jet::<S, K>::from_fn(|i| {
+            p.ddq.get(i).cloned().unwrap_or_else(S::zero)
+        }));
         jerk.push(p.jerk());
         polys.push(p);
     }
-    let betas: Vec<Jet<S, K>> = input.betas.iter().map(|b| Jet::constant(b.clone())).collect();
+    let betas: Vec<Jet<S, K>> = input
+        .betas
+        .iter()
+        .map(|b| Jet::constant(b.clone()))
+        .collect();
     let qty = quantities(r, j, &q, &qd, &qdd, &betas)?;
 
     let mut values = Vec::new();
     let mut info = Vec::new();
     let mut floating = Vec::new();
-    let row = |family, item, index, lower, upper| RowInfo { family, phase: j, interval: Some(k), item, index, lower, upper };
+    let row = |family, item, index, lower, upper| RowInfo {
+        family,
+        phase: j,
+        interval: Some(k),
+        item,
+        index,
+        lower,
+        upper,
+    };
     let mut enc = Vec::new();
     for c in continuous(r, j, &qty) {
         enc.clear();
@@ -114,5 +132,10 @@ pub fn evaluate<S: Scalar, const K: usize>(
             cost.add_scaled_assign(&jk.sq().mul_ref(&two_w), cw.c);
         }
     }
-    Ok(IntervalRows { values, info, floating, cost })
+    Ok(IntervalRows {
+        values,
+        info,
+        floating,
+        cost,
+    })
 }

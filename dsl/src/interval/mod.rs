@@ -2,5 +2,5 @@
 //! kinematics, dynamics, contact forces and torques as Taylor series.
 
 pub mod contact_forces;
-pub mod quantities;
 pub mod eval;
+pub mod quantities;

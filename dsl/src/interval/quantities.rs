@@ -48,7 +48,9 @@ pub fn rpy_of<T: Scalar>(r: &Mat3<T>) -> [T; 3] {
 
 /// Bounds of `r` active in phase `j`, as indices into `r.bounds`.
 pub fn phase_bounds(r: &Resolved, j: usize) -> Vec<usize> {
-    (0..r.bounds.len()).filter(|&b| r.bounds[b].phases.contains(&j)).collect()
+    (0..r.bounds.len())
+        .filter(|&b| r.bounds[b].phases.contains(&j))
+        .collect()
 }
 
 /// Evaluates phase `j`'s quantities at `q, qd, qdd` with force-distribution weights `betas`
@@ -71,7 +73,11 @@ pub fn quantities<T: Scalar>(
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let rc = &r.contacts[c];
         let rs = rc.surface_pose.rot;
-        let axes = [rs.column(0).into(), rs.column(1).into(), rs.column(2).into()];
+        let axes = [
+            rs.column(0).into(),
+            rs.column(1).into(),
+            rs.column(2).into(),
+        ];
         let inv_wn = T::one() / &betas[slot];
         let inv_wt = inv_wn.clone() * (1.0 / rc.alpha);
         let start = points.len();
@@ -86,7 +92,9 @@ pub fn quantities<T: Scalar>(
         slot_points.push(start..points.len());
         let (rot, pos) = kin.frame_pose(model, rc.frame);
         let rst = rs.transpose();
-        let p_rel = pos.sub(&Vec3::from_f64(&rc.surface_pose.trans)).rotated_by_f64(&rst);
+        let p_rel = pos
+            .sub(&Vec3::from_f64(&rc.surface_pose.trans))
+            .rotated_by_f64(&rst);
         let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
         let [x, y, z] = p_rel.0;
         contact_pose.push([x, y, z, roll, pitch, yaw]);
@@ -102,7 +110,11 @@ pub fn quantities<T: Scalar>(
             let fext: Vec<PointForce<T>> = r.phase_contacts[j]
                 .iter()
                 .enumerate()
-                .flat_map(|(slot, &c)| slot_points[slot].clone().map(move |i| (i, r.contacts[c].body)))
+                .flat_map(|(slot, &c)| {
+                    slot_points[slot]
+                        .clone()
+                        .map(move |i| (i, r.contacts[c].body))
+                })
                 .map(|(i, body)| PointForce {
                     body,
                     point: points[i].p.clone(),
@@ -129,7 +141,9 @@ pub fn quantities<T: Scalar>(
                 }
             }
             ResolvedQuantity::FramePosition(f, a) => kin.frame_pose(model, *f).1 .0[*a].clone(),
-            ResolvedQuantity::FrameOrientation(f, a) => rpy_of(&kin.frame_pose(model, *f).0)[*a].clone(),
+            ResolvedQuantity::FrameOrientation(f, a) => {
+                rpy_of(&kin.frame_pose(model, *f).0)[*a].clone()
+            }
             ResolvedQuantity::Com(a) => center_of_mass(model, &kin).0 .0[*a].clone(),
             ResolvedQuantity::Dof(d) => q[*d].clone(),
         };

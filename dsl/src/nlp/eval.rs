@@ -49,11 +49,22 @@ pub fn interval_rows<S: Scalar>(
 }
 
 /// The f64 local parameters of interval `ip` at `x`.
-pub fn interval_input(layout: &Layout, cv: &CtrlValues, j: usize, k: usize, x: &[f64]) -> IntervalInput<f64> {
+pub fn interval_input(
+    layout: &Layout,
+    cv: &CtrlValues,
+    j: usize,
+    k: usize,
+    x: &[f64],
+) -> IntervalInput<f64> {
     IntervalInput {
-        ctrl: (0..layout.nv).map(|d| std::array::from_fn(|s| cv.value[d][j][k + s])).collect(),
+        ctrl: (0..layout.nv)
+            .map(|d| std::array::from_fn(|s| cv.value[d][j][k + s]))
+            .collect(),
         duration: cv.durations[j],
-        betas: layout.beta[j].iter().map(|b| b.map_or(1.0, |v| x[v])).collect(),
+        betas: layout.beta[j]
+            .iter()
+            .map(|b| b.map_or(1.0, |v| x[v]))
+            .collect(),
     }
 }
 
@@ -62,9 +73,19 @@ fn dual_input(v: &IntervalInput<f64>) -> IntervalInput<DualDVec64> {
     let nv = v.ctrl.len();
     let p = 4 * nv + 1 + v.betas.len();
     IntervalInput {
-        ctrl: v.ctrl.iter().enumerate().map(|(d, c)| std::array::from_fn(|s| dual_variable(c[s], p, 4 * d + s))).collect(),
+        ctrl: v
+            .ctrl
+            .iter()
+            .enumerate()
+            .map(|(d, c)| std::array::from_fn(|s| dual_variable(c[s], p, 4 * d + s)))
+            .collect(),
         duration: dual_variable(v.duration, p, 4 * nv),
-        betas: v.betas.iter().enumerate().map(|(i, b)| dual_variable(*b, p, 4 * nv + 1 + i)).collect(),
+        betas: v
+            .betas
+            .iter()
+            .enumerate()
+            .map(|(i, b)| dual_variable(*b, p, 4 * nv + 1 + i))
+            .collect(),
     }
 }
 
@@ -100,7 +121,15 @@ struct Block {
     cost_grad: Vec<f64>,
 }
 
-fn block(r: &Resolved, layout: &Layout, plan: &Plan, ip: &IntervalPlan, cv: &CtrlValues, x: &[f64], derivatives: bool) -> Result<Block, EvalFailure> {
+fn block(
+    r: &Resolved,
+    layout: &Layout,
+    plan: &Plan,
+    ip: &IntervalPlan,
+    cv: &CtrlValues,
+    x: &[f64],
+    derivatives: bool,
+) -> Result<Block, EvalFailure> {
     let (j, k) = (ip.phase, ip.span);
     let span = &plan.span_matrices[j][k];
     let input = interval_input(layout, cv, j, k, x);
@@ -114,13 +143,22 @@ fn block(r: &Resolved, layout: &Layout, plan: &Plan, ip: &IntervalPlan, cv: &Ctr
         }
         let mut cg = vec![0.0; nd];
         chain(ip, cv, &dual_gradient(&rows.cost, p), &mut cg);
-        (rows.values.iter().map(|v| v.re).collect::<Vec<f64>>(), jac, rows.cost.re, cg)
+        (
+            rows.values.iter().map(|v| v.re).collect::<Vec<f64>>(),
+            jac,
+            rows.cost.re,
+            cg,
+        )
     } else {
         let rows = interval_rows(r, layout, j, k, span, &input)?;
         (rows.values, vec![], rows.cost, vec![])
     };
     if values.len() != ip.info.len() {
-        return Err(EvalFailure(format!("interval {k} of phase {j}: {} rows, expected {}", values.len(), ip.info.len())));
+        return Err(EvalFailure(format!(
+            "interval {k} of phase {j}: {} rows, expected {}",
+            values.len(),
+            ip.info.len()
+        )));
     }
     let mut jac = jac;
     for &(row, pos) in &ip.floating {
@@ -129,11 +167,22 @@ fn block(r: &Resolved, layout: &Layout, plan: &Plan, ip: &IntervalPlan, cv: &Ctr
             jac[row * nd + pos] -= 1.0;
         }
     }
-    Ok(Block { values, jac, cost, cost_grad })
+    Ok(Block {
+        values,
+        jac,
+        cost,
+        cost_grad,
+    })
 }
 
 /// Evaluates the program at `x`; with `derivatives`, also the gradient and the Jacobian.
-pub fn evaluate(r: &Resolved, layout: &Layout, plan: &Plan, x: &[f64], derivatives: bool) -> Result<Evaluation, EvalFailure> {
+pub fn evaluate(
+    r: &Resolved,
+    layout: &Layout,
+    plan: &Plan,
+    x: &[f64],
+    derivatives: bool,
+) -> Result<Evaluation, EvalFailure> {
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         return Err(EvalFailure(format!("x[{i}] = {} is not finite", x[i])));
     }
@@ -169,10 +218,20 @@ pub fn evaluate(r: &Resolved, layout: &Layout, plan: &Plan, x: &[f64], derivativ
         }
     }
     if !objective.is_finite() {
-        return Err(EvalFailure(format!("the objective is not finite ({objective})")));
+        return Err(EvalFailure(format!(
+            "the objective is not finite ({objective})"
+        )));
     }
     if let Some(i) = g.iter().position(|v| !v.is_finite()) {
-        return Err(EvalFailure(format!("constraint row {i} is not finite ({})", g[i])));
+        return Err(EvalFailure(format!(
+            "constraint row {i} is not finite ({})",
+            g[i]
+        )));
     }
-    Ok(Evaluation { objective, g, grad, jac })
+    Ok(Evaluation {
+        objective,
+        g,
+        grad,
+        jac,
+    })
 }

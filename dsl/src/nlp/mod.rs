@@ -38,12 +38,18 @@ impl Transcription {
                 interval_rows(r, l, j, k, &plan.span_matrices[j][k], &input)
             })?
         };
-        Ok(Transcription { resolved: Arc::new(resolved), layout, start, plan })
+        Ok(Transcription {
+            resolved: Arc::new(resolved),
+            layout,
+            start,
+            plan,
+        })
     }
 
     /// Evaluates at `x`.
     pub fn evaluate(&self, x: &[f64], derivatives: bool) -> Result<Evaluation, EvalError> {
-        evaluate(&self.resolved, &self.layout, &self.plan, x, derivatives).map_err(|e| EvalError::new(e.0))
+        evaluate(&self.resolved, &self.layout, &self.plan, x, derivatives)
+            .map_err(|e| EvalError::new(e.0))
     }
 }
 
@@ -106,7 +112,12 @@ impl Nlp for MotionNlp {
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
         self.t.plan.jacobian_structure()
     }
-    fn jacobian_values(&mut self, x: &[f64], _new_x: bool, vals: &mut [f64]) -> Result<(), EvalError> {
+    fn jacobian_values(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        vals: &mut [f64],
+    ) -> Result<(), EvalError> {
         vals.copy_from_slice(self.eval(x, true)?.jac.as_ref().expect("with derivatives"));
         Ok(())
     }

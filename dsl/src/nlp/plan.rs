@@ -54,7 +54,8 @@ pub struct Plan {
 }
 
 fn position(deps: &[usize], v: usize) -> usize {
-    deps.binary_search(&v).expect("variable in the interval's dependency set")
+    deps.binary_search(&v)
+        .expect("variable in the interval's dependency set")
 }
 
 impl Plan {
@@ -76,7 +77,11 @@ impl Plan {
                 Duration::Free { init, .. } => init,
             })
             .collect();
-        let span_matrices = layout.spans.iter().map(|&n| ClampedCubic::new(n).centred_span_matrices()).collect();
+        let span_matrices = layout
+            .spans
+            .iter()
+            .map(|&n| ClampedCubic::new(n).centred_span_matrices())
+            .collect();
         let mut plan = Plan {
             intervals: vec![],
             limits: vec![],
@@ -103,10 +108,20 @@ impl Plan {
                 deps.sort_unstable();
                 deps.dedup();
                 let ctrl_pos = (0..nv)
-                    .map(|d| std::array::from_fn(|s| plan.ctrl_deps.deps[d][j][k + s].iter().map(|&v| position(&deps, v)).collect()))
+                    .map(|d| {
+                        std::array::from_fn(|s| {
+                            plan.ctrl_deps.deps[d][j][k + s]
+                                .iter()
+                                .map(|&v| position(&deps, v))
+                                .collect()
+                        })
+                    })
                     .collect();
                 let t_pos = layout.duration[j].map(|v| position(&deps, v));
-                let beta_pos = layout.beta[j].iter().map(|b| b.map(|v| position(&deps, v))).collect();
+                let beta_pos = layout.beta[j]
+                    .iter()
+                    .map(|b| b.map(|v| position(&deps, v)))
+                    .collect();
                 plan.intervals.push(IntervalPlan {
                     phase: j,
                     span: k,
@@ -123,11 +138,16 @@ impl Plan {
         let mut row = 0;
         for i in 0..plan.intervals.len() {
             let (j, k) = (plan.intervals[i].phase, plan.intervals[i].span);
-            let rows = first(&plan, j, k).map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
+            let rows = first(&plan, j, k)
+                .map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
             let ip = &mut plan.intervals[i];
             ip.row_start = row;
             row += rows.info.len();
-            ip.floating = rows.floating.iter().map(|&(rw, v)| (rw, position(&ip.deps, v))).collect();
+            ip.floating = rows
+                .floating
+                .iter()
+                .map(|&(rw, v)| (rw, position(&ip.deps, v)))
+                .collect();
             ip.info = rows.info;
             plan.nnz += ip.info.len() * ip.deps.len();
         }
@@ -157,7 +177,11 @@ impl Plan {
 
     /// Every row's origin and bounds, in row order.
     pub fn rows(&self) -> Vec<RowInfo> {
-        let mut v: Vec<RowInfo> = self.intervals.iter().flat_map(|ip| ip.info.iter().copied()).collect();
+        let mut v: Vec<RowInfo> = self
+            .intervals
+            .iter()
+            .flat_map(|ip| ip.info.iter().copied())
+            .collect();
         v.extend(self.limits.iter().map(|(i, _)| *i));
         v
     }

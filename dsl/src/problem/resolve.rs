@@ -168,7 +168,9 @@ fn check_options(o: &Options) -> Result<(), ProblemError> {
         )));
     }
     if !(finite(|| "contact tolerance".to_string(), o.contact_tolerance)? >= 0.0) {
-        return Err(ProblemError::Invalid("the contact tolerance must not be negative".into()));
+        return Err(ProblemError::Invalid(
+            "the contact tolerance must not be negative".into(),
+        ));
     }
     if let Enclosure::Grid(0) = o.enclosure {
         return Err(ProblemError::Invalid("Grid(0) has no sample".into()));
@@ -282,7 +284,10 @@ fn check_stance(phase: &str, pts: &[Vector3<f64>]) -> Result<(), ProblemError> {
 
 fn check_posture(what: &str, q: &[f64], nv: usize) -> Result<(), ProblemError> {
     if q.len() != nv {
-        return Err(ProblemError::Invalid(format!("{what} has {} values, the model has {nv} dofs", q.len())));
+        return Err(ProblemError::Invalid(format!(
+            "{what} has {} values, the model has {nv} dofs",
+            q.len()
+        )));
     }
     for (k, v) in q.iter().enumerate() {
         finite(|| format!("{what}[{k}]"), *v)?;

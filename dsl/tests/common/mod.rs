@@ -47,13 +47,46 @@ pub fn biped_weight_shift(intervals: usize) -> Problem {
     let mut p = Problem::new(m);
     p.named("biped_weight_shift")
         .surface(Surface::ground(0.7))
-        .contact(Contact::new("left", "l_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08)).at([l[0], l[1], 0.0], [0.0; 3]))
-        .contact(Contact::new("right", "r_sole", "ground", Contact::rectangle([0.0; 3], 0.16, 0.08)).at([r[0], r[1], 0.0], [0.0; 3]))
-        .phase(Phase::new("shift", Duration::free(0.6, 2.0), intervals, &["left", "right"]))
-        .constrain(ConstraintSpec::Rest { at: At::Start("shift".into()) })
-        .constrain(ConstraintSpec::Rest { at: At::End("shift".into()) })
-        .constrain(ConstraintSpec::FrameAt { at: At::Start("shift".into()), frame: "torso".into(), position: [Some(q0[0]), Some(q0[1]), None] })
-        .constrain(ConstraintSpec::FrameAt { at: At::End("shift".into()), frame: "torso".into(), position: [None, Some(0.6 * l[1]), None] })
+        .contact(
+            Contact::new(
+                "left",
+                "l_sole",
+                "ground",
+                Contact::rectangle([0.0; 3], 0.16, 0.08),
+            )
+            .at([l[0], l[1], 0.0], [0.0; 3]),
+        )
+        .contact(
+            Contact::new(
+                "right",
+                "r_sole",
+                "ground",
+                Contact::rectangle([0.0; 3], 0.16, 0.08),
+            )
+            .at([r[0], r[1], 0.0], [0.0; 3]),
+        )
+        .phase(Phase::new(
+            "shift",
+            Duration::free(0.6, 2.0),
+            intervals,
+            &["left", "right"],
+        ))
+        .constrain(ConstraintSpec::Rest {
+            at: At::Start("shift".into()),
+        })
+        .constrain(ConstraintSpec::Rest {
+            at: At::End("shift".into()),
+        })
+        .constrain(ConstraintSpec::FrameAt {
+            at: At::Start("shift".into()),
+            frame: "torso".into(),
+            position: [Some(q0[0]), Some(q0[1]), None],
+        })
+        .constrain(ConstraintSpec::FrameAt {
+            at: At::End("shift".into()),
+            frame: "torso".into(),
+            position: [None, Some(0.6 * l[1]), None],
+        })
         .initial_posture(q0);
     p
 }
