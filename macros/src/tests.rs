@@ -11,9 +11,13 @@ fn manifest() -> &'static Path {
 /// The expansion as formatted Rust, with the machine's path replaced by `$CARGO_MANIFEST_DIR`.
 fn expand_pretty(input: proc_macro2::TokenStream) -> String {
     let tokens = crate::run(input, manifest()).expect("the spec is valid");
-    let file: syn::File =
-        syn::parse2(quote!(fn expansion() -> ::mcmotion::problem::Problem #tokens)).unwrap();
-    prettyplease::unparse(&file).replace(env!("CARGO_MANIFEST_DIR"), "$CARGO_MANIFEST_DIR")
+    // Replace the path before formatting: line breaking must not depend on where the
+    // checkout lives.
+    let src = quote!(fn expansion() -> ::mcmotion::problem::Problem #tokens)
+        .to_string()
+        .replace(env!("CARGO_MANIFEST_DIR"), "$CARGO_MANIFEST_DIR");
+    let file: syn::File = syn::parse_str(&src).unwrap();
+    prettyplease::unparse(&file)
 }
 
 fn error(input: proc_macro2::TokenStream) -> String {

@@ -1,0 +1,98 @@
+//! Shared pieces of the paper examples: the HRP-2-class humanoid, its standing posture, the
+//! solve-and-report routine.
+#![allow(dead_code)]
+
+use mcmotion::output::write_results;
+use mcmotion::problem::Problem;
+use mcmotion::solve::{solve, Solution, SolveSettings};
+use mcmotion_core::dynamics::forward_kinematics;
+use mcmotion_core::{BaseKind, Model};
+use std::path::{Path, PathBuf};
+
+/// Repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The HRP-2-class humanoid (`examples/robots/hrp2c.urdf`, 36 dofs with the free-flyer).
+pub fn hrp2c() -> Model {
+    Model::from_urdf_file(root().join("examples/robots/hrp2c.urdf"), BaseKind::FreeFlyer).expect("hrp2c.urdf")
+}
+
+/// Standing with knees slightly bent, arms a little apart, soles flat on z = 0.
+pub fn standing(m: &Model) -> Vec<f64> {
+    let mut q = vec![0.0; m.nv()];
+    let mut set = |name: &str, v: f64| q[m.dof_id(name).expect("dof")] = v;
+    for leg in ["LLEG", "RLEG"] {
+        set(&format!("{leg}_JOINT2"), -0.35);
+        set(&format!("{leg}_JOINT3"), 0.7);
+        set(&format!("{leg}_JOINT4"), -0.35);
+    }
+    set("LARM_JOINT1", 0.15);
+    set("RARM_JOINT1", -0.15);
+    set("LARM_JOINT3", -0.3);
+    set("RARM_JOINT3", -0.3);
+    let z = frame(m, &q, "l_sole")[2];
+    q[2] = -z;
+    q
+}
+
+/// World position of a frame at posture `q`.
+pub fn frame(m: &Model, q: &[f64], name: &str) -> [f64; 3] {
+    let kin = forward_kinematics(m, q);
+    let p = kin.frame_pose(m, m.frame_id(name).expect("frame")).1.re();
+    [p.x, p.y, p.z]
+}
+
+/// Solves with progress lines (unless `--quiet`), prints the result table, writes
+/// `out/<name>/`, and returns the solution.
+pub fn run(p: &Problem, name: &str) -> Solution {
+    let quiet = std::env::args().any(|a| a == "--quiet");
+    let settings = SolveSettings { progress: !quiet, ..SolveSettings::default() };
+    let sol = match solve(p, &settings) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            std::process::exit(2);
+        }
+    };
+    print_table(name, &sol);
+    let dir = root().join("out").join(name);
+    match write_results(&dir, &sol, 0.01) {
+        Ok(_) => println!("results written to {}", display(&dir)),
+        Err(e) => eprintln!("{name}: {e}"),
+    }
+    sol
+}
+
+fn display(p: &Path) -> String {
+    p.canonicalize().unwrap_or_else(|_| p.to_path_buf()).display().to_string()
+}
+
+/// The result table every example prints.
+pub fn print_table(name: &str, sol: &Solution) {
+    let t = &sol.transcription;
+    println!("\n== {name} ==");
+    println!("variables {}  constraints {}  jacobian non-zeros {}  intervals {}", t.layout.n, t.plan.m, t.plan.nnz, t.plan.intervals.len());
+    println!("ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}", sol.status, sol.iterations, sol.solve_time, sol.objective);
+    for (j, ph) in sol.trajectory.phases.iter().enumerate() {
+        println!("phase {:10} starts {:6.3} s  lasts {:6.3} s", t.resolved.phases[j].name, ph.start, ph.duration);
+    }
+    for f in &sol.floating {
+        println!("floating {} {} = {:.4} (bounds {} .. {})", f.contact, f.component, f.value, f.lower, f.upper);
+    }
+    println!("verifier ({} samples per interval): worst violation per family (<= 0 holds):", sol.report.samples_per_interval);
+    for f in &sol.report.families {
+        let at = f.at.as_ref().map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item)).unwrap_or_default();
+        println!("  {:24} {:>12.3e}{at}", f.family, f.worst);
+    }
+    for d in &sol.report.drift {
+        println!("  drift {:10} in {:10} {:8.3} mm", d.contact, d.phase, d.max_mm);
+    }
+    if !sol.worst_rows.is_empty() {
+        println!("worst violated rows at the returned point:");
+        for v in &sol.worst_rows {
+            println!("  {:.3e}  {}", v.amount, v.what);
+        }
+    }
+}
