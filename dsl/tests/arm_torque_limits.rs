@@ -88,6 +88,15 @@ fn bernstein_holds_torque_limits_everywhere_and_a_grid_does_not() {
         torque(&b)
     );
 
+    // The paper's mode (extrema of the Taylor polynomial, no margin) solves the same problem.
+    let e = solve(&arm(Enclosure::Extrema), &settings).unwrap();
+    assert!(e.succeeded(), "Extrema solve: {:?}", e.status);
+    assert!(
+        torque(&e) < 1e-2,
+        "Extrema: verified worst torque violation {}",
+        torque(&e)
+    );
+
     let g = solve(&arm(Enclosure::Grid(3)), &settings).unwrap();
     assert!(g.succeeded(), "Grid solve: {:?}", g.status);
     assert!(

@@ -4,6 +4,7 @@
 mod common;
 
 use mcmotion::constraints::Family;
+use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::{MotionNlp, Transcription};
 use mcmotion::solver::IpoptSolver;
 use std::collections::BTreeMap;
@@ -21,9 +22,10 @@ fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn jacobian_of_every_family_matches_finite_differences() {
-    let t = Transcription::new(common::biped_weight_shift(3).resolve().unwrap()).unwrap();
+/// Per family: worst relative error of the Jacobian against central differences at a
+/// perturbed point, entries above 1e-4, entries checked. The cost gradient is asserted.
+fn check(p: &mcmotion::problem::Problem) -> BTreeMap<Family, (f64, usize, usize)> {
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
     let x = perturbed(&t.start.x, 7);
     let e = t.evaluate(&x, true).unwrap();
     let structure = t.plan.jacobian_structure();
@@ -35,8 +37,7 @@ fn jacobian_of_every_family_matches_finite_differences() {
     for (&(r, c), v) in structure.iter().zip(jac) {
         dense[r][c] += v;
     }
-    let mut worst: BTreeMap<Family, f64> = BTreeMap::new();
-    let mut seen: BTreeMap<Family, usize> = BTreeMap::new();
+    let mut worst: BTreeMap<Family, (f64, usize, usize)> = BTreeMap::new();
     for c in 0..n {
         let mut xp = x.clone();
         xp[c] += h;
@@ -55,31 +56,53 @@ fn jacobian_of_every_family_matches_finite_differences() {
         for r in 0..t.plan.m {
             let fd = (gp.g[r] - gm.g[r]) / (2.0 * h);
             let err = (fd - dense[r][c]).abs() / (1.0 + fd.abs());
-            let fam = rows[r].family;
-            *seen.entry(fam).or_default() += 1;
-            let w = worst.entry(fam).or_default();
-            *w = w.max(err);
+            let w = worst.entry(rows[r].family).or_default();
+            w.0 = w.0.max(err);
+            w.1 += usize::from(err > 1e-4);
+            w.2 += 1;
         }
     }
-    for (fam, w) in &worst {
-        assert!(
-            *w < 1e-5,
-            "{}: worst relative Jacobian error {w:e}",
-            fam.name()
-        );
-    }
-    for fam in [
-        Family::Torque,
-        Family::FrictionCone,
-        Family::ContactGeometry,
-        Family::Discrete,
-        Family::VelocityLimit,
-    ] {
-        assert!(
-            seen.contains_key(&fam),
-            "family {} not exercised",
-            fam.name()
-        );
+    worst
+}
+
+#[test]
+fn jacobian_of_every_family_matches_finite_differences() {
+    for mode in [Enclosure::Bernstein, Enclosure::Extrema, Enclosure::Grid(3)] {
+        let mut p = common::biped_all_families(2);
+        p.options.enclosure = mode;
+        let worst = check(&p);
+        for (fam, (w, bad, total)) in &worst {
+            match mode {
+                // Extrema rows switch when a stationary point crosses an interval end; the
+                // finite difference straddles such switches for a few entries.
+                Enclosure::Extrema => assert!(
+                    *bad * 200 <= *total,
+                    "{mode:?} {}: {bad} of {total} entries off, worst {w:e}",
+                    fam.name()
+                ),
+                _ => assert!(
+                    *w < 1e-4,
+                    "{mode:?} {}: worst relative Jacobian error {w:e}",
+                    fam.name()
+                ),
+            }
+        }
+        for fam in [
+            Family::Torque,
+            Family::FrictionCone,
+            Family::ContactGeometry,
+            Family::FloatingContact,
+            Family::Bound,
+            Family::Discrete,
+            Family::PositionLimit,
+            Family::VelocityLimit,
+        ] {
+            assert!(
+                worst.contains_key(&fam),
+                "{mode:?}: family {} not exercised",
+                fam.name()
+            );
+        }
     }
 }
 

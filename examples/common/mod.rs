@@ -16,7 +16,11 @@ pub fn root() -> PathBuf {
 
 /// The HRP-2-class humanoid (`examples/robots/hrp2c.urdf`, 36 dofs with the free-flyer).
 pub fn hrp2c() -> Model {
-    Model::from_urdf_file(root().join("examples/robots/hrp2c.urdf"), BaseKind::FreeFlyer).expect("hrp2c.urdf")
+    Model::from_urdf_file(
+        root().join("examples/robots/hrp2c.urdf"),
+        BaseKind::FreeFlyer,
+    )
+    .expect("hrp2c.urdf")
 }
 
 /// Standing with knees slightly bent, arms a little apart, soles flat on z = 0.
@@ -48,7 +52,10 @@ pub fn frame(m: &Model, q: &[f64], name: &str) -> [f64; 3] {
 /// `out/<name>/`, and returns the solution.
 pub fn run(p: &Problem, name: &str) -> Solution {
     let quiet = std::env::args().any(|a| a == "--quiet");
-    let settings = SolveSettings { progress: !quiet, ..SolveSettings::default() };
+    let settings = SolveSettings {
+        progress: !quiet,
+        ..SolveSettings::default()
+    };
     let sol = match solve(p, &settings) {
         Ok(s) => s,
         Err(e) => {
@@ -66,28 +73,55 @@ pub fn run(p: &Problem, name: &str) -> Solution {
 }
 
 fn display(p: &Path) -> String {
-    p.canonicalize().unwrap_or_else(|_| p.to_path_buf()).display().to_string()
+    p.canonicalize()
+        .unwrap_or_else(|_| p.to_path_buf())
+        .display()
+        .to_string()
 }
 
 /// The result table every example prints.
 pub fn print_table(name: &str, sol: &Solution) {
     let t = &sol.transcription;
     println!("\n== {name} ==");
-    println!("variables {}  constraints {}  jacobian non-zeros {}  intervals {}", t.layout.n, t.plan.m, t.plan.nnz, t.plan.intervals.len());
-    println!("ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}", sol.status, sol.iterations, sol.solve_time, sol.objective);
+    println!(
+        "variables {}  constraints {}  jacobian non-zeros {}  intervals {}",
+        t.layout.n,
+        t.plan.m,
+        t.plan.nnz,
+        t.plan.intervals.len()
+    );
+    println!(
+        "ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}",
+        sol.status, sol.iterations, sol.solve_time, sol.objective
+    );
     for (j, ph) in sol.trajectory.phases.iter().enumerate() {
-        println!("phase {:10} starts {:6.3} s  lasts {:6.3} s", t.resolved.phases[j].name, ph.start, ph.duration);
+        println!(
+            "phase {:10} starts {:6.3} s  lasts {:6.3} s",
+            t.resolved.phases[j].name, ph.start, ph.duration
+        );
     }
     for f in &sol.floating {
-        println!("floating {} {} = {:.4} (bounds {} .. {})", f.contact, f.component, f.value, f.lower, f.upper);
+        println!(
+            "floating {} {} = {:.4} (bounds {} .. {})",
+            f.contact, f.component, f.value, f.lower, f.upper
+        );
     }
-    println!("verifier ({} samples per interval): worst violation per family (<= 0 holds):", sol.report.samples_per_interval);
+    println!(
+        "verifier ({} samples per interval): worst violation per family (<= 0 holds):",
+        sol.report.samples_per_interval
+    );
     for f in &sol.report.families {
-        let at = f.at.as_ref().map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item)).unwrap_or_default();
+        let at =
+            f.at.as_ref()
+                .map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item))
+                .unwrap_or_default();
         println!("  {:24} {:>12.3e}{at}", f.family, f.worst);
     }
     for d in &sol.report.drift {
-        println!("  drift {:10} in {:10} {:8.3} mm", d.contact, d.phase, d.max_mm);
+        println!(
+            "  drift {:10} in {:10} {:8.3} mm",
+            d.contact, d.phase, d.max_mm
+        );
     }
     if !sol.worst_rows.is_empty() {
         println!("worst violated rows at the returned point:");

@@ -90,3 +90,57 @@ pub fn biped_weight_shift(intervals: usize) -> Problem {
         .initial_posture(q0);
     p
 }
+
+/// Two phases (C2 junction, computed control points) with every constraint family: a
+/// floating contact component, bounds on D2, the CoM, a frame orientation and a dof.
+pub fn biped_all_families(intervals: usize) -> Problem {
+    use mcmotion::problem::{Component, Quantity, Scope};
+    let mut p = biped_weight_shift(intervals);
+    p.phases[0].duration = Duration::Fixed(0.5);
+    p.phase(Phase::new(
+        "hold",
+        Duration::free(0.4, 1.5),
+        intervals,
+        &["left", "right"],
+    ));
+    p.constraints
+        .retain(|c| !matches!(c, ConstraintSpec::Rest { at: At::End(_) }));
+    p.contacts[1].target[0] = Component::Floating {
+        lower: -0.05,
+        upper: 0.05,
+        init: 0.01,
+    };
+    let weight = p.model.total_mass() * 9.81;
+    let bound = |quantity, lower, upper, scope| ConstraintSpec::Bound {
+        quantity,
+        lower,
+        upper,
+        scope,
+    };
+    p.constrain(bound(
+        Quantity::BaseWrench(5),
+        0.8 * weight,
+        1.2 * weight,
+        Scope::Phases(vec!["hold".into()]),
+    ))
+    .constrain(bound(Quantity::Com(2), 0.3, 0.6, Scope::All))
+    .constrain(bound(
+        Quantity::FrameOrientation {
+            frame: "torso".into(),
+            axis: 1,
+        },
+        -0.3,
+        0.3,
+        Scope::All,
+    ))
+    .constrain(bound(
+        Quantity::Dof("l_knee".into()),
+        0.0,
+        1.5,
+        Scope::Phases(vec!["shift".into()]),
+    ))
+    .constrain(ConstraintSpec::Rest {
+        at: At::End("hold".into()),
+    });
+    p
+}
