@@ -14,6 +14,7 @@ pub mod layout;
 pub mod nlp;
 pub mod output;
 pub mod problem;
+pub mod report;
 pub mod solve;
 pub mod solver;
 pub mod trajectory;
