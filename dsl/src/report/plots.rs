@@ -312,8 +312,13 @@ pub fn base_wrench_fz_svg(
     .map_err(plot_err(BASE_WRENCH_FZ))
 }
 
+/// Friction-cone usage above this is drawn at this value (a point with no normal force but
+/// a tangential one has infinite usage).
+pub const FRICTION_CLIP: f64 = 5.0;
+
 /// SVG: friction-cone usage of each contact, the largest over its points of
-/// `|F_t| / (mu F_z)` (1 is the cone's edge); undefined (a gap) while it is inactive.
+/// `|F_t| / (mu F_z)` (1 is the cone's edge, values are drawn at most [`FRICTION_CLIP`]);
+/// undefined (a gap) while the contact is inactive.
 pub fn friction_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
     let series: Vec<Series> = rec
         .contacts
@@ -339,7 +344,7 @@ pub fn friction_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
                     })
                     .fold(None, |m: Option<f64>, u| Some(m.map_or(u, |m| m.max(u))));
                 // A point with no normal force but a tangential one is off the chart.
-                (s.t, usage.map(|u| u.min(10.0)))
+                (s.t, usage.map(|u| u.min(FRICTION_CLIP)))
             })),
             colour: PALETTE[k % PALETTE.len()],
         })
@@ -349,7 +354,8 @@ pub fn friction_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
         label: "cone edge (1)".into(),
         colour: LIMIT,
     }];
-    time_chart(rec, FRICTION_TITLE, "usage (-)", &series, &refs, None).map_err(plot_err(FRICTION))
+    let y_desc = format!("usage (-), drawn at most {FRICTION_CLIP}");
+    time_chart(rec, FRICTION_TITLE, &y_desc, &series, &refs, None).map_err(plot_err(FRICTION))
 }
 
 /// SVG: small multiples, one panel per joint, of its torque divided by its effort limit

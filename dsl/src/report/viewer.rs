@@ -13,7 +13,7 @@
 //! - each environment surface with an extent as a box of that size below its frame
 //!   (centred in x and y), and the others as a grid patch in their plane;
 //! - every contact point (grey while its contact is inactive), and the force at each
-//!   active point as an arrow (the robot's weight m g is 0.4 m long).
+//!   active point as an arrow (the robot's weight m g would be 1 m long).
 //!
 //! The page plays the motion in a loop on load; it has play/pause, a time slider, a speed
 //! choice, orbit (drag), zoom (wheel) and a reset button. It reports in
@@ -277,7 +277,7 @@ fn scene(rec: &MotionRecord, model: &Model, shapes: Vec<Shape>) -> Result<Scene,
             .collect(),
         contacts: rec.contacts.iter().map(|c| c.name.clone()).collect(),
         points,
-        force_scale: if weight > 0.0 { 0.4 / weight } else { 0.01 },
+        force_scale: if weight > 0.0 { 1.0 / weight } else { 0.01 },
         bounds: [lo, hi],
     })
 }
