@@ -95,7 +95,11 @@ fn four_plots_are_written() {
     // Torques: one panel (caption) and one curve per joint.
     let torques = read(plots::TORQUES);
     for j in &model.joints {
-        assert!(torques.contains(&j.name), "torques.svg lacks joint `{}`", j.name);
+        assert!(
+            torques.contains(&j.name),
+            "torques.svg lacks joint `{}`",
+            j.name
+        );
     }
     let c = TORQUE_SERIES_COLOUR;
     let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
@@ -106,6 +110,113 @@ fn four_plots_are_written() {
         .count();
     assert_eq!(curves, model.joints.len(), "one torque curve per joint");
     if keep.is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// A made-up motion of hrp2c (30 joints, box and cylinder visuals): every joint swings and
+/// its torque follows as a fraction of its limit. No solve.
+fn hrp2c_record() -> (MotionRecord, Model) {
+    use mcmotion::output::{PhaseRecord, SampleRecord, SurfaceRecord};
+    use mcmotion::verify::VerifierReport;
+    let path = common::data().join("../../examples/robots/hrp2c.urdf");
+    let model = Model::from_urdf_file(path, mcmotion_core::BaseKind::FreeFlyer).unwrap();
+    let nv = model.nv();
+    let samples = (0..=50)
+        .map(|i| {
+            let t = i as f64 * 0.02;
+            let mut q = vec![0.0; nv];
+            let mut tau = vec![0.0; nv];
+            q[2] = 0.75;
+            for (k, j) in model.joints.iter().enumerate() {
+                let w = (k as f64 * 0.7 + 6.0 * t).sin();
+                q[j.idx_v] = 0.3 * w;
+                tau[j.idx_v] = w * (0.2 + 0.03 * k as f64) * j.limits.effort_limit().unwrap_or(1.0);
+            }
+            SampleRecord {
+                t,
+                phase: 0,
+                qd: vec![0.0; nv],
+                qdd: vec![0.0; nv],
+                q,
+                tau,
+                d2: Some([0.0, 0.0, 0.0, 0.0, 0.0, model.total_mass() * 9.81]),
+                forces: vec![],
+            }
+        })
+        .collect();
+    let rec = MotionRecord {
+        name: "hrp2c_wave".into(),
+        robot: model.name.clone(),
+        dof_names: model.dof_names(),
+        status: "synthetic".into(),
+        iterations: 0,
+        solve_time: 0.0,
+        objective: 0.0,
+        variables: 0,
+        constraints: 0,
+        jacobian_nonzeros: 0,
+        intervals: 1,
+        enclosure: String::new(),
+        phases: vec![PhaseRecord {
+            name: "wave".into(),
+            start: 0.0,
+            duration: 1.0,
+            intervals: 1,
+            contacts: vec![],
+        }],
+        contacts: vec![],
+        surfaces: vec![SurfaceRecord {
+            name: "block".into(),
+            translation: [0.4, 0.0, 0.3],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            extent: Some([0.3, 0.6, 0.3]),
+        }],
+        floating: vec![],
+        verifier: VerifierReport {
+            samples_per_interval: 0,
+            families: vec![],
+            drift: vec![],
+            balance_residual: 0.0,
+            cost: 0.0,
+        },
+        worst_rows: vec![],
+        samples,
+        x: vec![],
+    };
+    (rec, model)
+}
+
+#[test]
+fn torque_plot_of_thirty_joints_has_thirty_curves() {
+    let (rec, model) = hrp2c_record();
+    assert_eq!(model.joints.len(), 30);
+    let svg = plots::torques_svg(&rec, &model).unwrap();
+    let c = TORQUE_SERIES_COLOUR;
+    let stroke = format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
+    let curves = svg
+        .split("<polyline")
+        .skip(1)
+        .filter(|el| el.split("/>").next().unwrap_or("").contains(&stroke))
+        .count();
+    assert_eq!(curves, 30);
+    for j in &model.joints {
+        assert!(svg.contains(&j.name));
+    }
+    // No contacts and no bound: the other plots still come out.
+    let dir = std::env::var_os("MCMOTION_REPORT_DIR")
+        .map(|d| std::path::PathBuf::from(d).join("hrp2c"))
+        .unwrap_or_else(|| {
+            std::env::temp_dir().join(format!("mcmotion_report_hrp2c_{}", std::process::id()))
+        });
+    let paths = write_plots(&dir, &rec, &model, None).unwrap();
+    assert_eq!(paths.len(), 4);
+    let urdf = common::data().join("../../examples/robots/hrp2c.urdf");
+    mcmotion::report::write_viewer(&dir.join("viewer.html"), &rec, &model, Some(&urdf)).unwrap();
+    let robot = urdf_rs::read_file(&urdf).unwrap();
+    let shapes = mcmotion::report::viewer::shapes_from_urdf(&model, &robot);
+    assert!(shapes.iter().any(|s| s.kind == "cylinder"));
+    if std::env::var_os("MCMOTION_REPORT_DIR").is_none() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

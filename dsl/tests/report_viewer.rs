@@ -95,14 +95,20 @@ fn run_chromium(exe: &Path, page: &Path, profile: &Path, extra: &[String]) -> St
 
 /// The attributes of the `<div id="status" ...>` element of a dumped DOM.
 fn status_attributes(dom: &str) -> Vec<(String, String)> {
-    let start = dom.find("id=\"status\"").expect("status element in the DOM");
+    let start = dom
+        .find("id=\"status\"")
+        .expect("status element in the DOM");
     let open = dom[..start].rfind('<').unwrap();
     let end = open + dom[open..].find('>').unwrap();
     let tag = &dom[open..end];
     let mut out = Vec::new();
     let mut rest = tag;
     while let Some(eq) = rest.find("=\"") {
-        let name = rest[..eq].rsplit(char::is_whitespace).next().unwrap().to_string();
+        let name = rest[..eq]
+            .rsplit(char::is_whitespace)
+            .next()
+            .unwrap()
+            .to_string();
         let after = &rest[eq + 2..];
         let close = after.find('"').unwrap();
         out.push((name, after[..close].to_string()));
@@ -131,7 +137,10 @@ fn viewer_renders_the_motion_in_chromium() {
     let html = std::fs::read_to_string(&page).unwrap();
     // Self-contained: no external resource.
     for bad in ["<script src", "<link", "http://", "https://", "@import"] {
-        assert!(!html.contains(bad), "viewer.html refers to an outside resource ({bad})");
+        assert!(
+            !html.contains(bad),
+            "viewer.html refers to an outside resource ({bad})"
+        );
     }
     // Every link of the biped has a box visual.
     let robot = urdf_rs::read_file(&urdf).unwrap();
@@ -162,7 +171,10 @@ fn viewer_renders_the_motion_in_chromium() {
     };
     assert_eq!(num("data-samples"), rec.samples.len(), "{attrs:?}");
     assert!(num("data-frames-rendered") > 1, "{attrs:?}");
-    assert!(num("data-samples-shown") > 1, "played more than one sample: {attrs:?}");
+    assert!(
+        num("data-samples-shown") > 1,
+        "played more than one sample: {attrs:?}"
+    );
     assert!(num("data-sample") < rec.samples.len(), "{attrs:?}");
 
     let shot = dir.join("viewer.png");

@@ -376,11 +376,8 @@ fn torques_inner(rec: &MotionRecord, model: &Model) -> Result<String, String> {
     let (pw, ph) = (240u32, 150u32);
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(
-            &mut buf,
-            (pw * cols as u32, ph * rows as u32 + 40),
-        )
-        .into_drawing_area();
+        let root = SVGBackend::with_string(&mut buf, (pw * cols as u32, ph * rows as u32 + 40))
+            .into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let root = root
             .titled(

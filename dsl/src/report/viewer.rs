@@ -18,8 +18,12 @@
 //! The page plays the motion in a loop on load; it has play/pause, a time slider, a speed
 //! choice, orbit (drag), zoom (wheel) and a reset button. It reports in
 //! `<div id="status">`: `data-samples` (number of samples in the motion),
-//! `data-frames-rendered`, `data-sample` (last sample drawn), `data-samples-shown`
-//! (distinct samples drawn so far) and `data-error` (a script error, if any).
+//! `data-frames-rendered`, `data-sample` (last sample drawn) with its `data-time`,
+//! `data-samples-shown` (distinct samples drawn so far) and `data-error` (a script error,
+//! if any).
+//!
+//! Limits: faces are depth-sorted as wholes (painter's algorithm) and the environment is
+//! drawn before the robot, so a robot part behind a box can show through it.
 
 use crate::output::{write_atomic, MotionRecord};
 use crate::problem::ProblemError;
@@ -298,8 +302,8 @@ pub fn viewer_html(
 ) -> Result<String, ProblemError> {
     let shapes = urdf.map(|r| shapes_from_urdf(model, r)).unwrap_or_default();
     let scene = scene(rec, model, shapes)?;
-    let json = serde_json::to_string(&scene)
-        .map_err(|e| ProblemError::Invalid(format!("viewer: {e}")))?;
+    let json =
+        serde_json::to_string(&scene).map_err(|e| ProblemError::Invalid(format!("viewer: {e}")))?;
     // Inside <script>, "</" could close the element.
     let json = json.replace("</", "<\\/");
     let title = escape_html(&format!("{} ({})", rec.name, rec.robot));
