@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use mcmotion::output::write_results;
+use mcmotion::report;
 use mcmotion::problem::Problem;
 use mcmotion::solve::{solve, Solution, SolveSettings};
 use mcmotion_core::dynamics::forward_kinematics;
@@ -65,11 +66,21 @@ pub fn run(p: &Problem, name: &str) -> Solution {
     };
     print_table(name, &sol);
     let dir = root().join("out").join(name);
-    match write_results(&dir, &sol, 0.01) {
-        Ok(_) => println!("results written to {}", display(&dir)),
-        Err(e) => eprintln!("{name}: {e}"),
+    if let Err(e) = write_all(&dir, &sol) {
+        eprintln!("{name}: {e}");
+        std::process::exit(3);
     }
+    println!("results written to {} (motion.json, trajectory.csv, *.svg, viewer.html)", display(&dir));
     sol
+}
+
+/// `motion.json`, `trajectory.csv`, the four plots and `viewer.html`.
+fn write_all(dir: &Path, sol: &Solution) -> Result<(), mcmotion::problem::ProblemError> {
+    let rec = write_results(dir, sol, 0.01)?;
+    let r = &sol.transcription.resolved;
+    report::write_plots(dir, &rec, &r.model, report::fz_bounds(r))?;
+    let urdf = root().join("examples/robots/hrp2c.urdf");
+    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model, Some(&urdf))
 }
 
 fn display(p: &Path) -> String {
