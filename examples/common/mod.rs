@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use mcmotion::output::write_results;
-use mcmotion::report;
 use mcmotion::problem::Problem;
+use mcmotion::report;
 use mcmotion::solve::{solve, Solution, SolveSettings};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::{BaseKind, Model};
@@ -70,7 +70,10 @@ pub fn run(p: &Problem, name: &str) -> Solution {
         eprintln!("{name}: {e}");
         std::process::exit(3);
     }
-    println!("results written to {} (motion.json, trajectory.csv, *.svg, viewer.html)", display(&dir));
+    println!(
+        "results written to {} (motion.json, trajectory.csv, *.svg, viewer.html)",
+        display(&dir)
+    );
     sol
 }
 

@@ -295,37 +295,16 @@ impl Model {
     }
     /// Index of the frame named `name`, or an error listing the nearest names.
     pub fn frame_id(&self, name: &str) -> Result<usize, ModelError> {
-        self.frames
-            .iter()
-            .position(|f| f.name == name)
-            .ok_or_else(|| ModelError::UnknownName {
-                what: "frame",
-                name: name.to_string(),
-                near: nearest(name, self.frames.iter().map(|f| f.name.as_str())),
-            })
+        lookup("frame", name, self.frames.iter().map(|f| f.name.as_str()))
     }
     /// Index in `joints` of the joint named `name`, or an error listing the nearest names.
     pub fn joint_id(&self, name: &str) -> Result<usize, ModelError> {
-        self.joints
-            .iter()
-            .position(|j| j.name == name)
-            .ok_or_else(|| ModelError::UnknownName {
-                what: "joint",
-                name: name.to_string(),
-                near: nearest(name, self.joints.iter().map(|j| j.name.as_str())),
-            })
+        lookup("joint", name, self.joints.iter().map(|j| j.name.as_str()))
     }
     /// Index of the dof named `name` (see [`Model::dof_names`]).
     pub fn dof_id(&self, name: &str) -> Result<usize, ModelError> {
         let names = self.dof_names();
-        names
-            .iter()
-            .position(|n| n == name)
-            .ok_or_else(|| ModelError::UnknownName {
-                what: "dof",
-                name: name.to_string(),
-                near: nearest(name, names.iter().map(|s| s.as_str())),
-            })
+        lookup("dof", name, names.iter().map(|s| s.as_str()))
     }
     /// Total mass of the moving bodies (the root's too with a free-flyer).
     pub fn total_mass(&self) -> f64 {
@@ -335,6 +314,22 @@ impl Model {
             BaseKind::FreeFlyer => joints + self.root_inertia.mass,
         }
     }
+}
+
+/// Position of `name` among `names`, or an error listing the nearest ones.
+fn lookup<'a>(
+    what: &'static str,
+    name: &str,
+    names: impl Iterator<Item = &'a str> + Clone,
+) -> Result<usize, ModelError> {
+    names
+        .clone()
+        .position(|n| n == name)
+        .ok_or_else(|| ModelError::UnknownName {
+            what,
+            name: name.to_string(),
+            near: nearest(name, names),
+        })
 }
 
 /// Up to five names closest to `name` by edit distance, for error messages.
