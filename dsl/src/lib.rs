@@ -6,6 +6,10 @@
 
 pub use mcmotion_core as core;
 
+// Lets the expansion of `#[mcmotion::constraint]` (which names `::mcmotion`) work inside the
+// crate too.
+extern crate self as mcmotion;
+
 pub mod constraints;
 pub mod ctrl;
 pub mod enclosure;
@@ -16,7 +20,8 @@ pub mod output;
 pub mod problem;
 pub mod solve;
 pub mod solver;
+pub mod summary;
 pub mod trajectory;
 pub mod verify;
 
-pub use mcmotion_macros::motion;
+pub use mcmotion_macros::{constraint, motion};

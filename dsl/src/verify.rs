@@ -246,9 +246,16 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
                                 (mu * fz / fref).powi(2),
                             )
                         }
+                        Family::Custom => (r.customs[c.item].label.clone(), 1.0),
                         _ => (r.bounds[c.item].label.clone(), 1.0),
                     };
-                    acc.record(c.family, c.value, c.lower, c.upper, scale, || at(label));
+                    // A NaN (a custom constraint asking for an unknown name) is a violation.
+                    let v = if c.value.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        c.value
+                    };
+                    acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
                 }
                 if let Some(d2) = &qty.d2 {
                     let w = crate::interval::contact_forces::total_wrench(&qty.points, &qty.forces);

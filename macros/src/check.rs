@@ -392,6 +392,20 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     };
 
     // Constraints.
+    let bound_range = |e: &mut Errors, range: &Range, during: &Option<Vec<Name>>| {
+        if range.lo.is_none() && range.hi.is_none() {
+            e.sp(range.span, "the range `..` bounds nothing");
+        }
+        check_range(e, range, "a bound");
+        if let Some(list) = during {
+            if list.is_empty() {
+                e.at(Span::call_site(), "`during []` names no phase");
+            }
+            for n in list {
+                phase_ok(e, n);
+            }
+        }
+    };
     for c in &spec.constraints {
         match c {
             Constraint::Bound {
@@ -415,19 +429,9 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
                     }
                     _ => {}
                 }
-                if range.lo.is_none() && range.hi.is_none() {
-                    e.sp(range.span, "the range `..` bounds nothing");
-                }
-                check_range(&mut e, range, "a bound");
-                if let Some(list) = during {
-                    if list.is_empty() {
-                        e.at(Span::call_site(), "`during []` names no phase");
-                    }
-                    for n in list {
-                        phase_ok(&mut e, n);
-                    }
-                }
+                bound_range(&mut e, range, during);
             }
+            Constraint::Custom { range, during, .. } => bound_range(&mut e, range, during),
             Constraint::Rest(at) => phase_ok(&mut e, &at.phase),
             Constraint::Posture(at, list) => {
                 phase_ok(&mut e, &at.phase);

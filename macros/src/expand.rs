@@ -155,6 +155,16 @@ fn quantity(q: &Quantity) -> TokenStream {
     }
 }
 
+fn scope(during: &Option<Vec<Name>>) -> TokenStream {
+    match during {
+        None => quote!(::mcmotion::problem::Scope::All),
+        Some(list) => {
+            let names = list.iter().map(|n| string(&n.value));
+            quote!(::mcmotion::problem::Scope::Phases(::std::vec![#(#names),*]))
+        }
+    }
+}
+
 fn constraint(c: &Constraint) -> TokenStream {
     let cs = quote!(::mcmotion::problem::ConstraintSpec);
     match c {
@@ -166,14 +176,22 @@ fn constraint(c: &Constraint) -> TokenStream {
         } => {
             let q = quantity(q);
             let (lower, upper) = bounds(range);
-            let scope = match during {
-                None => quote!(::mcmotion::problem::Scope::All),
-                Some(list) => {
-                    let names = list.iter().map(|n| string(&n.value));
-                    quote!(::mcmotion::problem::Scope::Phases(::std::vec![#(#names),*]))
-                }
-            };
+            let scope = scope(during);
             quote!(#cs::Bound { quantity: #q, lower: #lower, upper: #upper, scope: #scope })
+        }
+        Constraint::Custom {
+            path,
+            range,
+            during,
+        } => {
+            let (lower, upper) = bounds(range);
+            let scope = scope(during);
+            quote!(#cs::Custom {
+                constraint: ::std::sync::Arc::new(#path {}),
+                lower: #lower,
+                upper: #upper,
+                scope: #scope,
+            })
         }
         Constraint::Rest(i) => {
             let at = at(i);

@@ -7,6 +7,7 @@
 //! The pipeline is [`parse`] (syn, into the [`model`] tree) → [`check`] (against the model read
 //! from the URDF; every error spanned at the user's tokens) → [`expand`] (quote).
 
+mod attribute;
 mod check;
 mod expand;
 mod model;
@@ -132,5 +133,71 @@ pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
             let errors = e.to_compile_error();
             quote::quote!({ #errors }).into()
         }
+    }
+}
+
+/// Registers a generic function over the scalar as a custom constraint type, usable with
+/// bounds over phases like the built-in quantities.
+///
+/// The function takes the interval context, `&mcmotion::constraints::Context<S>`, and returns
+/// the quantity to bound, `S`, for any `S: mcmotion::core::Scalar`. The attribute keeps the
+/// function as it is and adds, under the same name, a registration type (an empty braced
+/// struct: `knee_angle {}`) implementing `mcmotion::constraints::custom::ConstraintFn`, hence
+/// `mcmotion::constraints::CustomConstraint`, with the function monomorphised for every scalar
+/// the library evaluates on (`f64` in the verifier, `Jet<_, K>` of values and of dual
+/// gradients in the optimiser). Its report name is the function's name.
+///
+/// ```
+/// use mcmotion::constraints::Context;
+/// use mcmotion::core::Scalar;
+/// use mcmotion::problem::{ConstraintSpec, Scope};
+///
+/// /// The left knee angle (rad).
+/// #[mcmotion::constraint]
+/// fn knee_angle<S: Scalar>(ctx: &Context<S>) -> S {
+///     ctx.q("l_knee")
+/// }
+///
+/// /// Height of the left hand above the centre of mass, or anything computed from the
+/// /// context: frame poses, the centre of mass, D2, contact forces, torques.
+/// #[mcmotion::constraint]
+/// fn sole_clearance<S: Scalar>(ctx: &Context<S>) -> S {
+///     let [_, _, z] = ctx.frame_position("l_sole");
+///     z - ctx.com()[2].clone() * 0.0
+/// }
+///
+/// // Builder API:
+/// let c = ConstraintSpec::custom(knee_angle {}, 0.0, 0.8, Scope::phases(&["swing"]));
+/// # let _ = (c, sole_clearance {});
+///
+/// // `motion!` (the path must be in scope where the macro is called):
+/// let p = mcmotion::motion! {
+///     robot "../tests/data/robots/biped.urdf" with free_flyer;
+///     surface ground at (0.0, 0.0, 0.0) friction 0.8;
+///     contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
+///     contact right_foot: r_sole on ground, points rectangle(0.16, 0.08), at (0.0, -0.1, 0.0);
+///     phase stand: 0.8 s, 4 intervals, contacts [left_foot, right_foot];
+///     phase swing: 0.8 s, 4 intervals, contacts [left_foot];
+///     constraint custom knee_angle in 0.0..0.8 during [swing];
+///     constraint custom sole_clearance >= 0.0;
+///     initial posture { base_z: 0.75 };
+/// };
+/// let r = p.resolve().unwrap();
+/// assert_eq!(r.customs[0].label, "knee_angle");
+/// ```
+///
+/// Names used through the context are checked when the problem is resolved (with the nearest
+/// valid names on a typo); see `mcmotion::constraints::custom` for every accessor.
+///
+/// The function must be a free function generic over exactly one type (the scalar), taking
+/// one argument (the context) and returning a value.
+#[proc_macro_attribute]
+pub fn constraint(
+    attr: proc_macro::TokenStream,
+    item: proc_macro::TokenStream,
+) -> proc_macro::TokenStream {
+    match attribute::expand(attr.into(), item.into()) {
+        Ok(ts) => ts.into(),
+        Err(e) => e.to_compile_error().into(),
     }
 }

@@ -248,6 +248,16 @@ pub enum Constraint {
     FrameAt(Instant, Name, [Option<Num>; 3]),
     /// `dof J at end of P = v` (a one-dof posture).
     DofAt(Instant, Name, Num),
+    /// `custom PATH in lo..hi [during [P, ...]]`: a function registered with
+    /// `#[mcmotion::constraint]` (resolved where the macro is called).
+    Custom {
+        /// Path of the function (and of its registration type).
+        path: syn::Path,
+        /// Bounds.
+        range: Range,
+        /// Phases (all when absent).
+        during: Option<Vec<Name>>,
+    },
 }
 
 /// `cost { time: a, torque: b, jerk: c };` (absent keys keep the defaults).

@@ -476,14 +476,61 @@ fn instant(input: ParseStream) -> Result<Instant> {
     Ok(Instant { end, phase })
 }
 
+/// `in lo..hi | >= v | <= v` then `[during [P, ...]]`.
+fn bound_tail(input: ParseStream) -> Result<(Range, Option<Vec<Name>>)> {
+    let range = if opt_kw(input, "in")?.is_some() {
+        range(input)?
+    } else if input.peek(Token![>=]) {
+        input.parse::<Token![>=]>()?;
+        let v = num(input)?;
+        Range {
+            span: v.span(),
+            lo: Some(v),
+            hi: None,
+        }
+    } else if input.peek(Token![<=]) {
+        input.parse::<Token![<=]>()?;
+        let v = num(input)?;
+        Range {
+            span: v.span(),
+            lo: None,
+            hi: Some(v),
+        }
+    } else {
+        return Err(input.error(
+            "expected `in lo..hi`, `>= value`, `<= value` or `at start|end of PHASE = value`",
+        ));
+    };
+    let during = if opt_kw(input, "during")?.is_some() {
+        Some(name_list(input, "phase")?.0)
+    } else {
+        None
+    };
+    Ok((range, during))
+}
+
 fn constraint(input: ParseStream) -> Result<Constraint> {
     let head = input.call(Ident::parse_any).map_err(|_| {
-        input.error("expected `rest`, `posture`, `base_wrench`, `com`, `frame` or `dof`")
+        input.error("expected `rest`, `posture`, `base_wrench`, `com`, `frame`, `dof` or `custom`")
     })?;
     let h = head.to_string();
     let start = head.span();
     let (quantity, q_end) = match h.as_str() {
         "rest" => return Ok(Constraint::Rest(instant(input)?)),
+        "custom" => {
+            let path = input.call(syn::Path::parse_mod_style).map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    "expected the path of a function registered with `#[mcmotion::constraint]`",
+                )
+            })?;
+            let (range, during) = bound_tail(input)?;
+            return Ok(Constraint::Custom {
+                path,
+                range,
+                during,
+            });
+        }
         "posture" => {
             let at = instant(input)?;
             return Ok(Constraint::Posture(at, dof_values(input)?));
@@ -540,7 +587,7 @@ fn constraint(input: ParseStream) -> Result<Constraint> {
         _ => {
             return Err(syn::Error::new(
                 start,
-                format!("unknown constraint `{h}`: expected `rest`, `posture`, `base_wrench`, `com`, `frame` or `dof`"),
+                format!("unknown constraint `{h}`: expected `rest`, `posture`, `base_wrench`, `com`, `frame`, `dof` or `custom`"),
             ))
         }
     };
@@ -561,34 +608,7 @@ fn constraint(input: ParseStream) -> Result<Constraint> {
             )),
         };
     }
-    let range = if opt_kw(input, "in")?.is_some() {
-        range(input)?
-    } else if input.peek(Token![>=]) {
-        input.parse::<Token![>=]>()?;
-        let v = num(input)?;
-        Range {
-            span: v.span(),
-            lo: Some(v),
-            hi: None,
-        }
-    } else if input.peek(Token![<=]) {
-        input.parse::<Token![<=]>()?;
-        let v = num(input)?;
-        Range {
-            span: v.span(),
-            lo: None,
-            hi: Some(v),
-        }
-    } else {
-        return Err(input.error(
-            "expected `in lo..hi`, `>= value`, `<= value` or `at start|end of PHASE = value`",
-        ));
-    };
-    let during = if opt_kw(input, "during")?.is_some() {
-        Some(name_list(input, "phase")?.0)
-    } else {
-        None
-    };
+    let (range, during) = bound_tail(input)?;
     Ok(Constraint::Bound {
         quantity,
         quantity_span,

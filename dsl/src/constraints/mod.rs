@@ -3,6 +3,7 @@
 //! [`enclosed`]), the verifier samples it densely.
 
 mod contact_geometry;
+pub mod custom;
 mod discrete;
 mod enclosed;
 mod friction_cone;
@@ -11,6 +12,7 @@ mod quantity_bounds;
 mod torque_limits;
 
 pub use contact_geometry::{contact_rows, ContactRow};
+pub use custom::{custom_constraints, Context, CustomConstraint};
 pub use discrete::discrete_rows;
 pub use enclosed::{enclosed, margin};
 pub use friction_cone::{friction_cone, friction_cones, reference_force};
@@ -42,6 +44,8 @@ pub enum Family {
     Bound,
     /// A discrete constraint at an instant (item: index in `Resolved::discrete`).
     Discrete,
+    /// A user-defined constraint type (item: index in `Resolved::customs`).
+    Custom,
 }
 
 impl Family {
@@ -56,6 +60,7 @@ impl Family {
             Family::FloatingContact => "floating contacts",
             Family::Bound => "bounds",
             Family::Discrete => "discrete constraints",
+            Family::Custom => "custom constraints",
         }
     }
 }
@@ -102,6 +107,7 @@ pub fn continuous<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>) -> Vec<C
     }
     friction_cones(r, j, q, &mut out);
     quantity_bounds(r, j, q, &mut out);
+    custom_constraints(r, j, q, &mut out);
     out
 }
 

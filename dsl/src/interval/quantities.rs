@@ -31,6 +31,13 @@ pub struct Quantities<T> {
     pub contact_pose: Vec<[T; 6]>,
     /// Value of each bound active in the phase, in `Resolved::bounds` order (filtered).
     pub bound_values: Vec<T>,
+    /// Coordinates, velocities and accelerations, kept only when a custom constraint covers
+    /// the phase (empty otherwise).
+    pub q: Vec<T>,
+    /// See `q`.
+    pub qd: Vec<T>,
+    /// See `q`.
+    pub qdd: Vec<T>,
 }
 
 /// Why a configuration could not be evaluated.
@@ -149,7 +156,12 @@ pub fn quantities<T: Scalar>(
         };
         bound_values.push(v);
     }
+    let keep = r.customs.iter().any(|c| c.phases.contains(&j));
+    let copy = |v: &[T]| if keep { v.to_vec() } else { Vec::new() };
     Ok(Quantities {
+        q: copy(q),
+        qd: copy(qd),
+        qdd: copy(qdd),
         kin,
         tau,
         d2: out.base_wrench,

@@ -1,5 +1,8 @@
 //! Constraint specifications beyond the built-in families (limits, friction, contacts).
 
+use crate::constraints::CustomConstraint;
+use std::sync::Arc;
+
 /// Which phases a continuous constraint covers.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Scope {
@@ -79,4 +82,36 @@ pub enum ConstraintSpec {
         /// Target x, y, z; `None` leaves a component free.
         position: [Option<f64>; 3],
     },
+    /// `lower <= c(t) <= upper` for every t of the scoped phases, for a user-defined
+    /// constraint type `c` (see [`crate::constraints::custom`]).
+    Custom {
+        /// The constraint (e.g. `Arc::new(knee_angle {})` for a function registered with
+        /// `#[mcmotion::constraint]`).
+        constraint: Arc<dyn CustomConstraint>,
+        /// Lower bound (may be `-inf`).
+        lower: f64,
+        /// Upper bound (may be `inf`).
+        upper: f64,
+        /// Phases it covers.
+        scope: Scope,
+    },
+}
+
+impl ConstraintSpec {
+    /// `lower <= c(t) <= upper` over `scope` for a user-defined constraint type.
+    pub fn custom(c: impl CustomConstraint, lower: f64, upper: f64, scope: Scope) -> Self {
+        ConstraintSpec::Custom {
+            constraint: Arc::new(c),
+            lower,
+            upper,
+            scope,
+        }
+    }
+}
+
+impl Scope {
+    /// The named phases.
+    pub fn phases(names: &[&str]) -> Self {
+        Scope::Phases(names.iter().map(|n| n.to_string()).collect())
+    }
 }

@@ -18,6 +18,14 @@ pub enum ProblemError {
         /// Existing names closest to it.
         near: Vec<String>,
     },
+    /// An error in a custom constraint (an unknown name it uses, ...).
+    #[error("custom constraint `{constraint}`: {error}")]
+    InConstraint {
+        /// The constraint's name.
+        constraint: String,
+        /// What is wrong.
+        error: Box<ProblemError>,
+    },
     /// Two things of one kind with the same name.
     #[error("duplicate {what} `{name}`")]
     Duplicate {

@@ -24,8 +24,8 @@ pub use error::ProblemError;
 pub use options::{Beta, CostWeights, Options};
 pub use phase::{Duration, Phase};
 pub use resolve::{
-    DiscreteKind, Resolved, ResolvedBound, ResolvedContact, ResolvedDiscrete, ResolvedQuantity,
-    Stance,
+    DiscreteKind, Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete,
+    ResolvedQuantity, Stance,
 };
 
 use mcmotion_core::{BaseKind, Model};

@@ -4,6 +4,8 @@ use super::{
     finite, At, Component, ConstraintSpec, Duration, InitialGuess, Options, Phase, Problem,
     ProblemError, Quantity, Scope, Surface,
 };
+use crate::constraints::custom::{prepare, Names};
+use crate::constraints::CustomConstraint;
 use crate::enclosure::Enclosure;
 use mcmotion_core::model::nearest;
 use mcmotion_core::{BaseKind, Model, Placement};
@@ -77,6 +79,23 @@ pub struct ResolvedBound {
     pub label: String,
 }
 
+/// A user-defined constraint over some phases, with the names it uses resolved.
+#[derive(Clone, Debug)]
+pub struct ResolvedCustom {
+    /// The constraint.
+    pub constraint: Arc<dyn CustomConstraint>,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// Phase indices it covers.
+    pub phases: Vec<usize>,
+    /// Human-readable name for reports (the constraint's name).
+    pub label: String,
+    /// The dofs, frames and contacts it uses.
+    pub names: Names,
+}
+
 /// A constraint at an instant: the start (`end == false`) or end of a phase.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResolvedDiscrete {
@@ -124,6 +143,8 @@ pub struct Resolved {
     pub bounds: Vec<ResolvedBound>,
     /// Discrete constraints.
     pub discrete: Vec<ResolvedDiscrete>,
+    /// User-defined constraints.
+    pub customs: Vec<ResolvedCustom>,
     /// Options.
     pub options: Options,
     /// Initial guess.
@@ -455,6 +476,16 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     let phase_names: Vec<&str> = p.phases.iter().map(|s| s.name.as_str()).collect();
     let mut bounds = Vec::new();
     let mut discrete = Vec::new();
+    let mut customs = Vec::new();
+    let scope_phases = |scope: &Scope| -> Result<Vec<usize>, ProblemError> {
+        match scope {
+            Scope::All => Ok((0..p.phases.len()).collect()),
+            Scope::Phases(names) => names
+                .iter()
+                .map(|n| phase_index(&phase_names, n))
+                .collect(),
+        }
+    };
     let instant = |at: &At| -> Result<(usize, bool), ProblemError> {
         match at {
             At::Start(n) => Ok((phase_index(&phase_names, n)?, false)),
@@ -523,13 +554,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
                     ));
                 }
                 check_range(&format!("bound on {label}"), *lower, *upper)?;
-                let phases = match scope {
-                    Scope::All => (0..p.phases.len()).collect(),
-                    Scope::Phases(names) => names
-                        .iter()
-                        .map(|n| phase_index(&phase_names, n))
-                        .collect::<Result<Vec<_>, _>>()?,
-                };
+                let phases = scope_phases(scope)?;
                 bounds.push(ResolvedBound {
                     quantity: q,
                     lower: *lower,
@@ -559,6 +584,26 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
                     end,
                     kind: DiscreteKind::Rest,
                     label: format!("rest at {}", at_label(at)),
+                });
+            }
+            ConstraintSpec::Custom {
+                constraint,
+                lower,
+                upper,
+                scope,
+            } => {
+                let name = constraint.name().to_string();
+                check_range(&format!("custom constraint `{name}`"), *lower, *upper)?;
+                let phases = scope_phases(scope)?;
+                let first = phases.first().map_or("", |&j| phase_names[j]);
+                let names = prepare(&**constraint, model, &contact_names, first)?;
+                customs.push(ResolvedCustom {
+                    constraint: constraint.clone(),
+                    lower: *lower,
+                    upper: *upper,
+                    phases,
+                    label: name,
+                    names,
                 });
             }
             ConstraintSpec::FrameAt {
@@ -603,6 +648,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         stance_of,
         bounds,
         discrete,
+        customs,
         options: p.options.clone(),
         initial: p.initial.clone(),
     })
