@@ -1,1 +1,311 @@
-//! placeholder
+//! A deterministic, human-readable summary of a transcribed problem: what a specification
+//! generates (variables by block with their bounds, constraint rows by family and phase with
+//! their enclosure modes, Jacobian non-zeros, cost terms, phases, Taylor order, Ne). It holds
+//! no initial guess values and no floating-point results, so it is stable across machines and
+//! suited to snapshot tests: a change to what a spec generates shows up as a diff.
+//!
+//! ```
+//! # use mcmotion::problem::{Duration, Phase, Problem};
+//! # use mcmotion::core::{BaseKind, Model};
+//! # let model = Model::from_urdf_file("../tests/data/robots/ur5_robot.urdf", BaseKind::Fixed).unwrap();
+//! let mut p = Problem::new(model);
+//! p.phase(Phase::new("move", Duration::Fixed(1.0), 3, &[]));
+//! let text = mcmotion::summary::problem_summary(&p).unwrap();
+//! assert!(text.contains("phase `move`: 3 intervals"));
+//! ```
+
+use crate::constraints::Family;
+use crate::enclosure::{count, Enclosure};
+use crate::nlp::Transcription;
+use crate::problem::{
+    Beta, DiscreteKind, Duration, Problem, ProblemError, ResolvedQuantity,
+    COMPONENT_NAMES,
+};
+use mcmotion_core::BaseKind;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// Transcribes `p` and summarises it.
+pub fn problem_summary(p: &Problem) -> Result<String, ProblemError> {
+    Ok(summary(&Transcription::new(p.resolve()?)?))
+}
+
+fn range(lo: f64, hi: f64) -> String {
+    let l = if lo == f64::NEG_INFINITY {
+        "(-inf".to_string()
+    } else {
+        format!("[{lo}")
+    };
+    let h = if hi == f64::INFINITY {
+        "inf)".to_string()
+    } else {
+        format!("{hi}]")
+    };
+    format!("{l}, {h}")
+}
+
+fn enclosure_name(e: Enclosure, order: usize) -> String {
+    let n = count(e, order);
+    match e {
+        Enclosure::Bernstein => format!("Bernstein ({n} coefficients per finite side)"),
+        Enclosure::Extrema => format!("extrema ({n} values)"),
+        Enclosure::Grid(k) => format!("grid ({k} samples, not guaranteed)"),
+    }
+}
+
+fn phase_list(names: &[String], phases: &[usize]) -> String {
+    if phases.len() == names.len() {
+        "all phases".to_string()
+    } else {
+        let v: Vec<&str> = phases.iter().map(|&j| names[j].as_str()).collect();
+        format!("[{}]", v.join(", "))
+    }
+}
+
+/// The summary of a transcription (see the module documentation).
+pub fn summary(t: &Transcription) -> String {
+    let r = &t.resolved;
+    let o = &r.options;
+    let m = &r.model;
+    let mut s = String::new();
+    let phase_names: Vec<String> = r.phases.iter().map(|p| p.name.clone()).collect();
+    let w = &mut s;
+
+    let _ = writeln!(w, "problem `{}`", r.name);
+    let base = match m.base {
+        BaseKind::Fixed => "fixed",
+        BaseKind::FreeFlyer => "free-flyer",
+    };
+    let _ = writeln!(
+        w,
+        "robot `{}`: {base} base, {} dofs ({} joints), mass {:.3} kg",
+        m.name,
+        m.nv(),
+        m.joints.len(),
+        m.total_mass()
+    );
+    let _ = writeln!(
+        w,
+        "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
+        o.order, o.ne, o.ne, o.contact_tolerance
+    );
+    let _ = writeln!(
+        w,
+        "enclosure: {}",
+        enclosure_name(o.enclosure, o.order)
+    );
+    let on = |b: bool| if b { "on" } else { "off" };
+    let _ = writeln!(
+        w,
+        "URDF limits: position {}, velocity {}, torque {}",
+        on(o.position_limits),
+        on(o.velocity_limits),
+        on(o.torque_limits)
+    );
+    let _ = match o.beta {
+        Beta::Fixed => writeln!(w, "beta: fixed at 1"),
+        Beta::Optimised { lower, upper } => writeln!(
+            w,
+            "beta: optimised in {} (first contact of each phase fixed at 1)",
+            range(lower, upper)
+        ),
+    };
+    let _ = writeln!(
+        w,
+        "cost: {} * total duration + {} * sum_joints int tau^2 dt + {} * sum_dofs int jerk^2 dt",
+        o.cost.a, o.cost.b, o.cost.c
+    );
+    let _ = writeln!(w, "verifier: {} samples per interval", o.verifier_samples);
+
+    // Surfaces and contacts.
+    let _ = writeln!(w, "\nsurfaces ({}):", r.surfaces.len());
+    for sf in &r.surfaces {
+        let _ = writeln!(w, "  `{}`: friction {}", sf.name, sf.friction);
+    }
+    let _ = writeln!(w, "contacts ({}):", r.contacts.len());
+    for c in &r.contacts {
+        let floating: Vec<&str> = (0..6)
+            .filter(|&k| c.target[k].is_floating())
+            .map(|k| COMPONENT_NAMES[k])
+            .collect();
+        let _ = writeln!(
+            w,
+            "  `{}`: frame `{}` on `{}`, {} points, mu {}, floating [{}]",
+            c.name,
+            m.frames[c.frame].name,
+            r.surfaces[c.surface].name,
+            c.points.len(),
+            c.mu,
+            floating.join(", ")
+        );
+    }
+
+    // Phases.
+    let total: usize = t.layout.spans.iter().sum();
+    let _ = writeln!(w, "\nphases ({}, {total} intervals):", r.phases.len());
+    for (j, p) in r.phases.iter().enumerate() {
+        let d = match p.duration {
+            Duration::Fixed(v) => format!("fixed {v} s"),
+            Duration::Free { lower, upper, init } => {
+                format!("free in {} s (initial {init})", range(lower, upper))
+            }
+        };
+        let cs: Vec<&str> = r.phase_contacts[j]
+            .iter()
+            .map(|&c| r.contacts[c].name.as_str())
+            .collect();
+        let _ = writeln!(
+            w,
+            "  phase `{}`: {} intervals, duration {d}, contacts [{}]",
+            p.name,
+            p.intervals,
+            cs.join(", ")
+        );
+    }
+
+    // Variables.
+    let _ = writeln!(w, "\nvariables: {}", t.layout.n);
+    for b in &t.layout.blocks {
+        let idx = b.start..b.start + b.len;
+        let lo = &t.start.lower[idx.clone()];
+        let hi = &t.start.upper[idx];
+        let bounded = lo
+            .iter()
+            .zip(hi)
+            .filter(|(l, h)| l.is_finite() || h.is_finite())
+            .count();
+        let mut line = format!("  {}: {}", b.name, b.len);
+        if b.len > 0 {
+            let fin_lo = lo.iter().copied().filter(|v| v.is_finite());
+            let fin_hi = hi.iter().copied().filter(|v| v.is_finite());
+            let min_lo = fin_lo.fold(f64::INFINITY, f64::min);
+            let max_hi = fin_hi.fold(f64::NEG_INFINITY, f64::max);
+            if bounded == 0 {
+                line += ", unbounded";
+            } else {
+                let _ = write!(
+                    line,
+                    ", {bounded} bounded, bounds within {}",
+                    range(
+                        if min_lo.is_finite() { min_lo } else { f64::NEG_INFINITY },
+                        if max_hi.is_finite() { max_hi } else { f64::INFINITY }
+                    )
+                );
+            }
+        }
+        let _ = writeln!(w, "{line}");
+    }
+
+    // Constraint rows.
+    let rows = t.plan.rows();
+    let _ = writeln!(
+        w,
+        "\nconstraint rows: {}, Jacobian non-zeros: {}",
+        t.plan.m, t.plan.nnz
+    );
+    // (family, phase) -> (rows, intervals with rows, items)
+    let mut by: BTreeMap<(Family, usize), (usize, Vec<usize>, Vec<usize>)> = BTreeMap::new();
+    for row in &rows {
+        let e = by.entry((row.family, row.phase)).or_default();
+        e.0 += 1;
+        if let Some(k) = row.interval {
+            if !e.1.contains(&k) {
+                e.1.push(k);
+            }
+        }
+        if !e.2.contains(&row.item) {
+            e.2.push(row.item);
+        }
+    }
+    let mode = |f: Family| -> String {
+        match f {
+            Family::PositionLimit | Family::VelocityLimit => {
+                "control points (B-spline hull)".to_string()
+            }
+            Family::ContactGeometry | Family::FloatingContact => {
+                format!("Taylor coefficients 0..={}, band +-{}", o.ne, o.contact_tolerance)
+            }
+            Family::Discrete => "at an instant".to_string(),
+            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom => {
+                enclosure_name(o.enclosure, o.order)
+            }
+        }
+    };
+    for ((f, j), (n, ks, items)) in &by {
+        let per = if ks.is_empty() {
+            String::new()
+        } else {
+            format!(" over {} intervals", ks.len())
+        };
+        let _ = writeln!(
+            w,
+            "  {} in `{}`: {n} rows{per}, {} items; {}",
+            f.name(),
+            phase_names[*j],
+            items.len(),
+            mode(*f)
+        );
+    }
+
+    // User constraints.
+    let names = m.dof_names();
+    let _ = writeln!(
+        w,
+        "\nuser constraints: {} bounds, {} custom, {} discrete",
+        r.bounds.len(),
+        r.customs.len(),
+        r.discrete.len()
+    );
+    for b in &r.bounds {
+        let what = match b.quantity {
+            ResolvedQuantity::BaseWrench(_) => "base wrench",
+            ResolvedQuantity::FramePosition(..) => "frame position",
+            ResolvedQuantity::FrameOrientation(..) => "frame orientation",
+            ResolvedQuantity::Com(_) => "centre of mass",
+            ResolvedQuantity::Dof(_) => "coordinate",
+        };
+        let _ = writeln!(
+            w,
+            "  bound ({what}) {} in {} during {}",
+            b.label,
+            range(b.lower, b.upper),
+            phase_list(&phase_names, &b.phases)
+        );
+    }
+    for c in &r.customs {
+        let mut used: Vec<String> = Vec::new();
+        used.extend(c.names.dofs.iter().map(|(n, _)| format!("dof {n}")));
+        used.extend(c.names.frames.iter().map(|(n, _)| format!("frame {n}")));
+        used.extend(c.names.contacts.iter().map(|(n, _)| format!("contact {n}")));
+        let _ = writeln!(
+            w,
+            "  custom {} in {} during {} (uses [{}])",
+            c.label,
+            range(c.lower, c.upper),
+            phase_list(&phase_names, &c.phases),
+            used.join(", ")
+        );
+    }
+    for d in &r.discrete {
+        let what = match &d.kind {
+            DiscreteKind::Posture(v) => {
+                let l: Vec<String> = v
+                    .iter()
+                    .map(|(k, val)| format!("{} = {val:.6}", names[*k]))
+                    .collect();
+                format!(": {}", l.join(", "))
+            }
+            DiscreteKind::Rest => String::new(),
+            DiscreteKind::FrameAt(_, p) => {
+                let l: Vec<String> = p
+                    .iter()
+                    .zip(["x", "y", "z"])
+                    .filter_map(|(v, a)| v.map(|v| format!("{a} = {v:.6}")))
+                    .collect();
+                format!(": {}", l.join(", "))
+            }
+        };
+        let _ = writeln!(w, "  {}{what}", d.label);
+    }
+    s
+}
