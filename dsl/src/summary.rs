@@ -18,8 +18,7 @@ use crate::constraints::Family;
 use crate::enclosure::{count, Enclosure};
 use crate::nlp::Transcription;
 use crate::problem::{
-    Beta, DiscreteKind, Duration, Problem, ProblemError, ResolvedQuantity,
-    COMPONENT_NAMES,
+    Beta, DiscreteKind, Duration, Problem, ProblemError, ResolvedQuantity, COMPONENT_NAMES,
 };
 use mcmotion_core::BaseKind;
 use std::collections::BTreeMap;
@@ -89,11 +88,7 @@ pub fn summary(t: &Transcription) -> String {
         "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
         o.order, o.ne, o.ne, o.contact_tolerance
     );
-    let _ = writeln!(
-        w,
-        "enclosure: {}",
-        enclosure_name(o.enclosure, o.order)
-    );
+    let _ = writeln!(w, "enclosure: {}", enclosure_name(o.enclosure, o.order));
     let on = |b: bool| if b { "on" } else { "off" };
     let _ = writeln!(
         w,
@@ -187,8 +182,16 @@ pub fn summary(t: &Transcription) -> String {
                     line,
                     ", {bounded} bounded, bounds within {}",
                     range(
-                        if min_lo.is_finite() { min_lo } else { f64::NEG_INFINITY },
-                        if max_hi.is_finite() { max_hi } else { f64::INFINITY }
+                        if min_lo.is_finite() {
+                            min_lo
+                        } else {
+                            f64::NEG_INFINITY
+                        },
+                        if max_hi.is_finite() {
+                            max_hi
+                        } else {
+                            f64::INFINITY
+                        }
                     )
                 );
             }
@@ -204,7 +207,8 @@ pub fn summary(t: &Transcription) -> String {
         t.plan.m, t.plan.nnz
     );
     // (family, phase) -> (rows, intervals with rows, items)
-    let mut by: BTreeMap<(Family, usize), (usize, Vec<usize>, Vec<usize>)> = BTreeMap::new();
+    type Counts = (usize, Vec<usize>, Vec<usize>);
+    let mut by: BTreeMap<(Family, usize), Counts> = BTreeMap::new();
     for row in &rows {
         let e = by.entry((row.family, row.phase)).or_default();
         e.0 += 1;
@@ -223,7 +227,10 @@ pub fn summary(t: &Transcription) -> String {
                 "control points (B-spline hull)".to_string()
             }
             Family::ContactGeometry | Family::FloatingContact => {
-                format!("Taylor coefficients 0..={}, band +-{}", o.ne, o.contact_tolerance)
+                format!(
+                    "Taylor coefficients 0..={}, band +-{}",
+                    o.ne, o.contact_tolerance
+                )
             }
             Family::Discrete => "at an instant".to_string(),
             Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom => {

@@ -104,7 +104,11 @@ fn unknown_names_are_reported_with_the_nearest_ones() {
         common::biped_weight_shift(2),
         ConstraintSpec::custom(right_knee {}, 0.0, 1.0, Scope::phases(&["shfit"])),
     );
-    assert!(p.resolve().unwrap_err().to_string().contains("nearest: shift"));
+    assert!(p
+        .resolve()
+        .unwrap_err()
+        .to_string()
+        .contains("nearest: shift"));
     // Reversed bounds.
     assert!(shift(right_knee {}, 1.0, 0.0, 2).resolve().is_err());
 }
@@ -154,7 +158,12 @@ fn jacobian_of_custom_rows_matches_finite_differences() {
     assert!(custom.iter().any(|&r| rows[r].item == 0) && custom.iter().any(|&r| rows[r].item == 1));
     let n = t.layout.n;
     let mut dense = vec![vec![0.0; n]; t.plan.m];
-    for (&(r, c), v) in t.plan.jacobian_structure().iter().zip(e.jac.as_ref().unwrap()) {
+    for (&(r, c), v) in t
+        .plan
+        .jacobian_structure()
+        .iter()
+        .zip(e.jac.as_ref().unwrap())
+    {
         dense[r][c] += v;
     }
     let h = 1e-6;
@@ -216,9 +225,16 @@ fn an_injured_knee_bound_is_verified_after_a_solve() {
     let unconstrained = max_right_knee(&free);
     println!("unconstrained: max right knee {unconstrained:.4} rad");
     let limit = 0.15;
-    assert!(unconstrained > limit + 0.05, "the free motion bends the knee {unconstrained}");
+    assert!(
+        unconstrained > limit + 0.05,
+        "the free motion bends the knee {unconstrained}"
+    );
 
-    let sol = solve(&shift(right_knee {}, f64::NEG_INFINITY, limit, 4), &settings).unwrap();
+    let sol = solve(
+        &shift(right_knee {}, f64::NEG_INFINITY, limit, 4),
+        &settings,
+    )
+    .unwrap();
     assert!(sol.succeeded(), "{:?} {:?}", sol.status, sol.worst_rows);
     let constrained = max_right_knee(&sol);
     let f = sol.report.family(Family::Custom).expect("verified");
@@ -230,9 +246,17 @@ fn an_injured_knee_bound_is_verified_after_a_solve() {
     assert_eq!(f.checked, 4 * sol.report.samples_per_interval);
     assert_eq!(f.at.as_ref().unwrap().item, "right_knee");
     // The verifier saw the same quantity as the trajectory.
-    assert!((f.worst_abs - (constrained - limit)).abs() < 1e-3, "{} vs {}", f.worst_abs, constrained - limit);
+    assert!(
+        (f.worst_abs - (constrained - limit)).abs() < 1e-3,
+        "{} vs {}",
+        f.worst_abs,
+        constrained - limit
+    );
     // The bound is active (within 1 cm rad of the limit) where the free motion violated it.
-    assert!(constrained <= limit + 1e-9 && constrained > limit - 0.01, "{constrained}");
+    assert!(
+        constrained <= limit + 1e-9 && constrained > limit - 0.01,
+        "{constrained}"
+    );
     assert!(sol.report.worst() <= 1e-6, "{:?}", sol.report.families);
 }
 

@@ -7,8 +7,8 @@ use mcmotion::constraints::Context;
 use mcmotion::core::Scalar;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::problem::{At, ConstraintSpec, Duration, Phase, Problem, Scope};
-use mcmotion_core::{BaseKind, Model};
 use mcmotion::summary::problem_summary;
+use mcmotion_core::{BaseKind, Model};
 
 /// The UR5 point-to-point problem of `arm_torque_limits.rs` (copied: that file's test is a
 /// solve, which including it would run again).
@@ -91,7 +91,12 @@ fn biped_weight_shift_with_custom_constraints() {
         0.15,
         Scope::phases(&["shift"]),
     ))
-    .constrain(ConstraintSpec::custom(torso_height {}, 0.4, 0.9, Scope::All));
+    .constrain(ConstraintSpec::custom(
+        torso_height {},
+        0.4,
+        0.9,
+        Scope::All,
+    ));
     snapshot("biped_weight_shift_custom", &p);
 }
 

@@ -40,13 +40,19 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> syn::Result<TokenStream> 
             .any(|p| matches!(p, GenericParam::Const(_)))
     {
         return Err(syn::Error::new(
-            sig.generics.span().join(sig.ident.span()).unwrap_or(sig.ident.span()),
+            sig.generics
+                .span()
+                .join(sig.ident.span())
+                .unwrap_or(sig.ident.span()),
             format!("a constraint is generic over exactly one type, the scalar: {shape}"),
         ));
     }
     if sig.inputs.len() != 1 {
         return Err(syn::Error::new(
-            sig.inputs.span().join(sig.ident.span()).unwrap_or(sig.ident.span()),
+            sig.inputs
+                .span()
+                .join(sig.ident.span())
+                .unwrap_or(sig.ident.span()),
             format!("a constraint takes exactly one argument, the context: {shape}"),
         ));
     }

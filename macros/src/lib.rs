@@ -95,6 +95,8 @@ fn manifest_dir() -> PathBuf {
 /// constraint  QUANTITY in lo..hi [during [PHASE, ...]]    (all phases without `during`)
 /// constraint  QUANTITY >= NUM [during [..]]   |   QUANTITY <= NUM [during [..]]
 ///   QUANTITY  base_wrench.(mx|my|mz|fx|fy|fz) | com.(x|y|z) | frame FRAME.COMP | dof DOF
+///             | custom PATH    (a function registered with `#[mcmotion::constraint]`, in scope
+///                              at the call site; only its syntax is checked at compile time)
 /// constraint  rest at (start|end) of PHASE
 /// constraint  posture at (start|end) of PHASE { DOF: NUM, ... }
 /// constraint  dof DOF at (start|end) of PHASE = NUM
@@ -158,17 +160,17 @@ pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 ///     ctx.q("l_knee")
 /// }
 ///
-/// /// Height of the left hand above the centre of mass, or anything computed from the
-/// /// context: frame poses, the centre of mass, D2, contact forces, torques.
+/// /// Height of the torso above the centre of mass (m): anything computed from the context
+/// /// (frame poses, the centre of mass, D2, contact forces, torques) can be bounded.
 /// #[mcmotion::constraint]
-/// fn sole_clearance<S: Scalar>(ctx: &Context<S>) -> S {
-///     let [_, _, z] = ctx.frame_position("l_sole");
-///     z - ctx.com()[2].clone() * 0.0
+/// fn torso_over_com<S: Scalar>(ctx: &Context<S>) -> S {
+///     let [_, _, z] = ctx.frame_position("torso");
+///     z - ctx.com()[2].clone()
 /// }
 ///
 /// // Builder API:
 /// let c = ConstraintSpec::custom(knee_angle {}, 0.0, 0.8, Scope::phases(&["swing"]));
-/// # let _ = (c, sole_clearance {});
+/// # let _ = (c, torso_over_com {});
 ///
 /// // `motion!` (the path must be in scope where the macro is called):
 /// let p = mcmotion::motion! {
@@ -179,7 +181,7 @@ pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 ///     phase stand: 0.8 s, 4 intervals, contacts [left_foot, right_foot];
 ///     phase swing: 0.8 s, 4 intervals, contacts [left_foot];
 ///     constraint custom knee_angle in 0.0..0.8 during [swing];
-///     constraint custom sole_clearance >= 0.0;
+///     constraint custom torso_over_com >= 0.0;
 ///     initial posture { base_z: 0.75 };
 /// };
 /// let r = p.resolve().unwrap();

@@ -162,3 +162,147 @@ fn parse_errors() {
         assert!(e.starts_with(msg), "{e:?} should start with {msg:?}");
     }
 }
+
+#[test]
+fn custom_constraints_parse_check_and_expand() {
+    let spec: Spec = syn::parse2(quote! {
+        robot "x.urdf";
+        constraint custom knees::right_knee in 0.0..0.8 during [swing];
+        constraint custom torso_height >= 0.4;
+    })
+    .unwrap();
+    match &spec.constraints[0] {
+        Constraint::Custom {
+            path,
+            range,
+            during,
+        } => {
+            assert_eq!(quote!(#path).to_string(), "knees :: right_knee");
+            assert_eq!(range.hi.as_ref().unwrap().value(), Some(0.8));
+            assert_eq!(during.as_ref().unwrap()[0].value, "swing");
+        }
+        c => panic!("{c:?}"),
+    }
+    let out = expand_pretty(quote! {
+        robot "../tests/data/robots/biped.urdf";
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact left: l_sole on ground, points rectangle(0.16, 0.08);
+        phase swing: 1.0 s, 2 intervals, contacts [left];
+        constraint custom knees::right_knee in 0.0..0.8 during [swing];
+    });
+    assert!(
+        out.contains("constraint: ::std::sync::Arc::new(knees::right_knee {})"),
+        "{out}"
+    );
+    // Unknown phases and empty ranges are checked as for built-in bounds.
+    let e = error(quote! {
+        robot "../tests/data/robots/biped.urdf";
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact left: l_sole on ground, points rectangle(0.16, 0.08);
+        phase swing: 1.0 s, 2 intervals, contacts [left];
+        constraint custom knee in 0.8..0.0 during [swng];
+        constraint custom knee in ..;
+    });
+    assert!(e.contains("unknown phase `swng`"), "{e}");
+    assert!(e.contains("the range `..` bounds nothing"), "{e}");
+    for (input, msg) in [
+        (
+            quote!(constraint custom in 0.0..1.0;),
+            "expected the path of a function registered with `#[mcmotion::constraint]`",
+        ),
+        (
+            quote!(constraint custom 3 in 0.0..1.0;),
+            "expected the path of a function registered with `#[mcmotion::constraint]`",
+        ),
+        (
+            quote!(constraint custom k;),
+            "expected `in lo..hi`, `>= value`, `<= value`",
+        ),
+    ] {
+        let e = syn::parse2::<Spec>(input).unwrap_err().to_string();
+        assert!(e.starts_with(msg), "{e:?} should start with {msg:?}");
+    }
+}
+
+#[test]
+fn constraint_attribute_checks_the_function_shape() {
+    let ok = crate::attribute::expand(
+        quote!(),
+        quote!(
+            fn knee<S: Scalar>(ctx: &Context<S>) -> S {
+                ctx.q("l_knee")
+            }
+        ),
+    )
+    .unwrap();
+    let file: syn::File = syn::parse2(ok).unwrap();
+    let text = prettyplease::unparse(&file);
+    assert!(
+        text.contains("pub struct knee {}") || text.contains("struct knee {}"),
+        "{text}"
+    );
+    assert!(
+        text.contains("const NAME: &'static str = \"knee\";"),
+        "{text}"
+    );
+    assert!(text.contains("knee::<__McmotionScalar>(ctx)"), "{text}");
+    for (attr, item, msg) in [
+        (
+            quote!(x),
+            quote!(
+                fn k<S: Scalar>(c: &Context<S>) -> S {
+                    c.q("a")
+                }
+            ),
+            "takes no arguments",
+        ),
+        (
+            quote!(),
+            quote!(
+                fn k(c: &Context<f64>) -> f64 {
+                    c.q("a")
+                }
+            ),
+            "generic over exactly one type",
+        ),
+        (
+            quote!(),
+            quote!(
+                fn k<S: Scalar, T>(c: &Context<S>) -> S {
+                    c.q("a")
+                }
+            ),
+            "generic over exactly one type",
+        ),
+        (
+            quote!(),
+            quote!(
+                fn k<S: Scalar>(c: &Context<S>, x: f64) -> S {
+                    c.q("a")
+                }
+            ),
+            "exactly one argument",
+        ),
+        (
+            quote!(),
+            quote!(
+                fn k<S: Scalar>(c: &Context<S>) {}
+            ),
+            "returns the quantity to bound",
+        ),
+        (
+            quote!(),
+            quote!(
+                async fn k<S: Scalar>(c: &Context<S>) -> S {
+                    c.q("a")
+                }
+            ),
+            "cannot be `async`",
+        ),
+    ] {
+        let e = crate::attribute::expand(attr, item)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(msg), "{e:?} should contain {msg:?}");
+    }
+}

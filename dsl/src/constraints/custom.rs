@@ -161,7 +161,12 @@ fn nans<S: Scalar, const N: usize>() -> [S; N] {
 impl<'a, S: Scalar> Context<'a, S> {
     /// The context of phase `phase` at the quantities `qty` (which must carry `q`, `qd` and
     /// `qdd`), with the names of one custom constraint.
-    pub(crate) fn new(r: &'a Resolved, phase: usize, qty: &'a Quantities<S>, names: &'a Names) -> Self {
+    pub(crate) fn new(
+        r: &'a Resolved,
+        phase: usize,
+        qty: &'a Quantities<S>,
+        names: &'a Names,
+    ) -> Self {
         Context {
             src: Source::Live {
                 r,
@@ -278,7 +283,11 @@ impl<'a, S: Scalar> Context<'a, S> {
         self.dof_value(dof, |q| &q.tau)
     }
 
-    fn frame<R>(&self, frame: &str, f: impl FnOnce(&Model, &Quantities<S>, usize) -> R) -> Option<R> {
+    fn frame<R>(
+        &self,
+        frame: &str,
+        f: impl FnOnce(&Model, &Quantities<S>, usize) -> R,
+    ) -> Option<R> {
         let id = self.lookup(NameKind::Frame, frame);
         match (&self.src, id) {
             (Source::Live { r, qty, .. }, Some(id)) => Some(f(&r.model, qty, id)),

@@ -480,10 +480,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     let scope_phases = |scope: &Scope| -> Result<Vec<usize>, ProblemError> {
         match scope {
             Scope::All => Ok((0..p.phases.len()).collect()),
-            Scope::Phases(names) => names
-                .iter()
-                .map(|n| phase_index(&phase_names, n))
-                .collect(),
+            Scope::Phases(names) => names.iter().map(|n| phase_index(&phase_names, n)).collect(),
         }
     };
     let instant = |at: &At| -> Result<(usize, bool), ProblemError> {
