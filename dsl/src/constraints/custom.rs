@@ -27,7 +27,7 @@
 //! The optimiser evaluates the function on `Jet<Dual, K>` (Taylor series in the interval's
 //! time with exact gradients), so the bound holds over whole intervals through the problem's
 //! enclosure, exactly as for the built-in families; the dense verifier evaluates it on `f64`
-//! and reports it as [`Family::Custom`](super::Family::Custom), labelled with its name.
+//! and reports it as [`Family::Custom`], labelled with its name.
 //!
 //! Names (`ctx.q("l_knee")`, `ctx.frame_position("torso")`, `ctx.force("left")`) are resolved
 //! once, when the problem is resolved: the function is called with a probing context whose
