@@ -5,59 +5,10 @@
 
 mod common;
 
+use common::arm;
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
-use mcmotion::problem::{At, ConstraintSpec, Duration, Phase, Problem};
 use mcmotion::solve::{solve, Solution, SolveSettings};
-use mcmotion_core::{BaseKind, Model};
-
-pub fn arm(mode: Enclosure) -> Problem {
-    let model = Model::from_urdf_file(
-        common::data().join("robots/ur5_robot.urdf"),
-        BaseKind::Fixed,
-    )
-    .unwrap();
-    let mut p = Problem::new(model);
-    let mut o = p.options.clone();
-    o.enclosure = mode;
-    o.velocity_limits = false; // let the torques be the binding limit
-    let start = vec![0.0, -1.6, 0.0, 0.0, 0.0, 0.0];
-    let end = vec![0.0, 0.0, -1.2, 0.0, 0.0, 0.0];
-    let names = [
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ];
-    let posture = |q: &[f64]| {
-        names
-            .iter()
-            .zip(q)
-            .map(|(n, v)| (n.to_string(), *v))
-            .collect::<Vec<_>>()
-    };
-    p.named("ur5_point_to_point")
-        .with_options(o)
-        .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]))
-        .constrain(ConstraintSpec::Posture {
-            at: At::Start("move".into()),
-            dofs: posture(&start),
-        })
-        .constrain(ConstraintSpec::Posture {
-            at: At::End("move".into()),
-            dofs: posture(&end),
-        })
-        .constrain(ConstraintSpec::Rest {
-            at: At::Start("move".into()),
-        })
-        .constrain(ConstraintSpec::Rest {
-            at: At::End("move".into()),
-        })
-        .initial_interpolation(start.clone(), end.clone());
-    p
-}
 
 fn torque(sol: &Solution) -> f64 {
     sol.report

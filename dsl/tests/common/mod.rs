@@ -144,3 +144,50 @@ pub fn biped_all_families(intervals: usize) -> Problem {
     });
     p
 }
+
+/// The UR5 moving point to point, rest to rest, with a free duration; velocity limits off so
+/// the torques are the binding limit.
+pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
+    let model =
+        Model::from_urdf_file(data().join("robots/ur5_robot.urdf"), BaseKind::Fixed).unwrap();
+    let mut p = Problem::new(model);
+    let mut o = p.options.clone();
+    o.enclosure = mode;
+    o.velocity_limits = false; // let the torques be the binding limit
+    let start = vec![0.0, -1.6, 0.0, 0.0, 0.0, 0.0];
+    let end = vec![0.0, 0.0, -1.2, 0.0, 0.0, 0.0];
+    let names = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let posture = |q: &[f64]| {
+        names
+            .iter()
+            .zip(q)
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect::<Vec<_>>()
+    };
+    p.named("ur5_point_to_point")
+        .with_options(o)
+        .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]))
+        .constrain(ConstraintSpec::Posture {
+            at: At::Start("move".into()),
+            dofs: posture(&start),
+        })
+        .constrain(ConstraintSpec::Posture {
+            at: At::End("move".into()),
+            dofs: posture(&end),
+        })
+        .constrain(ConstraintSpec::Rest {
+            at: At::Start("move".into()),
+        })
+        .constrain(ConstraintSpec::Rest {
+            at: At::End("move".into()),
+        })
+        .initial_interpolation(start.clone(), end.clone());
+    p
+}
