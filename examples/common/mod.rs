@@ -1,5 +1,6 @@
 //! Shared pieces of the paper examples: the HRP-2-class humanoid, its standing posture, the
-//! solve-and-report routine.
+//! specs (in the DSL), the solve-and-report routine. The test suite includes this file too
+//! (`dsl/tests/example_specs.rs`), so every spec is built and briefly solved by the tests.
 #![allow(dead_code)]
 
 use mcmotion::output::write_results;
@@ -142,5 +143,37 @@ pub fn print_table(name: &str, sol: &Solution) {
         for v in &sol.worst_rows {
             println!("  {:.3e}  {}", v.amount, v.what);
         }
+    }
+}
+
+/// The `table_lean` spec (paper experiment 1) in the DSL.
+pub fn table_lean() -> Problem {
+    let m = hrp2c();
+    // Standing with bent knees; the feet stay where they stand.
+    let q0 = standing(&m);
+    let [lx, ly, _] = frame(&m, &q0, "l_sole");
+    let [rx, ry, _] = frame(&m, &q0, "r_sole");
+    let z0 = q0[2];
+    mcmotion::motion! {
+        name "table_lean";
+        robot "../examples/robots/hrp2c.urdf" with free_flyer;
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        surface desk at (0.55, 0.1, 0.75) friction 0.6 extent (0.5, 0.8, 0.75);
+        contact left_foot: l_sole on ground, points rectangle(0.23, 0.14), at ({lx}, {ly}, 0.0);
+        contact right_foot: r_sole on ground, points rectangle(0.23, 0.14), at ({rx}, {ry}, 0.0);
+        contact left_hand: l_hand_tip on desk, points rectangle(0.05, 0.04),
+            x free(-0.2..0.05), y free(-0.1..0.3), yaw free(-1.0..1.0);
+        phase reach: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot];
+        phase lean: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot, left_hand];
+        constraint rest at start of reach;
+        constraint rest at end of lean;
+        constraint frame r_hand_tip at end of lean = (0.75, -0.2, 0.85);
+        cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
+        initial posture {
+            base_z: {z0},
+            LLEG_JOINT2: -0.35, LLEG_JOINT3: 0.7, LLEG_JOINT4: -0.35,
+            RLEG_JOINT2: -0.35, RLEG_JOINT3: 0.7, RLEG_JOINT4: -0.35,
+            LARM_JOINT1: 0.15, RARM_JOINT1: -0.15, LARM_JOINT3: -0.3, RARM_JOINT3: -0.3,
+        };
     }
 }
