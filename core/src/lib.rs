@@ -1,6 +1,7 @@
 //! mcmotion-core: the numeric foundation of mcmotion.
 //!
 //! - [`scalar`]: the [`Scalar`] trait (f64, num-dual duals, jets);
+//! - [`dual`]: [`WinDual`], a dual with a head-plus-window sparse gradient (kinematic trees);
 //! - [`model`]: robot [`Model`] read from URDF;
 //! - [`spatial`]: 3-D and spatial vectors over a scalar;
 //! - [`dynamics`]: forward kinematics, RNEA, CRBA, centre of mass;
@@ -11,12 +12,14 @@
 //! truncated Taylor series of either.
 
 pub mod bspline;
+pub mod dual;
 pub mod dynamics;
 pub mod jet;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
 
+pub use dual::WinDual;
 pub use jet::Jet;
 pub use model::{BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement};
 pub use scalar::Scalar;
