@@ -5,7 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mcmotion_core::dynamics::{crba, forward_kinematics, rnea};
-use mcmotion_core::{BaseKind, Jet, Model, Scalar};
+use mcmotion_core::dual::DofOrder;
+use mcmotion_core::{BaseKind, Jet, Model, Scalar, WinDual};
 use num_dual::{DualDVec64, DualSVec64};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -169,47 +170,91 @@ fn bench_f64(c: &mut Criterion) {
     g.finish();
 }
 
-fn bench_jets(c: &mut Criterion) {
-    let Some(m) = talos() else { return };
+fn hrp2c() -> Model {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/robots/hrp2c.urdf");
+    Model::from_urdf_file(p, BaseKind::FreeFlyer).unwrap()
+}
+
+/// `WinDual` seeding of the optimiser's parameters (as `mcmotion` does): the duration first,
+/// then the control points of every dof in [`DofOrder`] (base and trunk dofs in the head, the
+/// limbs' joints after it in DFS order).
+fn win_variable(m: &Model) -> impl Fn(f64, usize) -> WinDual {
     let nv = m.nv();
     let np = 4 * nv + 1;
+    let order = DofOrder::new(m);
+    let mut pos = vec![0; nv];
+    for (p, &d) in order.order.iter().enumerate() {
+        pos[d] = p;
+    }
+    let head = 1 + 4 * order.head_dofs();
+    move |v, i| {
+        let internal = if i == 4 * nv {
+            0
+        } else {
+            1 + 4 * pos[i / 4] + i % 4
+        };
+        WinDual::variable(v, np, head, internal)
+    }
+}
+
+/// FK + RNEA (or FK alone) on jets.
+fn run<S: Scalar>(m: &Model, rnea_too: bool, q: &[S], qd: &[S], qdd: &[S]) {
+    if rnea_too {
+        black_box(inverse_dynamics(m, black_box(q), qd, qdd));
+    } else {
+        black_box(forward_kinematics(m, black_box(q)));
+    }
+}
+
+fn bench_jets(c: &mut Criterion) {
+    let mut robots: Vec<(&str, Model)> = Vec::new();
+    if let Some(m) = talos() {
+        robots.push(("talos_ff", m));
+    }
+    robots.push(("hrp2c_ff", hrp2c()));
 
     let mut g = c.benchmark_group("rnea_jet_f64");
     g.measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_secs(1));
-    let [q, qd, qdd] = spline_jets::<f64, 4>(nv, |v, _| v);
-    g.bench_function("talos_ff", |b| {
-        b.iter(|| inverse_dynamics(&m, black_box(&q), &qd, &qdd))
-    });
+    for (name, m) in &robots {
+        let [q, qd, qdd] = spline_jets::<f64, 4>(m.nv(), |v, _| v);
+        g.bench_function(*name, |b| {
+            b.iter(|| inverse_dynamics(m, black_box(&q), &qd, &qdd))
+        });
+    }
     g.finish();
 
-    let mut g = c.benchmark_group("rnea_jet_dual");
-    g.measurement_time(Duration::from_secs(4))
-        .warm_up_time(Duration::from_secs(1))
-        .sample_size(20);
-    let [q, qd, qdd] =
-        spline_jets::<DualDVec64, 4>(nv, |v, i| mcmotion_core::scalar::dual_variable(v, np, i));
-    g.bench_function(BenchmarkId::new("dvec", np), |b| {
-        b.iter(|| inverse_dynamics(&m, black_box(&q), &qd, &qdd))
-    });
-    let [qs, qds, qdds] =
-        spline_jets::<DualSVec64<NS>, 4>(nv, mcmotion_core::scalar::sdual_variable::<NS>);
-    g.bench_function(BenchmarkId::new("svec", NS), |b| {
-        b.iter(|| inverse_dynamics(&m, black_box(&qs), &qds, &qdds))
-    });
-    g.finish();
-
-    let mut g = c.benchmark_group("fk_jet_dual");
-    g.measurement_time(Duration::from_secs(3))
-        .warm_up_time(Duration::from_secs(1))
-        .sample_size(20);
-    g.bench_function(BenchmarkId::new("dvec", np), |b| {
-        b.iter(|| forward_kinematics(&m, black_box(&q)))
-    });
-    g.bench_function(BenchmarkId::new("svec", NS), |b| {
-        b.iter(|| forward_kinematics(&m, black_box(&qs)))
-    });
-    g.finish();
+    for (group, rnea_too) in [("rnea_jet_dual", true), ("fk_jet_dual", false)] {
+        let mut g = c.benchmark_group(group);
+        g.measurement_time(Duration::from_secs(3))
+            .warm_up_time(Duration::from_secs(1))
+            .sample_size(20);
+        for (name, m) in &robots {
+            let nv = m.nv();
+            let np = 4 * nv + 1;
+            let [q, qd, qdd] = spline_jets::<DualDVec64, 4>(nv, |v, i| {
+                mcmotion_core::scalar::dual_variable(v, np, i)
+            });
+            g.bench_function(BenchmarkId::new(format!("dvec/{name}"), np), |b| {
+                b.iter(|| run(m, rnea_too, &q, &qd, &qdd))
+            });
+            let [q, qd, qdd] =
+                spline_jets::<WinDual, 4>(nv, win_variable(m));
+            g.bench_function(BenchmarkId::new(format!("win/{name}"), np), |b| {
+                b.iter(|| run(m, rnea_too, &q, &qd, &qdd))
+            });
+            if *name == "talos_ff" && rnea_too {
+                let [q, qd, qdd] = spline_jets::<DualSVec64<NS>, 4>(
+                    nv,
+                    mcmotion_core::scalar::sdual_variable::<NS>,
+                );
+                g.bench_function(BenchmarkId::new(format!("svec/{name}"), NS), |b| {
+                    b.iter(|| run(m, rnea_too, &q, &qd, &qdd))
+                });
+            }
+        }
+        g.finish();
+    }
 }
 
 criterion_group! {

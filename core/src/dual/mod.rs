@@ -9,6 +9,8 @@
 //! hull of their windows (and the longer head); entries outside a dual's ranges are zero and
 //! are never read.
 //!
+//! [`DofOrder`] gives such a numbering for a robot model.
+//!
 //! Storage is a buffer of the full parameter count `n`, indexed by parameter, taken from and
 //! returned to a thread-local free list, so the hot path does not call the allocator once the
 //! list is warm; only the active ranges are ever written or read (a clone copies just those).
@@ -22,6 +24,9 @@
 mod ops;
 #[cfg(test)]
 mod tests;
+mod tree;
+
+pub use tree::DofOrder;
 
 use crate::Scalar;
 use std::cell::RefCell;
