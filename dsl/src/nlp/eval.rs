@@ -10,9 +10,8 @@ use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::problem::Resolved;
 use mcmotion_core::bspline::SpanMatrix;
-use mcmotion_core::scalar::{dual_gradient, dual_variable};
-use mcmotion_core::Scalar;
-use num_dual::DualDVec64;
+use mcmotion_core::dual::DofOrder;
+use mcmotion_core::{Scalar, WinDual};
 use rayon::prelude::*;
 
 /// Values (and optionally derivatives) of the program at one point.
@@ -68,23 +67,76 @@ pub fn interval_input(
     }
 }
 
+/// Numbering of an interval's local parameters inside [`WinDual`] gradients: the duration,
+/// the base dofs' control points, the betas and the trunk joints' points form the dense head;
+/// the limbs' joints follow in depth-first order, so a body's gradients span the head and its
+/// own chain only (see [`DofOrder`]). `local` below is the natural order `4 d + s`, `4 nv`,
+/// then the betas.
+struct Seeding {
+    /// Internal index of control point 0 of each dof.
+    dof: Vec<usize>,
+    /// Internal index of beta 0.
+    beta: usize,
+    /// Number of parameters.
+    n: usize,
+    /// Head length.
+    head: usize,
+    /// Natural index of each internal index.
+    natural: Vec<usize>,
+}
+
+impl Seeding {
+    fn new(model: &mcmotion_core::Model, nbetas: usize) -> Seeding {
+        let nv = model.nv();
+        let order = DofOrder::new(model);
+        let n = 4 * nv + 1 + nbetas;
+        let mut dof = vec![0; nv];
+        for (p, &d) in order.order.iter().enumerate() {
+            dof[d] = 1 + 4 * p + if p < order.base { 0 } else { nbetas };
+        }
+        let beta = 1 + 4 * order.base;
+        let mut natural = vec![0; n];
+        natural[0] = 4 * nv;
+        for (d, &i) in dof.iter().enumerate() {
+            for s in 0..4 {
+                natural[i + s] = 4 * d + s;
+            }
+        }
+        for b in 0..nbetas {
+            natural[beta + b] = 4 * nv + 1 + b;
+        }
+        Seeding {
+            dof,
+            beta,
+            n,
+            head: 1 + nbetas + 4 * order.head_dofs(),
+            natural,
+        }
+    }
+
+    /// The gradient of `v` in natural order into `local` (length `n`).
+    fn local_gradient(&self, v: &WinDual, local: &mut [f64]) {
+        local.fill(0.0);
+        v.for_each_entry(|i, g| local[self.natural[i]] = g);
+    }
+}
+
 /// Local parameters as duals: 4 control points per dof, the duration, then the betas.
-fn dual_input(v: &IntervalInput<f64>) -> IntervalInput<DualDVec64> {
-    let nv = v.ctrl.len();
-    let p = 4 * nv + 1 + v.betas.len();
+fn dual_input(v: &IntervalInput<f64>, seeding: &Seeding) -> IntervalInput<WinDual> {
+    let (n, head) = (seeding.n, seeding.head);
     IntervalInput {
         ctrl: v
             .ctrl
             .iter()
-            .enumerate()
-            .map(|(d, c)| std::array::from_fn(|s| dual_variable(c[s], p, 4 * d + s)))
+            .zip(&seeding.dof)
+            .map(|(c, &i)| std::array::from_fn(|s| WinDual::variable(c[s], n, head, i + s)))
             .collect(),
-        duration: dual_variable(v.duration, p, 4 * nv),
+        duration: WinDual::variable(v.duration, n, head, 0),
         betas: v
             .betas
             .iter()
             .enumerate()
-            .map(|(i, b)| dual_variable(*b, p, 4 * nv + 1 + i))
+            .map(|(i, b)| WinDual::variable(*b, n, head, seeding.beta + i))
             .collect(),
     }
 }
@@ -135,18 +187,21 @@ fn block(
     let input = interval_input(layout, cv, j, k, x);
     let nd = ip.deps.len();
     let (mut values, jac, cost, cost_grad) = if derivatives {
-        let rows = interval_rows(r, layout, j, k, span, &dual_input(&input))?;
-        let p = 4 * layout.nv + 1 + input.betas.len();
+        let seeding = Seeding::new(&r.model, input.betas.len());
+        let rows = interval_rows(r, layout, j, k, span, &dual_input(&input, &seeding))?;
+        let mut local = vec![0.0; seeding.n];
         let mut jac = vec![0.0; rows.values.len() * nd];
         for (i, v) in rows.values.iter().enumerate() {
-            chain(ip, cv, &dual_gradient(v, p), &mut jac[i * nd..(i + 1) * nd]);
+            seeding.local_gradient(v, &mut local);
+            chain(ip, cv, &local, &mut jac[i * nd..(i + 1) * nd]);
         }
         let mut cg = vec![0.0; nd];
-        chain(ip, cv, &dual_gradient(&rows.cost, p), &mut cg);
+        seeding.local_gradient(&rows.cost, &mut local);
+        chain(ip, cv, &local, &mut cg);
         (
-            rows.values.iter().map(|v| v.re).collect::<Vec<f64>>(),
+            rows.values.iter().map(|v| v.re()).collect::<Vec<f64>>(),
             jac,
-            rows.cost.re,
+            rows.cost.re(),
             cg,
         )
     } else {
