@@ -4,8 +4,8 @@
 //! the "fk" bench is forward kinematics alone. Inputs are built once, outside the timing.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use mcmotion_core::dynamics::{crba, forward_kinematics, rnea};
 use mcmotion_core::dual::DofOrder;
+use mcmotion_core::dynamics::{crba, forward_kinematics, rnea};
 use mcmotion_core::{BaseKind, Jet, Model, Scalar, WinDual};
 use num_dual::{DualDVec64, DualSVec64};
 use std::hint::black_box;
@@ -238,8 +238,7 @@ fn bench_jets(c: &mut Criterion) {
             g.bench_function(BenchmarkId::new(format!("dvec/{name}"), np), |b| {
                 b.iter(|| run(m, rnea_too, &q, &qd, &qdd))
             });
-            let [q, qd, qdd] =
-                spline_jets::<WinDual, 4>(nv, win_variable(m));
+            let [q, qd, qdd] = spline_jets::<WinDual, 4>(nv, win_variable(m));
             g.bench_function(BenchmarkId::new(format!("win/{name}"), np), |b| {
                 b.iter(|| run(m, rnea_too, &q, &qd, &qdd))
             });

@@ -110,7 +110,10 @@ impl WinDual {
     /// densely from index 0), the others are window parameters. Use the same `n` and `head`
     /// for every variable of one computation.
     pub fn variable(v: f64, n: usize, head: usize, index: usize) -> Self {
-        assert!(index < n && head <= n, "parameter {index} of {n} (head {head})");
+        assert!(
+            index < n && head <= n,
+            "parameter {index} of {n} (head {head})"
+        );
         assert!(n <= u32::MAX as usize, "too many parameters");
         let mut buf = acquire(n);
         buf[index] = 1.0;
@@ -180,7 +183,9 @@ impl WinDual {
     /// Derivative with respect to parameter `i`.
     pub fn derivative(&self, i: usize) -> f64 {
         match &self.buf {
-            Some(b) if i < self.hl as usize || (self.lo as usize..self.hi as usize).contains(&i) => {
+            Some(b)
+                if i < self.hl as usize || (self.lo as usize..self.hi as usize).contains(&i) =>
+            {
                 b[i]
             }
             _ => 0.0,

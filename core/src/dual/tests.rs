@@ -73,7 +73,10 @@ fn step(r: &mut Lcg, pool: &[Pair]) -> (Pair, &'static str) {
         11 => ((a.clone() / (k + 2.0), da.clone() / (k + 2.0)), "div f64"),
         12 => ((-a.clone(), -da.clone()), "neg"),
         13 => (
-            (Scalar::sqrt(&(a.sq() + 0.1)), Scalar::sqrt(&(Scalar::sq(da) + 0.1))),
+            (
+                Scalar::sqrt(&(a.sq() + 0.1)),
+                Scalar::sqrt(&(Scalar::sq(da) + 0.1)),
+            ),
             "sqrt",
         ),
         14 => ((Scalar::sin(a), Scalar::sin(da)), "sin"),
@@ -85,11 +88,17 @@ fn step(r: &mut Lcg, pool: &[Pair]) -> (Pair, &'static str) {
         17 => ((Scalar::atan(a), Scalar::atan(da)), "atan"),
         18 => ((Scalar::atan2(a, b), Scalar::atan2(da, db)), "atan2"),
         19 => (
-            (Scalar::exp(&(a.clone() * 0.3)), Scalar::exp(&(da.clone() * 0.3))),
+            (
+                Scalar::exp(&(a.clone() * 0.3)),
+                Scalar::exp(&(da.clone() * 0.3)),
+            ),
             "exp",
         ),
         20 => (
-            (Scalar::ln(&(a.sq() + 0.2)), Scalar::ln(&(Scalar::sq(da) + 0.2))),
+            (
+                Scalar::ln(&(a.sq() + 0.2)),
+                Scalar::ln(&(Scalar::sq(da) + 0.2)),
+            ),
             "ln",
         ),
         21 => {
