@@ -154,6 +154,7 @@ pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
     let mut o = p.options.clone();
     o.enclosure = mode;
     o.velocity_limits = false; // let the torques be the binding limit
+    o.cost.b = 0.0; // no torque cost: the motion is as fast as the torque limits allow
     let start = vec![0.0, -1.6, 0.0, 0.0, 0.0, 0.0];
     let end = vec![0.0, 0.0, -1.2, 0.0, 0.0, 0.0];
     let names = [
