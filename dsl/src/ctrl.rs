@@ -130,7 +130,9 @@ pub fn evaluate(layout: &Layout, deps: &CtrlDeps, fixed: &[f64], x: &[f64]) -> C
                         let g = mcmotion_core::scalar::dual_gradient(c, n);
                         deps.deps[d][j][i]
                             .iter()
-                            .map(|v| g[local.binary_search(v).unwrap()])
+                            .map(|v| {
+                                g[local.binary_search(v).expect("dependency in the dof's set")]
+                            })
                             .collect()
                     })
                     .collect(),
