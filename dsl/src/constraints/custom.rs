@@ -630,5 +630,6 @@ scalar_kinds! {
     jets {
         JetF64: f64,
         JetDual: DualDVec64,
+        JetWinDual: mcmotion_core::dual::WinDual,
     }
 }
