@@ -129,25 +129,12 @@ fn a_name_missed_by_the_probe_fails_the_evaluation_without_panicking() {
     assert_eq!(f.at.as_ref().unwrap().item, "hidden_bad_name");
 }
 
-fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    x.iter()
-        .map(|v| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let u = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
-            v + 0.02 * u
-        })
-        .collect()
-}
-
 #[test]
 fn jacobian_of_custom_rows_matches_finite_differences() {
     let mut p = shift(everything {}, -100.0, 100.0, 2);
     p.constrain(ConstraintSpec::custom(right_knee {}, 0.0, 0.15, Scope::All));
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
-    let x = perturbed(&t.start.x, 11);
+    let x = common::perturbed(&t.start.x, 11);
     let e = t.evaluate(&x, true).unwrap();
     let rows = t.plan.rows();
     let custom: Vec<usize> = (0..t.plan.m)

@@ -9,24 +9,11 @@ use mcmotion::nlp::{MotionNlp, Transcription};
 use mcmotion::solver::IpoptSolver;
 use std::collections::BTreeMap;
 
-fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    x.iter()
-        .map(|v| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let u = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
-            v + 0.02 * u
-        })
-        .collect()
-}
-
 /// Per family: worst relative error of the Jacobian against central differences at a
 /// perturbed point, entries above 1e-4, entries checked. The cost gradient is asserted.
 fn check(p: &mcmotion::problem::Problem) -> BTreeMap<Family, (f64, usize, usize)> {
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
-    let x = perturbed(&t.start.x, 7);
+    let x = common::perturbed(&t.start.x, 7);
     let e = t.evaluate(&x, true).unwrap();
     let structure = t.plan.jacobian_structure();
     let jac = e.jac.as_ref().unwrap();

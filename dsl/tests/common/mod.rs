@@ -192,3 +192,18 @@ pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
         .initial_interpolation(start.clone(), end.clone());
     p
 }
+
+/// `x` moved by a deterministic pseudo-random offset in [-0.01, 0.01] per entry (seeded LCG):
+/// a generic point near the start for derivative checks.
+pub fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    x.iter()
+        .map(|v| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+            v + 0.02 * u
+        })
+        .collect()
+}
