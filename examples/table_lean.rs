@@ -2,13 +2,15 @@
 //! with the right hand. The left hand's x, y and yaw on the desk top are floating: the
 //! optimiser chooses where to lean.
 //!
-//! `cargo run --release --example table_lean` (add `-- --quiet` to drop the progress lines).
+//! `cargo run --release --example table_lean` (flags after `--`: `--quiet` drops the
+//! progress lines, `--grid` solves in Grid mode into `out/table_lean_grid/`).
 
 mod common;
 
 fn main() {
-    let p = common::table_lean();
-    let sol = common::run(&p, "table_lean");
+    let args = common::args();
+    let (p, name) = common::mode(common::table_lean(), "table_lean", &args);
+    let (sol, _) = common::run(&p, &name, &args);
     let end = sol.trajectory.state(sol.trajectory.duration());
     let hand = common::frame(&sol.transcription.resolved.model, &end.q, "l_hand_tip");
     let yaw = sol

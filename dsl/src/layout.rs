@@ -159,6 +159,10 @@ impl Layout {
         let base = r.model.base.ndof();
         let durations: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
         let total: f64 = durations.iter().sum();
+        let guess = match &r.initial {
+            InitialGuess::Keyframes(q) => Some(crate::keyframes::guess(r, q, &self.spans)),
+            _ => None,
+        };
         let mut start = 0.0;
         for (j, &spans) in self.spans.iter().enumerate() {
             let spline = mcmotion_core::bspline::ClampedCubic::new(spans);
@@ -173,6 +177,9 @@ impl Layout {
                                     (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0;
                                 let tau = (start + g * durations[j] / spans as f64) / total;
                                 x[v] = a[d] + (b[d] - a[d]) * tau;
+                            }
+                            InitialGuess::Keyframes(_) => {
+                                x[v] = guess.as_ref().expect("computed above").controls[j][i][d];
                             }
                             InitialGuess::Warm(_) => {}
                         }
@@ -212,6 +219,18 @@ impl Layout {
                     x[*v] = init;
                     lo[*v] = lower;
                     hi[*v] = upper;
+                }
+            }
+        }
+        if let Some(guess) = &guess {
+            // Floating components start where the keyframe opening the stance put them.
+            for (s, comps) in self.floating.iter().enumerate() {
+                if let Some(pose) = guess.stance_pose[s] {
+                    for (k, v) in comps.iter().enumerate() {
+                        if let Some(v) = v {
+                            x[*v] = pose[k];
+                        }
+                    }
                 }
             }
         }

@@ -14,6 +14,7 @@ pub mod constraints;
 pub mod ctrl;
 pub mod enclosure;
 pub mod interval;
+pub mod keyframes;
 pub mod layout;
 pub mod nlp;
 pub mod output;

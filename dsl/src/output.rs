@@ -3,7 +3,7 @@
 //! never sees a half-written file.
 
 use crate::problem::ProblemError;
-use crate::solve::{FloatingValue, Solution, Violation};
+use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
 use crate::verify::{sample, VerifierReport};
 use serde::Serialize;
 use std::io::Write;
@@ -103,6 +103,8 @@ pub struct MotionRecord {
     pub iterations: usize,
     /// Solve wall time (s).
     pub solve_time: f64,
+    /// Where the solve time went.
+    pub timing: SolveTiming,
     /// Objective.
     pub objective: f64,
     /// Number of variables.
@@ -185,6 +187,7 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
         status: format!("{:?}", sol.status),
         iterations: sol.iterations,
         solve_time: sol.solve_time,
+        timing: sol.timing,
         objective: sol.objective,
         variables: t.layout.n,
         constraints: t.plan.m,

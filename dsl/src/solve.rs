@@ -3,7 +3,7 @@
 //! violated constraints at the last iterate.
 
 use crate::constraints::{Family, RowInfo};
-use crate::nlp::{MotionNlp, Transcription};
+use crate::nlp::{CallbackTime, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
@@ -74,6 +74,35 @@ pub struct FloatingValue {
     pub upper: f64,
 }
 
+/// Where a solve's wall-clock time went (s).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct SolveTiming {
+    /// Whole solve (Ipopt's run, callbacks included; not the verifier).
+    pub total: f64,
+    /// Inside the callbacks, by kind.
+    pub callbacks: CallbackTime,
+    /// Ipopt itself: `total` minus the callbacks (KKT factorisations, line search, L-BFGS).
+    pub ipopt: f64,
+}
+
+impl SolveTiming {
+    /// Shares of `total` as (intervals, assembly, Ipopt), in percent.
+    pub fn shares(&self) -> (f64, f64, f64) {
+        let pct = |v: f64| {
+            if self.total > 0.0 {
+                100.0 * v / self.total
+            } else {
+                0.0
+            }
+        };
+        (
+            pct(self.callbacks.intervals),
+            pct(self.callbacks.assembly),
+            pct(self.ipopt),
+        )
+    }
+}
+
 /// Everything a solve produces.
 #[derive(Clone, Debug)]
 pub struct Solution {
@@ -85,6 +114,8 @@ pub struct Solution {
     pub iterations: usize,
     /// Wall-clock solve time (s).
     pub solve_time: f64,
+    /// Where that time went.
+    pub timing: SolveTiming,
     /// Objective at the solution.
     pub objective: f64,
     /// Decision vector (usable as a warm start).
@@ -189,6 +220,11 @@ pub fn solve_transcription(
         })
         .map_err(|e| ProblemError::Solver(e.to_string()))?;
     let solve_time = start.elapsed().as_secs_f64();
+    let timing = SolveTiming {
+        total: solve_time,
+        callbacks: nlp.time,
+        ipopt: (solve_time - nlp.time.total()).max(0.0),
+    };
     let t = nlp.t;
     let x = result.x.clone();
     let g = t
@@ -225,6 +261,7 @@ pub fn solve_transcription(
         status: result.status,
         iterations: result.iterations,
         solve_time,
+        timing,
         objective: result.objective,
         trajectory,
         floating,

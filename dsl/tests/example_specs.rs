@@ -1,53 +1,99 @@
 //! Every example spec builds, resolves, has a stable summary, and a short bounded solve lowers
-//! the objective and the infeasibility and writes valid results (the full solves are the
-//! examples themselves: `cargo run --release --example NAME`).
+//! the infeasibility and writes valid results (the full solves are the examples themselves:
+//! `cargo run --release --example NAME`).
 
 #[path = "../../examples/common/mod.rs"]
 mod examples;
 
 use mcmotion::nlp::MotionNlp;
 use mcmotion::output::write_results;
+use mcmotion::problem::Problem;
 use mcmotion::solve::{default_solver, solve_transcription, SolveSettings};
 use mcmotion::solver::Nlp;
 
-#[test]
-fn table_lean_spec_builds_and_starts_to_converge() {
-    let p = examples::table_lean();
+/// Worst violation of the rows and variable bounds of `nlp` at `x`.
+fn infeasibility(nlp: &mut MotionNlp, x: &[f64]) -> f64 {
+    let (n, m) = (nlp.n(), nlp.m());
+    let (mut xl, mut xu, mut gl, mut gu) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
+    nlp.bounds(&mut xl, &mut xu, &mut gl, &mut gu);
+    let mut g = vec![0.0; m];
+    nlp.constraints(x, true, &mut g).unwrap();
+    g.iter()
+        .zip(gl.iter().zip(&gu))
+        .chain(x.iter().zip(xl.iter().zip(&xu)))
+        .map(|(v, (l, u))| (v - u).max(l - v).max(0.0))
+        .fold(0.0, f64::max)
+}
+
+/// Snapshot of the summary, then 8 Ipopt iterations: the last iterate is not dominated by
+/// the start (Ipopt's filter accepts only points that lower the objective or the
+/// infeasibility; early iterations of some specs trade feasibility for a much lower
+/// objective), the results are written and read back with `floating` floating components
+/// and the name.
+fn check_spec(p: Problem, name: &str, floating: usize) {
     insta::assert_snapshot!(
-        "table_lean_summary",
+        format!("{name}_summary"),
         mcmotion::summary::problem_summary(&p).unwrap()
     );
     let t = mcmotion::nlp::Transcription::new(p.resolve().unwrap()).unwrap();
-    // Objective and worst infeasibility at the start.
     let mut nlp = MotionNlp::new(t.clone());
-    let infeasibility = |nlp: &mut MotionNlp, x: &[f64]| -> (f64, f64) {
-        let (n, m) = (nlp.n(), nlp.m());
-        let (mut xl, mut xu, mut gl, mut gu) =
-            (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
-        nlp.bounds(&mut xl, &mut xu, &mut gl, &mut gu);
-        let mut g = vec![0.0; m];
-        nlp.constraints(x, true, &mut g).unwrap();
-        let worst = g
-            .iter()
-            .zip(gl.iter().zip(&gu))
-            .map(|(v, (l, u))| (v - u).max(l - v).max(0.0))
-            .fold(0.0, f64::max);
-        (nlp.objective(x, true).unwrap(), worst)
-    };
-    let (_, inf0) = infeasibility(&mut nlp, &t.start.x);
+    let inf0 = infeasibility(&mut nlp, &t.start.x);
+    let obj0 = nlp.objective(&t.start.x, true).unwrap();
     let settings = SolveSettings {
         solver: default_solver().max_iter(8),
         progress: false,
     };
     let sol = solve_transcription(t, &settings).unwrap();
-    let (_, inf1) = infeasibility(&mut nlp, &sol.x);
+    let inf1 = infeasibility(&mut nlp, &sol.x);
+    let obj1 = nlp.objective(&sol.x, true).unwrap();
     assert_eq!(sol.iterations, 8);
-    assert!(inf1 < inf0, "infeasibility {inf0} -> {inf1}");
-    let dir = std::env::temp_dir().join(format!("mcmotion-table-lean-{}", std::process::id()));
+    assert!(
+        inf1 < inf0 || obj1 < obj0,
+        "{name}: infeasibility {inf0} -> {inf1}, objective {obj0} -> {obj1}"
+    );
+    eprintln!("{name}: infeasibility {inf0:.3e} -> {inf1:.3e}, objective {obj0:.4} -> {obj1:.4}");
+    let tm = sol.timing;
+    assert!(tm.callbacks.derivative_evaluations >= 8 && tm.callbacks.intervals > 0.0);
+    assert!((tm.callbacks.total() + tm.ipopt - tm.total).abs() < 1e-9 * tm.total.max(1.0));
+    let dir = std::env::temp_dir().join(format!("mcmotion-{name}-{}", std::process::id()));
     let rec = write_results(&dir, &sol, 0.05).unwrap();
-    assert!(rec.samples.len() > 10 && rec.floating.len() == 3);
+    assert!(rec.samples.len() > 10);
+    assert_eq!(rec.floating.len(), floating);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("motion.json")).unwrap()).unwrap();
-    assert_eq!(json["name"], "table_lean");
+    assert_eq!(json["name"], name);
+    assert_eq!(
+        json["timing"]["callbacks"]["derivative_evaluations"],
+        tm.callbacks.derivative_evaluations
+    );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn table_lean_spec_builds_and_starts_to_converge() {
+    check_spec(examples::table_lean(), "table_lean", 3);
+}
+
+#[test]
+fn platform_walk_specs_build_and_start_to_converge() {
+    let band = examples::platform_walk(Some((560.0, 580.0)));
+    let free = examples::platform_walk(None);
+    // The band is the only difference: 5 Bernstein rows per side and interval.
+    let (rb, rf) = (band.resolve().unwrap(), free.resolve().unwrap());
+    let intervals: usize = rf.phases.iter().map(|p| p.intervals).sum();
+    assert_eq!(rb.bounds.len(), rf.bounds.len() + 1);
+    let rows = |r| mcmotion::nlp::Transcription::new(r).unwrap().plan.m;
+    assert_eq!(rows(rb), rows(rf) + 2 * 5 * intervals);
+    check_spec(band, "platform_walk", 0);
+}
+
+#[test]
+fn kick_specs_build_and_start_to_converge() {
+    check_spec(examples::kick(false), "kick", 0);
+    check_spec(examples::kick(true), "kick_hand", 2);
+}
+
+#[test]
+fn sit_spec_builds_and_starts_to_converge() {
+    check_spec(examples::sit(), "sit", 5);
 }

@@ -261,3 +261,17 @@ fn fixed_base_without_contacts() {
     assert_eq!(p.model.base, BaseKind::Fixed);
     p.resolve().unwrap();
 }
+
+#[test]
+fn initial_keyframes_sets_the_reference_posture() {
+    let p = mcmotion::motion! {
+        robot "tests/ui/biped.urdf";
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact feet: pelvis on ground, points rectangle(0.3, 0.2);
+        phase stand: 1.0 s, 4 intervals, contacts [feet];
+        initial keyframes { base_z: 0.4 };
+    };
+    let mut q = vec![0.0; p.model.nv()];
+    q[p.model.dof_id("base_z").unwrap()] = 0.4;
+    assert_eq!(p.initial, InitialGuess::Keyframes(q));
+}

@@ -152,6 +152,7 @@ fn hrp2c_record() -> (MotionRecord, Model) {
         status: "synthetic".into(),
         iterations: 0,
         solve_time: 0.0,
+        timing: Default::default(),
         objective: 0.0,
         variables: 0,
         constraints: 0,

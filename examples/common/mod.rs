@@ -3,10 +3,14 @@
 //! (`dsl/tests/example_specs.rs`), so every spec is built and briefly solved by the tests.
 #![allow(dead_code)]
 
-use mcmotion::output::write_results;
+mod specs;
+pub use specs::*;
+
+use mcmotion::enclosure::Enclosure;
+use mcmotion::output::{write_results, MotionRecord};
 use mcmotion::problem::Problem;
 use mcmotion::report;
-use mcmotion::solve::{solve, Solution, SolveSettings};
+use mcmotion::solve::{default_solver, solve, Solution, SolveSettings};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::{BaseKind, Model};
 use std::path::{Path, PathBuf};
@@ -50,14 +54,84 @@ pub fn frame(m: &Model, q: &[f64], name: &str) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
+/// Command-line flags every example takes.
+#[derive(Clone, Debug, Default)]
+pub struct Args {
+    /// `--quiet`: no progress line per iteration.
+    pub quiet: bool,
+    /// `--grid`: solve in `Grid` mode with as many samples per interval as the Bernstein
+    /// mode has coefficients (order + 1), writing to `out/<name>_grid/`.
+    pub grid: bool,
+    /// `--max-iter N`: Ipopt's iteration limit (default 500).
+    pub max_iter: Option<i32>,
+    /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
+    /// (with `.` or `e`) or a string.
+    pub ipopt: Vec<(String, String)>,
+}
+
+/// Parses the flags of [`Args`]; exits with a message on anything else.
+pub fn args() -> Args {
+    let mut a = Args::default();
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        match flag.as_str() {
+            "--quiet" => a.quiet = true,
+            "--grid" => a.grid = true,
+            "--max-iter" => match it.next().and_then(|v| v.parse().ok()) {
+                Some(n) => a.max_iter = Some(n),
+                None => usage("--max-iter takes a whole number"),
+            },
+            "--ipopt" => match it.next().as_deref().and_then(|v| v.split_once('=')) {
+                Some((k, v)) => a.ipopt.push((k.to_string(), v.to_string())),
+                None => usage("--ipopt takes name=value"),
+            },
+            other => usage(&format!("unknown flag `{other}`")),
+        }
+    }
+    a
+}
+
+fn usage(msg: &str) -> ! {
+    eprintln!("{msg}\nflags: --quiet, --grid, --max-iter N, --ipopt name=value");
+    std::process::exit(2)
+}
+
+/// The output name and the problem for the mode `args` asks for (`--grid`: Grid with
+/// order + 1 samples, named `<name>_grid`).
+pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
+    if args.grid {
+        p.options.enclosure = Enclosure::Grid(p.options.order + 1);
+        (p, format!("{name}_grid"))
+    } else {
+        (p, name.to_string())
+    }
+}
+
+/// Solver settings from the flags.
+pub fn settings(args: &Args) -> SolveSettings {
+    let mut solver = default_solver();
+    if let Some(n) = args.max_iter {
+        solver = solver.max_iter(n);
+    }
+    for (k, v) in &args.ipopt {
+        solver = if let Ok(i) = v.parse::<i32>() {
+            solver.option_int(k, i)
+        } else if let Ok(x) = v.parse::<f64>() {
+            solver.option_num(k, x)
+        } else {
+            solver.option_str(k, v)
+        };
+    }
+    SolveSettings {
+        solver,
+        progress: !args.quiet,
+    }
+}
+
 /// Solves with progress lines (unless `--quiet`), prints the result table, writes
-/// `out/<name>/`, and returns the solution.
-pub fn run(p: &Problem, name: &str) -> Solution {
-    let quiet = std::env::args().any(|a| a == "--quiet");
-    let settings = SolveSettings {
-        progress: !quiet,
-        ..SolveSettings::default()
-    };
+/// `out/<name>/`, and returns the solution with its sampled record.
+pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
+    let settings = settings(args);
     let sol = match solve(p, &settings) {
         Ok(s) => s,
         Err(e) => {
@@ -67,24 +141,39 @@ pub fn run(p: &Problem, name: &str) -> Solution {
     };
     print_table(name, &sol);
     let dir = root().join("out").join(name);
-    if let Err(e) = write_all(&dir, &sol) {
-        eprintln!("{name}: {e}");
-        std::process::exit(3);
-    }
+    let rec = match write_all(&dir, &sol) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            std::process::exit(3);
+        }
+    };
     println!(
         "results written to {} (motion.json, trajectory.csv, *.svg, viewer.html)",
         display(&dir)
     );
-    sol
+    (sol, rec)
 }
 
 /// `motion.json`, `trajectory.csv`, the four plots and `viewer.html`.
-fn write_all(dir: &Path, sol: &Solution) -> Result<(), mcmotion::problem::ProblemError> {
+fn write_all(dir: &Path, sol: &Solution) -> Result<MotionRecord, mcmotion::problem::ProblemError> {
     let rec = write_results(dir, sol, 0.01)?;
     let r = &sol.transcription.resolved;
     report::write_plots(dir, &rec, &r.model, report::fz_bounds(r))?;
     let urdf = root().join("examples/robots/hrp2c.urdf");
-    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model, Some(&urdf))
+    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model, Some(&urdf))?;
+    Ok(rec)
+}
+
+/// Smallest and largest D2 F_z over the record's samples, in percent of the weight m g.
+pub fn fz_range_percent(rec: &MotionRecord, model: &Model) -> (f64, f64) {
+    let w = model.total_mass() * model.gravity.norm();
+    rec.samples
+        .iter()
+        .filter_map(|s| s.d2.map(|d| 100.0 * d[5] / w))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        })
 }
 
 fn display(p: &Path) -> String {
@@ -108,6 +197,16 @@ pub fn print_table(name: &str, sol: &Solution) {
     println!(
         "ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}",
         sol.status, sol.iterations, sol.solve_time, sol.objective
+    );
+    let tm = &sol.timing;
+    let (si, sa, sp) = tm.shares();
+    println!(
+        "time: interval jets {:.1} s ({si:.0}%), jacobian assembly {:.1} s ({sa:.0}%), ipopt {:.1} s ({sp:.0}%); {} value and {} derivative evaluations",
+        tm.callbacks.intervals,
+        tm.callbacks.assembly,
+        tm.ipopt,
+        tm.callbacks.value_evaluations,
+        tm.callbacks.derivative_evaluations
     );
     for (j, ph) in sol.trajectory.phases.iter().enumerate() {
         println!(
@@ -143,37 +242,5 @@ pub fn print_table(name: &str, sol: &Solution) {
         for v in &sol.worst_rows {
             println!("  {:.3e}  {}", v.amount, v.what);
         }
-    }
-}
-
-/// The `table_lean` spec (paper experiment 1) in the DSL.
-pub fn table_lean() -> Problem {
-    let m = hrp2c();
-    // Standing with bent knees; the feet stay where they stand.
-    let q0 = standing(&m);
-    let [lx, ly, _] = frame(&m, &q0, "l_sole");
-    let [rx, ry, _] = frame(&m, &q0, "r_sole");
-    let z0 = q0[2];
-    mcmotion::motion! {
-        name "table_lean";
-        robot "../examples/robots/hrp2c.urdf" with free_flyer;
-        surface ground at (0.0, 0.0, 0.0) friction 0.8;
-        surface desk at (0.55, 0.1, 0.75) friction 0.6 extent (0.5, 0.8, 0.75);
-        contact left_foot: l_sole on ground, points rectangle(0.23, 0.14), at ({lx}, {ly}, 0.0);
-        contact right_foot: r_sole on ground, points rectangle(0.23, 0.14), at ({rx}, {ry}, 0.0);
-        contact left_hand: l_hand_tip on desk, points rectangle(0.05, 0.04),
-            x free(-0.2..0.05), y free(-0.1..0.3), yaw free(-1.0..1.0);
-        phase reach: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot];
-        phase lean: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot, left_hand];
-        constraint rest at start of reach;
-        constraint rest at end of lean;
-        constraint frame r_hand_tip at end of lean = (0.75, -0.2, 0.85);
-        cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
-        initial posture {
-            base_z: {z0},
-            LLEG_JOINT2: -0.35, LLEG_JOINT3: 0.7, LLEG_JOINT4: -0.35,
-            RLEG_JOINT2: -0.35, RLEG_JOINT3: 0.7, RLEG_JOINT4: -0.35,
-            LARM_JOINT1: 0.15, RARM_JOINT1: -0.15, LARM_JOINT3: -0.3, RARM_JOINT3: -0.3,
-        };
     }
 }

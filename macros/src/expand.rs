@@ -353,7 +353,12 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
             let v = num(v);
             quote!(#q[#k] = #v;)
         });
-        body.push(quote!(#p.initial_posture({
+        let set = if spec.initial_keyframes {
+            quote!(initial_keyframes)
+        } else {
+            quote!(initial_posture)
+        };
+        body.push(quote!(#p.#set({
             let mut #q = ::std::vec![0.0; #nv];
             #(#sets)*
             #q

@@ -107,6 +107,8 @@ fn manifest_dir() -> PathBuf {
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
 ///               torque_limits: BOOL, verifier_samples: N }            (any subset)
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)
+/// initial     keyframes { DOF: NUM, ... }    (static postures at the phase boundaries by
+///                                          inverse kinematics near that posture)
 /// solver      { ipopt_option: value, ... }     (parsed, but rejected until wired)
 /// ```
 ///

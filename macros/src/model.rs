@@ -375,4 +375,6 @@ pub struct Spec {
     pub solver: Option<Solver>,
     /// `initial posture { dof: value, ... };` (other dofs zero).
     pub initial: Option<Vec<(Name, Num)>>,
+    /// `initial keyframes { ... }`: the posture is the keyframes' reference.
+    pub initial_keyframes: bool,
 }

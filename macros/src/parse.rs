@@ -820,7 +820,15 @@ impl Parse for Spec {
                     if spec.initial.is_some() {
                         return Err(duplicate(head.span(), "initial"));
                     }
-                    kw(input, "posture", "(`initial posture { dof: value, ... }`)")?;
+                    if opt_kw(input, "keyframes")?.is_some() {
+                        spec.initial_keyframes = true;
+                    } else {
+                        kw(
+                            input,
+                            "posture",
+                            "(`initial posture { dof: value, ... }` or `initial keyframes { ... }`)",
+                        )?;
+                    }
                     spec.initial = Some(dof_values(input)?);
                 }
                 _ => {

@@ -53,6 +53,22 @@ pub fn rpy_of<T: Scalar>(r: &Mat3<T>) -> [T; 3] {
     [roll, pitch, yaw]
 }
 
+/// Pose of contact `rc`'s robot frame in its surface frame: x, y, z and ZYX Euler angles.
+pub fn contact_pose_of<T: Scalar>(
+    model: &mcmotion_core::Model,
+    kin: &mcmotion_core::dynamics::Kinematics<T>,
+    rc: &crate::problem::ResolvedContact,
+) -> [T; 6] {
+    let rst = rc.surface_pose.rot.transpose();
+    let (rot, pos) = kin.frame_pose(model, rc.frame);
+    let p_rel = pos
+        .sub(&Vec3::from_f64(&rc.surface_pose.trans))
+        .rotated_by_f64(&rst);
+    let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
+    let [x, y, z] = p_rel.0;
+    [x, y, z, roll, pitch, yaw]
+}
+
 /// Bounds of `r` active in phase `j`, as indices into `r.bounds`.
 pub fn phase_bounds(r: &Resolved, j: usize) -> Vec<usize> {
     (0..r.bounds.len())
@@ -97,14 +113,7 @@ pub fn quantities<T: Scalar>(
             });
         }
         slot_points.push(start..points.len());
-        let (rot, pos) = kin.frame_pose(model, rc.frame);
-        let rst = rs.transpose();
-        let p_rel = pos
-            .sub(&Vec3::from_f64(&rc.surface_pose.trans))
-            .rotated_by_f64(&rst);
-        let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
-        let [x, y, z] = p_rel.0;
-        contact_pose.push([x, y, z, roll, pitch, yaw]);
+        contact_pose.push(contact_pose_of(model, &kin, rc));
     }
     let forces = match &out.base_wrench {
         Some(d2) if !points.is_empty() => {

@@ -13,6 +13,7 @@ use mcmotion_core::bspline::SpanMatrix;
 use mcmotion_core::dual::DofOrder;
 use mcmotion_core::{Scalar, WinDual};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// Values (and optionally derivatives) of the program at one point.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,6 +26,17 @@ pub struct Evaluation {
     pub grad: Option<Vec<f64>>,
     /// Jacobian values in `Plan::jacobian_structure` order (with derivatives).
     pub jac: Option<Vec<f64>>,
+}
+
+/// Where one evaluation spent its time (s). The parallel region's wall time is split
+/// between interval evaluation and Jacobian assembly in proportion to the threads' time in
+/// each, so the two add up to wall-clock time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EvalTiming {
+    /// Jets of every interval (kinematics, RNEA, contact forces, rows, cost).
+    pub intervals: f64,
+    /// Chain rule to the decision vector, row scatter, control-point (limit) rows.
+    pub assembly: f64,
 }
 
 /// Evaluates one interval on any scalar, dispatching on the Taylor order.
@@ -167,6 +179,9 @@ fn chain(ip: &IntervalPlan, cv: &CtrlValues, local: &[f64], out: &mut [f64]) {
 }
 
 struct Block {
+    /// Thread time in the interval's jets and in its chain rule (s).
+    rows_time: f64,
+    chain_time: f64,
     values: Vec<f64>,
     jac: Vec<f64>,
     cost: f64,
@@ -186,9 +201,12 @@ fn block(
     let span = &plan.span_matrices[j][k];
     let input = interval_input(layout, cv, j, k, x);
     let nd = ip.deps.len();
+    let t0 = Instant::now();
+    let rows_time;
     let (mut values, jac, cost, cost_grad) = if derivatives {
         let seeding = Seeding::new(&r.model, input.betas.len());
         let rows = interval_rows(r, layout, j, k, span, &dual_input(&input, &seeding))?;
+        rows_time = t0.elapsed().as_secs_f64();
         let mut local = vec![0.0; seeding.n];
         let mut jac = vec![0.0; rows.values.len() * nd];
         for (i, v) in rows.values.iter().enumerate() {
@@ -206,8 +224,10 @@ fn block(
         )
     } else {
         let rows = interval_rows(r, layout, j, k, span, &input)?;
+        rows_time = t0.elapsed().as_secs_f64();
         (rows.values, vec![], rows.cost, vec![])
     };
+    let chain_time = t0.elapsed().as_secs_f64() - rows_time;
     if values.len() != ip.info.len() {
         return Err(EvalFailure(format!(
             "interval {k} of phase {j}: {} rows, expected {}",
@@ -223,6 +243,8 @@ fn block(
         }
     }
     Ok(Block {
+        rows_time,
+        chain_time,
         values,
         jac,
         cost,
@@ -238,21 +260,38 @@ pub fn evaluate(
     x: &[f64],
     derivatives: bool,
 ) -> Result<Evaluation, EvalFailure> {
+    evaluate_timed(r, layout, plan, x, derivatives).map(|(e, _)| e)
+}
+
+/// [`evaluate`], also saying where the time went.
+pub fn evaluate_timed(
+    r: &Resolved,
+    layout: &Layout,
+    plan: &Plan,
+    x: &[f64],
+    derivatives: bool,
+) -> Result<(Evaluation, EvalTiming), EvalFailure> {
+    let start = Instant::now();
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         return Err(EvalFailure(format!("x[{i}] = {} is not finite", x[i])));
     }
     let cv = ctrl::evaluate(layout, &plan.ctrl_deps, &plan.fixed_durations, x);
+    let par_start = Instant::now();
     let blocks: Vec<Result<Block, EvalFailure>> = plan
         .intervals
         .par_iter()
         .map(|ip| block(r, layout, plan, ip, &cv, x, derivatives))
         .collect();
+    let par_wall = par_start.elapsed().as_secs_f64();
+    let (mut rows_time, mut chain_time) = (0.0, 0.0);
     let mut g = vec![0.0; plan.m];
     let mut objective = 0.0;
     let mut grad = derivatives.then(|| vec![0.0; layout.n]);
     let mut jac = derivatives.then(|| Vec::with_capacity(plan.nnz));
     for (ip, b) in plan.intervals.iter().zip(blocks) {
         let b = b?;
+        rows_time += b.rows_time;
+        chain_time += b.chain_time;
         g[ip.row_start..ip.row_start + b.values.len()].copy_from_slice(&b.values);
         objective += b.cost;
         if let (Some(gr), Some(jv)) = (grad.as_mut(), jac.as_mut()) {
@@ -283,10 +322,23 @@ pub fn evaluate(
             g[i]
         )));
     }
-    Ok(Evaluation {
-        objective,
-        g,
-        grad,
-        jac,
-    })
+    let share = if rows_time + chain_time > 0.0 {
+        rows_time / (rows_time + chain_time)
+    } else {
+        1.0
+    };
+    let intervals = par_wall * share;
+    let timing = EvalTiming {
+        intervals,
+        assembly: start.elapsed().as_secs_f64() - intervals,
+    };
+    Ok((
+        Evaluation {
+            objective,
+            g,
+            grad,
+            jac,
+        },
+        timing,
+    ))
 }

@@ -3,7 +3,7 @@
 mod eval;
 mod plan;
 
-pub use eval::{evaluate, interval_input, interval_rows, Evaluation};
+pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use plan::{IntervalPlan, Plan};
 
 use crate::layout::{Layout, Start};
@@ -53,18 +53,45 @@ impl Transcription {
     }
 }
 
+/// Time spent in the program's callbacks over a solve, by kind (s).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct CallbackTime {
+    /// Evaluations of values only.
+    pub value_evaluations: usize,
+    /// Evaluations with the gradient and the Jacobian.
+    pub derivative_evaluations: usize,
+    /// Jets of every interval (values and gradients).
+    pub intervals: f64,
+    /// Everything else inside the callbacks: chain rule to the decision vector, the scatter
+    /// into Ipopt's sparse Jacobian, control-point (limit) rows, checks and copies.
+    pub assembly: f64,
+}
+
+impl CallbackTime {
+    /// Total time inside the callbacks.
+    pub fn total(&self) -> f64 {
+        self.intervals + self.assembly
+    }
+}
+
 /// [`Nlp`] over a [`Transcription`], caching the last evaluation.
 #[derive(Debug)]
 pub struct MotionNlp {
     /// The transcription.
     pub t: Transcription,
     cache: Option<(Vec<f64>, Evaluation)>,
+    /// Where the callbacks spent their time so far.
+    pub time: CallbackTime,
 }
 
 impl MotionNlp {
     /// Wraps a transcription.
     pub fn new(t: Transcription) -> Self {
-        MotionNlp { t, cache: None }
+        MotionNlp {
+            t,
+            cache: None,
+            time: CallbackTime::default(),
+        }
     }
 
     fn eval(&mut self, x: &[f64], derivatives: bool) -> Result<&Evaluation, EvalError> {
@@ -73,10 +100,28 @@ impl MotionNlp {
             None => false,
         };
         if !hit {
-            let e = self.t.evaluate(x, derivatives)?;
+            let t = &self.t;
+            let (e, timing) = evaluate_timed(&t.resolved, &t.layout, &t.plan, x, derivatives)
+                .map_err(|e| EvalError::new(e.0))?;
+            if derivatives {
+                self.time.derivative_evaluations += 1;
+            } else {
+                self.time.value_evaluations += 1;
+            }
+            self.time.intervals += timing.intervals;
             self.cache = Some((x.to_vec(), e));
         }
         Ok(&self.cache.as_ref().expect("just filled").1)
+    }
+
+    /// Runs a callback body, charging its time beyond the interval jets to assembly.
+    fn timed<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
+        let start = std::time::Instant::now();
+        let before = self.time.intervals;
+        let out = f(self);
+        let spent = start.elapsed().as_secs_f64();
+        self.time.assembly += spent - (self.time.intervals - before);
+        out
     }
 }
 
@@ -99,15 +144,19 @@ impl Nlp for MotionNlp {
         x.copy_from_slice(&self.t.start.x);
     }
     fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, EvalError> {
-        Ok(self.eval(x, false)?.objective)
+        self.timed(|s| Ok(s.eval(x, false)?.objective))
     }
     fn gradient(&mut self, x: &[f64], _new_x: bool, grad: &mut [f64]) -> Result<(), EvalError> {
-        grad.copy_from_slice(self.eval(x, true)?.grad.as_ref().expect("with derivatives"));
-        Ok(())
+        self.timed(|s| {
+            grad.copy_from_slice(s.eval(x, true)?.grad.as_ref().expect("with derivatives"));
+            Ok(())
+        })
     }
     fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
-        g.copy_from_slice(&self.eval(x, false)?.g);
-        Ok(())
+        self.timed(|s| {
+            g.copy_from_slice(&s.eval(x, false)?.g);
+            Ok(())
+        })
     }
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
         self.t.plan.jacobian_structure()
@@ -118,7 +167,9 @@ impl Nlp for MotionNlp {
         _new_x: bool,
         vals: &mut [f64],
     ) -> Result<(), EvalError> {
-        vals.copy_from_slice(self.eval(x, true)?.jac.as_ref().expect("with derivatives"));
-        Ok(())
+        self.timed(|s| {
+            vals.copy_from_slice(s.eval(x, true)?.jac.as_ref().expect("with derivatives"));
+            Ok(())
+        })
     }
 }

@@ -40,6 +40,9 @@ pub enum InitialGuess {
     Interpolate(Vec<f64>, Vec<f64>),
     /// A decision vector from an earlier solve of a problem with the same layout.
     Warm(Vec<f64>),
+    /// Static keyframes at the phase boundaries by inverse kinematics, near this reference
+    /// posture, each phase moving between its two (see [`crate::keyframes`]).
+    Keyframes(Vec<f64>),
 }
 
 /// A multi-contact motion problem, built step by step and checked by [`Problem::resolve`].
@@ -123,6 +126,12 @@ impl Problem {
     /// Starts from a linear interpolation between two postures over the whole motion.
     pub fn initial_interpolation(&mut self, from: Vec<f64>, to: Vec<f64>) -> &mut Self {
         self.initial = InitialGuess::Interpolate(from, to);
+        self
+    }
+    /// Starts from static keyframes at the phase boundaries (inverse kinematics near
+    /// `reference`: contacts and frame targets met, centre of mass over the support).
+    pub fn initial_keyframes(&mut self, reference: Vec<f64>) -> &mut Self {
+        self.initial = InitialGuess::Keyframes(reference);
         self
     }
     /// Starts from the decision vector of an earlier solve.

@@ -624,6 +624,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     }
     match &p.initial {
         InitialGuess::Posture(q) => check_posture("initial posture", q, nv)?,
+        InitialGuess::Keyframes(q) => check_posture("keyframe reference posture", q, nv)?,
         InitialGuess::Interpolate(a, b) => {
             check_posture("initial start posture", a, nv)?;
             check_posture("initial end posture", b, nv)?;

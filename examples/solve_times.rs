@@ -1,0 +1,55 @@
+//! End-to-end solve cost of every paper example, with where the time goes: the interval
+//! jets (kinematics, RNEA, contact forces, rows and their gradients), the Jacobian assembly
+//! (chain rule to the decision vector, scatter, control-point rows, copies) and Ipopt itself
+//! (KKT factorisations and solves, line search, L-BFGS).
+//!
+//! `cargo run --release --example solve_times` (default 50 iterations per example, so the
+//! per-iteration costs compare; `-- --max-iter N` changes it). Writes no files.
+
+mod common;
+
+use mcmotion::solve::solve;
+
+fn main() {
+    let mut args = common::args();
+    args.quiet = true;
+    args.max_iter.get_or_insert(50);
+    let specs = [
+        ("table_lean", common::table_lean()),
+        ("platform_walk", common::platform_walk(None)),
+        (
+            "platform_walk_band",
+            common::platform_walk(Some((560.0, 580.0))),
+        ),
+        ("kick", common::kick(false)),
+        ("kick_hand", common::kick(true)),
+        ("sit", common::sit()),
+    ];
+    println!(
+        "| example | variables | rows | Jacobian non-zeros | intervals | iterations | solve (s) | per iteration (s) | interval jets | Jacobian assembly | Ipopt |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    for (name, p) in specs {
+        let (p, name) = common::mode(p, name, &args);
+        let sol = match solve(&p, &common::settings(&args)) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                std::process::exit(2);
+            }
+        };
+        let t = &sol.transcription;
+        let tm = &sol.timing;
+        let (si, sa, sp) = tm.shares();
+        println!(
+            "| {name} | {} | {} | {} | {} | {} | {:.1} | {:.3} | {si:.0} % | {sa:.0} % | {sp:.0} % |",
+            t.layout.n,
+            t.plan.m,
+            t.plan.nnz,
+            t.plan.intervals.len(),
+            sol.iterations,
+            tm.total,
+            tm.total / sol.iterations.max(1) as f64,
+        );
+    }
+}
