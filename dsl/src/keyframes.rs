@@ -35,7 +35,7 @@ struct Keyframe<'a> {
     frames: Vec<(usize, [Option<f64>; 3])>,
     /// Target of the centre of mass in the horizontal plane.
     com_xy: [f64; 2],
-    reference: &'a [f64],
+    reference: Vec<f64>,
     weights: Vec<f64>,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -200,49 +200,17 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
         .tol(1e-8)
         .max_iter(300);
     let mut stance_pose: Vec<Option<[f64; 6]>> = vec![None; r.stances.len()];
-    let stance_at = |c: usize, b: usize| {
-        r.stances
-            .iter()
-            .position(|s| s.contact == c && s.first <= b && b <= s.last + 1)
-    };
-    // Solves one posture; records the poses of stances it opens.
-    let solve = |b: usize,
-                 contacts: Vec<usize>,
-                 frames: Vec<(usize, [Option<f64>; 3])>,
-                 com_xy: [f64; 2],
-                 refq: &[f64],
-                 lo: Vec<f64>,
-                 hi: Vec<f64>,
-                 start: Vec<f64>,
-                 stance_pose: &mut Vec<Option<[f64; 6]>>| {
-        let pinned = contacts
-            .iter()
-            .map(|&c| stance_at(c, b).and_then(|s| stance_pose[s]))
-            .collect();
-        let mut kf = Keyframe {
-            r,
-            pinned,
-            contacts,
-            frames,
-            com_xy,
-            reference: refq,
-            weights: weights.clone(),
-            lower: lo,
-            upper: hi,
-            start: start.clone(),
-        };
-        let res = solver.solve(&mut kf);
-        let q = match res {
-            Ok(res) if res.x.iter().all(|v| v.is_finite()) => res.x,
-            _ => start,
-        };
-        let kin = forward_kinematics(model, &q);
-        for &c in &kf.contacts {
-            if let Some(s) = stance_at(c, b) {
-                stance_pose[s].get_or_insert_with(|| contact_pose_of(model, &kin, &r.contacts[c]));
-            }
-        }
-        q
+    let new = |contacts, frames, com_xy, reference, lower, upper, start| Keyframe {
+        r,
+        pinned: vec![],
+        contacts,
+        frames,
+        com_xy,
+        reference,
+        weights: weights.clone(),
+        lower,
+        upper,
+        start,
     };
     let mut keys: Vec<Vec<f64>> = Vec::with_capacity(np + 1);
     let mut coms: Vec<[f64; 2]> = Vec::with_capacity(np + 1);
@@ -298,18 +266,8 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
             let c = center_of_mass(model, &forward_kinematics(model, reference)).0;
             [c.0[0], c.0[1]]
         };
-        let q = solve(
-            b,
-            contacts,
-            frames,
-            com_xy,
-            reference,
-            lo,
-            hi,
-            start,
-            &mut stance_pose,
-        );
-        keys.push(q);
+        let kf = new(contacts, frames, com_xy, reference.to_vec(), lo, hi, start);
+        keys.push(solve_posture(&solver, kf, b, &mut stance_pose));
         coms.push(com_xy);
     }
     let mut controls = Vec::with_capacity(np);
@@ -327,18 +285,10 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
             }
             let blend: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect();
             let com_xy = [0, 1].map(|k| coms[j][k] + (coms[j + 1][k] - coms[j][k]) * s);
-            let q = solve(
-                j,
-                r.phase_contacts[j].clone(),
-                vec![],
-                com_xy,
-                &blend,
-                lower.clone(),
-                upper.clone(),
-                blend.clone(),
-                &mut stance_pose,
-            );
-            phase.push(q);
+            let contacts = r.phase_contacts[j].clone();
+            let (lo, hi) = (lower.clone(), upper.clone());
+            let kf = new(contacts, vec![], com_xy, blend.clone(), lo, hi, blend);
+            phase.push(solve_posture(&solver, kf, j, &mut stance_pose));
         }
         controls.push(phase);
     }
@@ -349,6 +299,41 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
         keyframes: keys,
         com_targets: coms,
     }
+}
+
+/// The stance of contact `c` that covers boundary `b` (a stance from phase `first` to
+/// `last` holds from boundary `first` to boundary `last + 1`).
+fn stance_at(r: &Resolved, c: usize, b: usize) -> Option<usize> {
+    r.stances
+        .iter()
+        .position(|s| s.contact == c && s.first <= b && b <= s.last + 1)
+}
+
+/// Solves one posture at boundary (or within phase) `b`: floating components of stances
+/// already placed are pinned; stances it opens get their pose recorded.
+fn solve_posture(
+    solver: &IpoptSolver,
+    mut kf: Keyframe,
+    b: usize,
+    stance_pose: &mut [Option<[f64; 6]>],
+) -> Vec<f64> {
+    let r = kf.r;
+    kf.pinned = kf
+        .contacts
+        .iter()
+        .map(|&c| stance_at(r, c, b).and_then(|s| stance_pose[s]))
+        .collect();
+    let q = match solver.solve(&mut kf) {
+        Ok(res) if res.x.iter().all(|v| v.is_finite()) => res.x,
+        _ => kf.start.clone(),
+    };
+    let kin = forward_kinematics(&r.model, &q);
+    for &c in &kf.contacts {
+        if let Some(s) = stance_at(r, c, b) {
+            stance_pose[s].get_or_insert_with(|| contact_pose_of(&r.model, &kin, &r.contacts[c]));
+        }
+    }
+    q
 }
 
 /// The control points closest (least squares) to `targets[j][i]` that the C2 junction
