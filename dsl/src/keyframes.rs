@@ -419,7 +419,7 @@ fn fit_controls(
 /// How far control point `i` of `n` (Greville abscissa `g` in [0, 1]) has moved from the
 /// phase's first keyframe to its last: a smoothstep `3 g^2 - 2 g^3`, with the first two
 /// and the last two control points on the keyframes, so the phase starts and ends at rest.
-pub fn progress(i: usize, n: usize, g: f64) -> f64 {
+fn progress(i: usize, n: usize, g: f64) -> f64 {
     if i <= 1 {
         0.0
     } else if i + 2 >= n {
