@@ -26,9 +26,9 @@ fn main() {
         ("sit", common::sit()),
     ];
     println!(
-        "| example | variables | rows | Jacobian non-zeros | intervals | iterations | solve (s) | per iteration (s) | interval jets | Jacobian assembly | Ipopt |"
+        "| example | variables | rows | Jacobian non-zeros | intervals | iterations | solve (s) | per iteration (s) | interval jets | Jacobian assembly | Hessian | Ipopt |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (name, p) in specs {
         let (p, name) = common::mode(p, name, &args);
         let sol = match solve(&p, &common::settings(&args)) {
@@ -40,9 +40,9 @@ fn main() {
         };
         let t = &sol.transcription;
         let tm = &sol.timing;
-        let (si, sa, sp) = tm.shares();
+        let (si, sa, sh, sp) = tm.shares();
         println!(
-            "| {name} | {} | {} | {} | {} | {} | {:.1} | {:.3} | {si:.0} % | {sa:.0} % | {sp:.0} % |",
+            "| {name} | {} | {} | {} | {} | {} | {:.1} | {:.3} | {si:.0} % | {sa:.0} % | {sh:.0} % | {sp:.0} % |",
             t.layout.n,
             t.plan.m,
             t.plan.nnz,

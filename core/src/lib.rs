@@ -7,6 +7,7 @@
 //! - [`dynamics`]: forward kinematics, RNEA, CRBA, centre of mass;
 //! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
+//! - [`tape`]: [`TVar`], a recording scalar for exact Hessians (forward-over-reverse);
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
@@ -18,8 +19,10 @@ pub mod jet;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
+pub mod tape;
 
 pub use dual::WinDual;
 pub use jet::Jet;
 pub use model::{BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement};
 pub use scalar::Scalar;
+pub use tape::TVar;

@@ -174,9 +174,33 @@ fn bench_evaluate(c: &mut Criterion) {
     g.finish();
 }
 
+/// The exact Hessian of the Lagrangian (every interval recorded and swept) beside the
+/// constraint + Jacobian evaluation, on 1 and 2 threads.
+fn bench_hessian(c: &mut Criterion) {
+    let mut g = c.benchmark_group("hessian");
+    g.measurement_time(Time::from_secs(5))
+        .warm_up_time(Time::from_secs(1))
+        .sample_size(10);
+    let t = problem(10);
+    let x = point(&t);
+    let lambda: Vec<f64> = (0..t.plan.m)
+        .map(|i| ((i * 31) % 17) as f64 / 17.0 - 0.5)
+        .collect();
+    for threads in [1, 2] {
+        let p = pool(threads);
+        g.bench_function(BenchmarkId::new("jac/3x10", format!("t{threads}")), |b| {
+            b.iter(|| p.install(|| t.evaluate(black_box(&x), true).unwrap()))
+        });
+        g.bench_function(BenchmarkId::new("hess/3x10", format!("t{threads}")), |b| {
+            b.iter(|| p.install(|| t.hessian(black_box(&x), 1.0, &lambda).unwrap()))
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default();
-    targets = bench_interval, bench_evaluate
+    targets = bench_interval, bench_evaluate, bench_hessian
 }
 criterion_main!(benches);

@@ -147,3 +147,61 @@ pub fn evaluate(layout: &Layout, deps: &CtrlDeps, fixed: &[f64], x: &[f64]) -> C
         durations,
     }
 }
+
+/// Control points of one dof as functions of the decision vector on any scalar, computed on
+/// demand through the C2 junction: what [`evaluate`] gives as values and gradients, here for
+/// scalars that record second derivatives (`mcmotion_core::TVar`).
+pub struct DofPoints<'a, S, F> {
+    layout: &'a Layout,
+    dof: usize,
+    var: F,
+    durations: Vec<S>,
+    splines: Vec<ClampedCubic>,
+    /// The first three control points of each later phase, once computed.
+    junctions: Vec<Option<[S; 3]>>,
+}
+
+impl<'a, S: Scalar, F: Fn(usize) -> S> DofPoints<'a, S, F> {
+    /// Points of dof `dof`; `var(v)` is decision variable `v` and `durations[j]` phase j's
+    /// duration (a variable or a constant).
+    pub fn new(layout: &'a Layout, dof: usize, var: F, durations: Vec<S>) -> Self {
+        let phases = layout.spans.len();
+        DofPoints {
+            layout,
+            dof,
+            var,
+            durations,
+            splines: layout.spans.iter().map(|&n| ClampedCubic::new(n)).collect(),
+            junctions: vec![None; phases],
+        }
+    }
+
+    /// Control point `i` of phase `j`.
+    pub fn point(&mut self, j: usize, i: usize) -> S {
+        if let Some(v) = self.layout.ctrl_var(j, self.dof, i) {
+            return (self.var)(v);
+        }
+        if self.junctions[j].is_none() {
+            let m = self.layout.n_ctrl(j - 1);
+            let last = [
+                self.point(j - 1, m - 3),
+                self.point(j - 1, m - 2),
+                self.point(j - 1, m - 1),
+            ];
+            let p = c2_junction(
+                &self.splines[j - 1],
+                &last,
+                &self.durations[j - 1],
+                &self.splines[j],
+                &self.durations[j],
+            );
+            self.junctions[j] = Some(p);
+        }
+        self.junctions[j].as_ref().expect("computed above")[i].clone()
+    }
+
+    /// Duration of phase `j`.
+    pub fn duration(&self, j: usize) -> &S {
+        &self.durations[j]
+    }
+}

@@ -29,17 +29,25 @@ impl Default for SolveSettings {
     }
 }
 
-/// Ipopt quiet, limited-memory Hessian, and a stall-based acceptable stop: with a
-/// quasi-Newton Hessian the dual infeasibility of these problems decreases slowly while the
-/// motion no longer changes, so a feasible point whose objective has stopped moving for 10
-/// iterations is accepted (status `SolvedToAcceptableLevel`).
+/// Ipopt quiet, `tol 1e-4`, `constr_viol_tol 1e-6`, at most 500 iterations. A success status
+/// is Ipopt's own optimality test (its acceptable-level heuristic keeps its defaults, which
+/// are tighter than `tol`). The Hessian follows `Options::hessian` (exact by default).
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
         .option_str("sb", "yes")
-        .tol(1e-3)
+        .tol(1e-4)
         .option_num("constr_viol_tol", 1e-6)
         .max_iter(500)
+}
+
+/// `solver` with a stall-based acceptable stop (opt-in): a feasible point whose objective has
+/// not moved by more than 1e-6 (relative) for 10 iterations ends the solve with
+/// `SolvedToAcceptableLevel`, whatever its dual infeasibility. Limited-memory solves of the
+/// humanoid examples stall that way far from Ipopt's optimality test; the status then says
+/// "acceptable", not "optimal".
+pub fn with_stall_stop(solver: IpoptSolver) -> IpoptSolver {
+    solver
         .option_num("acceptable_tol", 1e10)
         .option_num("acceptable_dual_inf_tol", 1e10)
         .option_num("acceptable_constr_viol_tol", 1e-6)
@@ -86,8 +94,8 @@ pub struct SolveTiming {
 }
 
 impl SolveTiming {
-    /// Shares of `total` as (intervals, assembly, Ipopt), in percent.
-    pub fn shares(&self) -> (f64, f64, f64) {
+    /// Shares of `total` as (interval jets, Jacobian assembly, Hessian, Ipopt), in percent.
+    pub fn shares(&self) -> (f64, f64, f64, f64) {
         let pct = |v: f64| {
             if self.total > 0.0 {
                 100.0 * v / self.total
@@ -98,6 +106,7 @@ impl SolveTiming {
         (
             pct(self.callbacks.intervals),
             pct(self.callbacks.assembly),
+            pct(self.callbacks.hessian),
             pct(self.ipopt),
         )
     }

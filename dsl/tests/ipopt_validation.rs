@@ -110,10 +110,11 @@ fn later_option_replaces_earlier() {
         .collect();
     assert_eq!(max_iters.len(), 1);
     assert_eq!(max_iters[0].1, OptionValue::Int(7));
-    assert!(s.options().contains(&(
-        "hessian_approximation".to_string(),
-        OptionValue::Str("limited-memory".into())
-    )));
+    // The Hessian follows the program, not a default option.
+    assert!(!s
+        .options()
+        .iter()
+        .any(|(n, _)| n == "hessian_approximation"));
 }
 
 #[test]

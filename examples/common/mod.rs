@@ -199,14 +199,16 @@ pub fn print_table(name: &str, sol: &Solution) {
         sol.status, sol.iterations, sol.solve_time, sol.objective
     );
     let tm = &sol.timing;
-    let (si, sa, sp) = tm.shares();
+    let (si, sa, sh, sp) = tm.shares();
     println!(
-        "time: interval jets {:.1} s ({si:.0}%), jacobian assembly {:.1} s ({sa:.0}%), ipopt {:.1} s ({sp:.0}%); {} value and {} derivative evaluations",
+        "time: interval jets {:.1} s ({si:.0}%), jacobian assembly {:.1} s ({sa:.0}%), hessian {:.1} s ({sh:.0}%), ipopt {:.1} s ({sp:.0}%); {} value, {} derivative and {} hessian evaluations",
         tm.callbacks.intervals,
         tm.callbacks.assembly,
+        tm.callbacks.hessian,
         tm.ipopt,
         tm.callbacks.value_evaluations,
-        tm.callbacks.derivative_evaluations
+        tm.callbacks.derivative_evaluations,
+        tm.callbacks.hessian_evaluations
     );
     for (j, ph) in sol.trajectory.phases.iter().enumerate() {
         println!(

@@ -275,6 +275,14 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             };
             fields.push(quote!(enclosure: #v));
         }
+        if let Some(h) = o.hessian {
+            let hs = quote!(::mcmotion::problem::Hessian);
+            let v = match h {
+                Hessian::Exact => quote!(#hs::Exact),
+                Hessian::LimitedMemory => quote!(#hs::LimitedMemory),
+            };
+            fields.push(quote!(hessian: #v));
+        }
         if let Some(b) = &o.beta {
             let v = match b {
                 Beta::Fixed => quote!(::mcmotion::problem::Beta::Fixed),

@@ -282,6 +282,15 @@ pub enum Enclosure {
     Grid(usize, Span),
 }
 
+/// `hessian: exact | limited_memory`.
+#[derive(Clone, Copy, Debug)]
+pub enum Hessian {
+    /// The exact Hessian of the Lagrangian.
+    Exact,
+    /// Ipopt's L-BFGS approximation.
+    LimitedMemory,
+}
+
 /// `beta: fixed | free(lo..hi)`.
 #[derive(Clone, Debug)]
 pub enum Beta {
@@ -312,6 +321,8 @@ pub struct Options {
     pub beta: Option<Beta>,
     /// Verifier samples per interval.
     pub verifier_samples: Option<(usize, Span)>,
+    /// Exact or limited-memory Hessian.
+    pub hessian: Option<Hessian>,
 }
 
 /// A solver option value.

@@ -40,6 +40,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "torque_limits",
     "beta",
     "verifier_samples",
+    "hessian",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -687,6 +688,19 @@ fn options(input: ParseStream) -> Result<Options> {
                         return Err(syn::Error::new(
                             i.span(),
                             "expected `bernstein`, `extrema` or `grid(k)`",
+                        ))
+                    }
+                });
+            }
+            "hessian" => {
+                let i = v.call(Ident::parse_any)?;
+                o.hessian = Some(match i.to_string().as_str() {
+                    "exact" => Hessian::Exact,
+                    "limited_memory" => Hessian::LimitedMemory,
+                    _ => {
+                        return Err(syn::Error::new(
+                            i.span(),
+                            "expected `exact` or `limited_memory`",
                         ))
                     }
                 });

@@ -6,10 +6,11 @@
 //! point `Q_i = 3 (P_{i+1} - P_i) / (t_{i+4} - t_{i+1})`.
 
 use super::{Family, RowInfo};
-use crate::ctrl::{CtrlDeps, CtrlValues};
+use crate::ctrl::{CtrlDeps, CtrlValues, DofPoints};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 use mcmotion_core::bspline::ClampedCubic;
+use mcmotion_core::Scalar;
 
 /// A row on control points: value, bounds and sparse gradient.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,4 +108,36 @@ pub fn limit_rows(
         }
     }
     rows
+}
+
+/// The values of joint `i`'s rows of [`limit_rows`], in the same order, on any scalar (the
+/// second-order path evaluates them on a recording scalar; `pts` are that joint's dof's
+/// control points).
+pub fn limit_values<S: Scalar, F: Fn(usize) -> S>(
+    r: &Resolved,
+    layout: &Layout,
+    i: usize,
+    pts: &mut DofPoints<'_, S, F>,
+    out: &mut Vec<S>,
+) {
+    let d = r.model.base.ndof() + i;
+    let lim = r.model.joints[i].limits;
+    for j in 0..layout.spans.len() {
+        if let (true, Some(_)) = (r.options.position_limits, lim.position()) {
+            for c in 0..layout.n_ctrl(j) {
+                if layout.ctrl_var(j, d, c).is_none() {
+                    out.push(pts.point(j, c));
+                }
+            }
+        }
+        if let (true, Some(_)) = (r.options.velocity_limits, lim.velocity_limit()) {
+            let spline = ClampedCubic::new(layout.spans[j]);
+            for c in 0..layout.n_ctrl(j) - 1 {
+                let k = 3.0 * layout.spans[j] as f64
+                    / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1));
+                let dp = pts.point(j, c + 1) - pts.point(j, c);
+                out.push(dp * k / pts.duration(j));
+            }
+        }
+    }
 }

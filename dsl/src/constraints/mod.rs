@@ -16,7 +16,7 @@ pub use custom::{custom_constraints, Context, CustomConstraint};
 pub use discrete::discrete_rows;
 pub use enclosed::{enclosed, margin};
 pub use friction_cone::{friction_cone, friction_cones, reference_force};
-pub use joint_limits::{limit_rows, LimitRow};
+pub use joint_limits::{limit_rows, limit_values, LimitRow};
 pub use quantity_bounds::quantity_bounds;
 pub use torque_limits::torque_limits;
 

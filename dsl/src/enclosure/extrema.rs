@@ -29,6 +29,50 @@ pub(super) fn sample_points<S: Scalar>(a: &[S], w: &S) -> Vec<f64> {
     t
 }
 
+/// Adds to each value at an interior stationary point `t0` the term `-g'(t0)^2 / (2 g''(t0))`
+/// (in the scalar `S`). It is zero where `g'(t0) = 0`, so values and gradients are unchanged,
+/// but its second derivatives are the envelope correction `-g_tp g_tp^T / g_tt` that the
+/// moving stationary point `t*(p)` contributes: with it, the Hessian of the value is that of
+/// `max_t g(t, p)`, not of `g(t0, p)` at a frozen `t0`. Skipped where `g''(t0)` vanishes.
+pub(super) fn second_order_terms<S: Scalar>(a: &[S], w: &S, t: &[f64], out: &mut [S]) {
+    let Some(wp) = powers(w, a.len()) else {
+        return;
+    };
+    let c: Vec<S> = a.iter().zip(&wp).map(|(ai, wi)| ai.mul_ref(wi)).collect();
+    let size: f64 = c.iter().map(|ci| ci.re().abs()).sum();
+    for (tp, o) in t.iter().zip(out.iter_mut()) {
+        if tp.abs() >= 1.0 {
+            continue;
+        }
+        let (mut d1, mut d2) = (S::zero(), S::zero());
+        for (i, ci) in c.iter().enumerate().skip(1) {
+            d1.add_scaled_assign(ci, i as f64 * tp.powi(i as i32 - 1));
+            if i >= 2 {
+                d2.add_scaled_assign(ci, (i * (i - 1)) as f64 * tp.powi(i as i32 - 2));
+            }
+        }
+        if d2.re().abs() <= 1e-12 * size {
+            continue;
+        }
+        let corr = d1.sq() / (d2 * 2.0);
+        *o -= corr;
+    }
+}
+
+/// `[1, w, w^2, ...]` (`n` entries); `None` for `n == 0`.
+fn powers<S: Scalar>(w: &S, n: usize) -> Option<Vec<S>> {
+    let mut p = Vec::with_capacity(n);
+    if n == 0 {
+        return None;
+    }
+    p.push(S::one());
+    for i in 1..n {
+        let next = p[i - 1].mul_ref(w);
+        p.push(next);
+    }
+    Some(p)
+}
+
 /// Appends to `out` the times `s` in `(-w, w)`, ascending, where `g(s) = sum_i a[i] s^i`
 /// has a stationary point at which `g'` changes sign (local extrema) or vanishes exactly at a
 /// critical point of `g'`.

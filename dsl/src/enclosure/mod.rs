@@ -17,9 +17,9 @@
 //! coefficients `a_i w^i`, which keeps root finding well conditioned and lets every mode share
 //! one generic kernel: `c_p = sum_i W[p][i] (a_i w^i)` with an `f64` weight matrix `W`.
 //!
-//! The polynomial is a truncated Taylor series; [`truncation_margin`] estimates the omitted
-//! tail so callers can shrink `[lo, hi]`. That is an estimate only: the dense verifier on the
-//! true trajectory is the proof of feasibility.
+//! The polynomial is a truncated Taylor series; the constraint layer adds a smooth margin for
+//! the omitted tail (`constraints::margin`). That is an estimate only: the dense verifier on
+//! the true trajectory is the proof of feasibility.
 
 mod bernstein;
 mod extrema;
@@ -64,7 +64,8 @@ pub fn count(mode: Enclosure, order: usize) -> usize {
 ///
 /// Gradients are exact: Bernstein and Grid values are linear in `a_i w^i`; Extrema values are
 /// evaluated at `f64` stationary points treated as constants, which is exact to first order
-/// because `g'(s*) = 0` there (envelope theorem).
+/// because `g'(s*) = 0` there (envelope theorem), plus a term that vanishes with `g'` and
+/// makes second derivatives exact too (see `extrema::second_order_terms`).
 ///
 /// # Panics
 /// If `a` is empty, for `Grid(0)`, or for Bernstein above [`MAX_BERNSTEIN_ORDER`].
@@ -83,6 +84,7 @@ pub fn enclosure_values<S: Scalar>(mode: Enclosure, a: &[S], w: &S, out: &mut Ve
             let t = extrema::sample_points(a, w);
             debug_assert_eq!(t.len(), order + 1);
             combine(a, w, t.len(), |p, i| t[p].powi(i as i32), out);
+            extrema::second_order_terms(a, w, &t, out);
         }
         Enclosure::Grid(k) => {
             assert!(k >= 1, "Grid(0) would drop the constraint");

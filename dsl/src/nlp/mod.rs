@@ -1,13 +1,15 @@
 //! The motion problem as a nonlinear program for the solver backend ([`crate::solver::Nlp`]).
 
 mod eval;
+mod hessian;
 mod plan;
 
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
+pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
 
 use crate::layout::{Layout, Start};
-use crate::problem::{ProblemError, Resolved};
+use crate::problem::{Hessian, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
 use std::sync::Arc;
 
@@ -22,6 +24,8 @@ pub struct Transcription {
     pub start: Start,
     /// Program structure.
     pub plan: Plan,
+    /// Pattern of the exact Hessian (`None` with a limited-memory Hessian).
+    pub hessian: Option<HessianPlan>,
 }
 
 impl Transcription {
@@ -38,17 +42,36 @@ impl Transcription {
                 interval_rows(r, l, j, k, &plan.span_matrices[j][k], &input)
             })?
         };
+        let hessian = (resolved.options.hessian == Hessian::Exact)
+            .then(|| HessianPlan::new(&resolved, &layout, &plan));
         Ok(Transcription {
             resolved: Arc::new(resolved),
             layout,
             start,
             plan,
+            hessian,
         })
     }
 
     /// Evaluates at `x`.
     pub fn evaluate(&self, x: &[f64], derivatives: bool) -> Result<Evaluation, EvalError> {
         evaluate(&self.resolved, &self.layout, &self.plan, x, derivatives)
+            .map_err(|e| EvalError::new(e.0))
+    }
+
+    /// `sigma Hess f + sum_r lambda_r Hess g_r` at `x`, in the order of
+    /// [`HessianPlan::structure`].
+    ///
+    /// # Errors
+    /// Without an exact Hessian (`Options::hessian`), or if an evaluation fails.
+    pub fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64]) -> Result<Vec<f64>, EvalError> {
+        let h = self.hessian.as_ref().ok_or_else(|| {
+            EvalError::new("the problem was transcribed with a limited-memory Hessian")
+        })?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(EvalError::new(format!("x[{i}] = {} is not finite", x[i])));
+        }
+        h.values(&self.resolved, &self.layout, &self.plan, x, sigma, lambda)
             .map_err(|e| EvalError::new(e.0))
     }
 }
@@ -60,8 +83,12 @@ pub struct CallbackTime {
     pub value_evaluations: usize,
     /// Evaluations with the gradient and the Jacobian.
     pub derivative_evaluations: usize,
+    /// Evaluations of the Hessian of the Lagrangian.
+    pub hessian_evaluations: usize,
     /// Jets of every interval (values and gradients).
     pub intervals: f64,
+    /// Hessian of the Lagrangian (recording and sweeps of every interval, assembly).
+    pub hessian: f64,
     /// Everything else inside the callbacks: chain rule to the decision vector, the scatter
     /// into Ipopt's sparse Jacobian, control-point (limit) rows, checks and copies.
     pub assembly: f64,
@@ -70,7 +97,7 @@ pub struct CallbackTime {
 impl CallbackTime {
     /// Total time inside the callbacks.
     pub fn total(&self) -> f64 {
-        self.intervals + self.assembly
+        self.intervals + self.assembly + self.hessian
     }
 }
 
@@ -171,5 +198,23 @@ impl Nlp for MotionNlp {
             vals.copy_from_slice(s.eval(x, true)?.jac.as_ref().expect("with derivatives"));
             Ok(())
         })
+    }
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        self.t.hessian.as_ref().map(|h| h.structure.clone())
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        obj_factor: f64,
+        lambda: &[f64],
+        vals: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let start = std::time::Instant::now();
+        let h = self.t.hessian(x, obj_factor, lambda);
+        self.time.hessian_evaluations += 1;
+        self.time.hessian += start.elapsed().as_secs_f64();
+        vals.copy_from_slice(&h?);
+        Ok(())
     }
 }

@@ -39,6 +39,16 @@ pub enum Beta {
     },
 }
 
+/// The second derivatives Ipopt works with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Hessian {
+    /// The exact Hessian of the Lagrangian, recorded per interval (`nlp::hessian`).
+    #[default]
+    Exact,
+    /// Ipopt's limited-memory quasi-Newton approximation (L-BFGS).
+    LimitedMemory,
+}
+
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -63,6 +73,8 @@ pub struct Options {
     pub beta: Beta,
     /// Samples per interval of the dense verifier.
     pub verifier_samples: usize,
+    /// Exact or limited-memory Hessian (default exact).
+    pub hessian: Hessian,
 }
 
 impl Default for Options {
@@ -81,6 +93,7 @@ impl Default for Options {
                 upper: 20.0,
             },
             verifier_samples: 200,
+            hessian: Hessian::Exact,
         }
     }
 }

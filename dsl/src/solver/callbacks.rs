@@ -22,6 +22,9 @@ pub(super) struct Ctx<'a, P: ?Sized> {
     pub m: usize,
     pub rows: Vec<Index>,
     pub cols: Vec<Index>,
+    /// Hessian pattern (empty without one).
+    pub hess_rows: Vec<Index>,
+    pub hess_cols: Vec<Index>,
     pub start: Instant,
     /// Last iteration number reported by Ipopt.
     pub iterations: usize,
@@ -186,23 +189,41 @@ pub(super) unsafe extern "C" fn eval_jac_g<P: Nlp + ?Sized>(
     }))
 }
 
-/// No exact Hessian: the solver always uses `limited-memory`, but Ipopt 3.11
-/// rejects a null `eval_h`, so this one just reports failure.
-pub(super) unsafe extern "C" fn eval_h(
+/// The Hessian of the Lagrangian; fails when the program has none (Ipopt 3.11 rejects a
+/// null `eval_h`, and only calls it when `hessian_approximation` is `exact`).
+pub(super) unsafe extern "C" fn eval_h<P: Nlp + ?Sized>(
     _n: Index,
-    _x: *mut Number,
-    _new_x: Bool,
-    _obj_factor: Number,
+    x: *mut Number,
+    new_x: Bool,
+    obj_factor: Number,
     _m: Index,
-    _lambda: *mut Number,
+    lambda: *mut Number,
     _new_lambda: Bool,
-    _nele_hess: Index,
-    _i_row: *mut Index,
-    _j_col: *mut Index,
-    _values: *mut Number,
-    _ud: UserDataPtr,
+    nele_hess: Index,
+    i_row: *mut Index,
+    j_col: *mut Index,
+    values: *mut Number,
+    ud: UserDataPtr,
 ) -> Bool {
-    FALSE
+    // SAFETY: as in `eval_f`; `nele_hess` is the count we gave Ipopt.
+    let c = unsafe { ctx::<P>(ud) };
+    let nele = usize::try_from(nele_hess).unwrap_or(0);
+    if nele != c.hess_rows.len() {
+        return FALSE;
+    }
+    if values.is_null() {
+        // SAFETY: Ipopt provides index arrays of length `nele`.
+        let (rows, cols) = unsafe { (view_mut(i_row, nele), view_mut(j_col, nele)) };
+        rows.copy_from_slice(&c.hess_rows);
+        cols.copy_from_slice(&c.hess_cols);
+        return TRUE;
+    }
+    // SAFETY: as above; `lambda` has `m` entries.
+    let (x, lambda, vals) = unsafe { (view(x, c.n), view(lambda, c.m), view_mut(values, nele)) };
+    ok(guarded(&mut c.error, "hessian_values", || {
+        c.nlp
+            .hessian_values(x, ffi::to_bool(new_x), obj_factor, lambda, vals)
+    }))
 }
 
 pub(super) unsafe extern "C" fn intermediate<P: Nlp + ?Sized>(

@@ -8,7 +8,7 @@ use super::ipopt::{IpoptSolver, SolverError};
 use super::nlp::Nlp;
 use super::options::OptionValue;
 
-/// Verdict of Ipopt's first-order derivative checker.
+/// Verdict of Ipopt's derivative checker.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DerivativeCheck {
     /// Number of gradient/Jacobian entries the checker flagged.
@@ -68,13 +68,31 @@ impl IpoptSolver {
         &self,
         nlp: &mut P,
     ) -> Result<DerivativeCheck, SolverError> {
+        self.check(nlp, "first-order")
+    }
+
+    /// Runs Ipopt's derivative checker in second-order mode: the gradient, the Jacobian and
+    /// the Hessian of the Lagrangian (objective and each row alone) against finite
+    /// differences. The program must provide a Hessian.
+    pub fn check_second_derivatives<P: Nlp + ?Sized>(
+        &self,
+        nlp: &mut P,
+    ) -> Result<DerivativeCheck, SolverError> {
+        self.check(nlp, "second-order")
+    }
+
+    fn check<P: Nlp + ?Sized>(
+        &self,
+        nlp: &mut P,
+        test: &str,
+    ) -> Result<DerivativeCheck, SolverError> {
         let path = temp_path();
         let file = path
             .to_str()
             .ok_or_else(|| SolverError::DerivativeCheck(format!("non-UTF-8 path {path:?}")))?;
         let s = |v: &str| OptionValue::Str(v.to_string());
         let extra = [
-            ("derivative_test".to_string(), s("first-order")),
+            ("derivative_test".to_string(), s(test)),
             ("derivative_test_print_all".to_string(), s("no")),
             ("output_file".to_string(), s(file)),
             // The verdict is printed at J_SUMMARY, the flagged entries at J_WARNING.

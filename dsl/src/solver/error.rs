@@ -56,6 +56,20 @@ pub enum SolverError {
         /// Number of variables.
         n: usize,
     },
+    /// A Hessian structure entry outside the lower triangle of `n x n`, or repeated.
+    #[error(
+        "Hessian structure entry {entry} = ({row}, {col}) is not a new lower-triangle entry of {n} x {n}"
+    )]
+    HessianIndex {
+        /// Entry position in the structure.
+        entry: usize,
+        /// Row index.
+        row: usize,
+        /// Column index.
+        col: usize,
+        /// Number of variables.
+        n: usize,
+    },
     /// `CreateIpoptProblem` returned null.
     #[error("Ipopt could not create the problem")]
     CreateFailed,

@@ -119,6 +119,10 @@ impl IpoptSolver {
     ) -> Result<SolveResult, SolverError> {
         let mut d = Data::new(nlp)?;
         let nele = d.rows.len() as Index;
+        let pattern = d.hessian.take();
+        let exact = pattern.is_some();
+        let (hess_rows, hess_cols) = pattern.unwrap_or_default();
+        let nele_hess = hess_rows.len() as Index;
         let _guard = SOLVE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
         // SAFETY: arrays have the declared lengths; Ipopt copies the bounds.
         let raw = unsafe {
@@ -130,13 +134,13 @@ impl IpoptSolver {
                 d.g_l.as_mut_ptr(),
                 d.g_u.as_mut_ptr(),
                 nele,
-                0,
+                nele_hess,
                 0, // C-style (0-based) indices
                 Some(callbacks::eval_f::<P>),
                 Some(callbacks::eval_g::<P>),
                 Some(callbacks::eval_grad_f::<P>),
                 Some(callbacks::eval_jac_g::<P>),
-                Some(callbacks::eval_h),
+                Some(callbacks::eval_h::<P>),
             )
         };
         if raw.is_null() {
@@ -145,6 +149,15 @@ impl IpoptSolver {
         let problem = Problem(raw);
         // SAFETY: `problem` is live until dropped at the end of this function.
         unsafe {
+            // A program without second derivatives gets the limited-memory Hessian; one
+            // with them, Ipopt's default (exact) unless the options say otherwise.
+            if !exact {
+                let lm = [(
+                    "hessian_approximation".to_string(),
+                    OptionValue::Str("limited-memory".to_string()),
+                )];
+                options::apply(problem.0, &lm)?;
+            }
             options::apply(problem.0, &self.options)?;
             options::apply(problem.0, extra)?;
             ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate::<P>));
@@ -157,6 +170,8 @@ impl IpoptSolver {
             m,
             rows: std::mem::take(&mut d.rows),
             cols: std::mem::take(&mut d.cols),
+            hess_rows,
+            hess_cols,
             start: Instant::now(),
             iterations: 0,
             error: None,

@@ -47,4 +47,24 @@ pub trait Nlp {
         new_x: bool,
         vals: &mut [f64],
     ) -> Result<(), EvalError>;
+
+    /// Lower triangle (`row >= col`) of the sparsity of the Hessian of the Lagrangian, or
+    /// `None` when the program provides no second derivatives (the default): Ipopt then uses
+    /// its limited-memory approximation. Called once per solve; its order defines the order
+    /// of [`Nlp::hessian_values`]. Entries may not repeat.
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        None
+    }
+    /// Entries of `obj_factor * Hess f(x) + sum_i lambda_i Hess g_i(x)` in the order of
+    /// [`Nlp::hessian_structure`].
+    fn hessian_values(
+        &mut self,
+        _x: &[f64],
+        _new_x: bool,
+        _obj_factor: f64,
+        _lambda: &[f64],
+        _vals: &mut [f64],
+    ) -> Result<(), EvalError> {
+        Err(EvalError::new("this program provides no Hessian"))
+    }
 }

@@ -34,13 +34,14 @@ impl Default for IpoptSolver {
 }
 
 impl IpoptSolver {
-    /// A solver with Ipopt's defaults, except the limited-memory (L-BFGS)
-    /// Hessian, since [`Nlp`](super::Nlp) supplies no second derivatives.
+    /// A solver with Ipopt's defaults. The Hessian follows the program: exact when
+    /// [`Nlp::hessian_structure`](super::Nlp::hessian_structure) gives one (set
+    /// `hessian_approximation` to `limited-memory` to ignore it), limited-memory (L-BFGS)
+    /// otherwise.
     pub fn new() -> Self {
         Self {
             options: Vec::new(),
         }
-        .option_str("hessian_approximation", "limited-memory")
     }
 
     /// Sets `tol`, the convergence tolerance.

@@ -16,6 +16,8 @@ pub(super) struct Data {
     pub x0: Vec<f64>,
     pub rows: Vec<Index>,
     pub cols: Vec<Index>,
+    /// Lower-triangle Hessian pattern, when the problem has one.
+    pub hessian: Option<(Vec<Index>, Vec<Index>)>,
 }
 
 fn index(what: &'static str, len: usize) -> Result<Index, SolverError> {
@@ -87,6 +89,22 @@ impl Data {
             rows.push(row as Index);
             cols.push(col as Index);
         }
+        let hessian = match nlp.hessian_structure() {
+            None => None,
+            Some(h) => {
+                index("Hessian non-zeros", h.len())?;
+                let mut seen = std::collections::HashSet::with_capacity(h.len());
+                let (mut hr, mut hc) = (Vec::with_capacity(h.len()), Vec::with_capacity(h.len()));
+                for (entry, &(row, col)) in h.iter().enumerate() {
+                    if row >= n || col > row || !seen.insert((row, col)) {
+                        return Err(SolverError::HessianIndex { entry, row, col, n });
+                    }
+                    hr.push(row as Index);
+                    hc.push(col as Index);
+                }
+                Some((hr, hc))
+            }
+        };
         Ok(Self {
             n: ni,
             m: mi,
@@ -97,6 +115,7 @@ impl Data {
             x0,
             rows,
             cols,
+            hessian,
         })
     }
 }

@@ -1,0 +1,105 @@
+use super::*;
+use crate::scalar::{dual_gradient, dual_variable};
+use crate::Jet;
+use num_dual::DualDVec64;
+
+/// Every operation of the trait, written once.
+fn f<S: Scalar>(x: &[S]) -> S {
+    let (s, c) = x[0].sin_cos();
+    let a = s * &x[1] + c.sq() + x[0].exp().ln() * 2.0 + x[1].atan2(&x[0]);
+    let b = (x[0].clone() * &x[0] + 1.0).sqrt() + x[1].powi(3) - x[0].atan() + x[2].cos();
+    let mut acc = a / &(b.clone() + 3.0) + (x[2].clone() - 0.5) * &x[1] / 1.7;
+    acc.add_mul_assign(&x[0], &x[2]);
+    acc.sub_mul_assign(&x[1], &x[1]);
+    acc.add_scaled_assign(&b, -0.3);
+    acc -= x[2].sin() * 0.25;
+    acc *= 1.1;
+    -acc + 2.0 - (x[0].clone() * 0.5).powi(-2)
+}
+
+/// A Taylor-series expression: products, divisions and functions of jets of the inputs.
+fn g<S: Scalar>(x: &[S]) -> S {
+    let t: Jet<S, 4> = Jet::from_fn(|i| x[i % x.len()].clone() * (1.0 + i as f64));
+    let u: Jet<S, 4> = Jet::from_fn(|i| x[(i + 1) % x.len()].clone() - 0.1 * i as f64);
+    let v = (t.sin() * &u + (u.sq() + 2.0).sqrt()) / &(t.cos() + 3.0);
+    let w = v.atan2(&(u.clone() + 2.0)).exp();
+    w.iter()
+        .enumerate()
+        .fold(S::zero(), |acc, (i, c)| acc + c.clone() * (0.3 + i as f64))
+}
+
+fn dual_grad(h: fn(&[DualDVec64]) -> DualDVec64, x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let xs: Vec<DualDVec64> = (0..n).map(|i| dual_variable(x[i], n, i)).collect();
+    dual_gradient(&h(&xs), n)
+}
+
+fn check(fv: fn(&[TVar]) -> TVar, fd: fn(&[DualDVec64]) -> DualDVec64, x: &[f64], w: f64) {
+    let n = x.len();
+    let (y, rec) = record(|| {
+        let xs: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
+        fv(&xs)
+    })
+    .unwrap();
+    assert_eq!(rec.inputs(), n);
+    let so = rec.hessian(&[(y, w)]);
+    let g = dual_grad(fd, x);
+    for (gt, gd) in so.gradient.iter().zip(&g) {
+        assert!((gt - w * gd).abs() < 1e-12 * (1.0 + gd.abs()));
+    }
+    let eps = 1e-5;
+    for j in 0..n {
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[j] += eps;
+        xm[j] -= eps;
+        let (gp, gm) = (dual_grad(fd, &xp), dual_grad(fd, &xm));
+        for i in 0..n {
+            let fdv = w * (gp[i] - gm[i]) / (2.0 * eps);
+            let h = so.hessian[i * n + j];
+            assert!(
+                (h - fdv).abs() < 1e-6 * (1.0 + fdv.abs()),
+                "H[{i}][{j}] = {h}, central differences {fdv}"
+            );
+            assert!((h - so.hessian[j * n + i]).abs() < 1e-12 * (1.0 + h.abs()));
+        }
+    }
+    rec.recycle();
+}
+
+#[test]
+fn hessian_of_every_operation_matches_differences_of_the_gradient() {
+    check(f, f, &[0.7, -1.3, 0.4], 1.0);
+    check(f, f, &[-0.2, 0.9, 2.1], -2.5);
+}
+
+#[test]
+fn hessian_through_jets_spans_several_lane_blocks() {
+    // 11 inputs: two blocks of LANES, the second partly filled.
+    let x: Vec<f64> = (0..11).map(|i| 0.1 * i as f64 - 0.4).collect();
+    check(g, g, &x, 0.7);
+}
+
+#[test]
+fn constants_are_not_recorded_and_shifts_share_nodes() {
+    let ((), rec) = record(|| {
+        let x = TVar::variable(2.0);
+        let c = TVar::constant(3.0) * 4.0 + 1.0;
+        assert!(c.is_constant());
+        let y = x + 5.0 - 1.0;
+        assert_eq!(y.i, x.i);
+        assert_eq!(y.value(), 6.0);
+    })
+    .unwrap();
+    assert_eq!(rec.len(), 1);
+}
+
+#[test]
+fn nested_recordings_are_refused_and_a_panic_frees_the_tape() {
+    let (inner, _) = record(|| record(|| ()).map(|_| ())).unwrap();
+    assert_eq!(inner, Err(TapeError::Nested));
+    let r = std::panic::catch_unwind(|| {
+        let _ = record(|| panic!("inside"));
+    });
+    assert!(r.is_err());
+    assert!(record(|| TVar::variable(1.0)).is_ok());
+}

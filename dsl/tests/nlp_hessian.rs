@@ -1,0 +1,206 @@
+//! The exact Hessian of the Lagrangian: every family in every enclosure mode, custom
+//! constraints and the cost against central differences of the exact gradient; symmetry by
+//! construction (lower triangle); thread-count independence; Ipopt's second-order derivative
+//! checker.
+
+mod common;
+
+use mcmotion::constraints::{Context, Family};
+use mcmotion::core::Scalar;
+use mcmotion::enclosure::Enclosure;
+use mcmotion::nlp::{MotionNlp, Transcription};
+use mcmotion::problem::{ConstraintSpec, Hessian, Problem, Scope};
+use mcmotion::solver::IpoptSolver;
+use std::collections::BTreeMap;
+
+/// Frames, rotations, the CoM, forces, D2 and dofs together, to exercise the custom path.
+#[mcmotion::constraint]
+fn mixed<S: Scalar>(ctx: &Context<S>) -> S {
+    let torso = ctx.frame_position("torso");
+    let rot = ctx.frame_rotation("torso");
+    let com = ctx.com();
+    let f = ctx.force("left");
+    let d2 = ctx.d2_moment();
+    torso[2].mul_ref(&com[0])
+        + rot[0][2].clone()
+        + (f[2].clone() + d2[0].clone()) * 1e-3
+        + ctx.q("l_knee").mul_ref(&ctx.qd("r_knee"))
+        + ctx.tau("l_knee") * 0.01
+}
+
+/// Pseudo-random numbers in [-1, 1] (seeded LCG), deterministic.
+fn uniform(n: usize, seed: u64) -> Vec<f64> {
+    common::perturbed(&vec![0.0; n], seed)
+        .iter()
+        .map(|v| v * 100.0)
+        .collect()
+}
+
+/// The dense gradient of `sigma f + lambda^T g` at `x`.
+fn lagrangian_gradient(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<f64> {
+    let e = t.evaluate(x, true).unwrap();
+    let mut g: Vec<f64> = e.grad.unwrap().iter().map(|v| sigma * v).collect();
+    for (&(r, c), v) in t.plan.jacobian_structure().iter().zip(e.jac.unwrap()) {
+        g[c] += lambda[r] * v;
+    }
+    g
+}
+
+/// The dense symmetric Hessian from the lower-triangle values.
+fn dense(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<Vec<f64>> {
+    let n = t.layout.n;
+    let vals = t.hessian(x, sigma, lambda).unwrap();
+    let mut h = vec![vec![0.0; n]; n];
+    for (&(r, c), v) in t.hessian.as_ref().unwrap().structure.iter().zip(&vals) {
+        assert!(r >= c, "({r}, {c}) above the diagonal");
+        h[r][c] += v;
+        if r != c {
+            h[c][r] += v;
+        }
+    }
+    h
+}
+
+/// Worst `|H - FD| / (1 + |FD|)` for one choice of weights, FD being central differences of
+/// the exact gradient. Each entry takes the better of two steps: near-binding torque rows
+/// have third derivatives large enough that a step of 1e-6 is off by 4e-5 (the error falls
+/// with h^2), while entries near zero pick up rounding noise of order 1e-5 at 1e-7.
+fn worst_error(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> f64 {
+    let h = dense(t, x, sigma, lambda);
+    let n = t.layout.n;
+    let mut worst = 0.0f64;
+    for c in 0..n {
+        let mut best = vec![f64::INFINITY; n];
+        for step in [1e-6, 1e-7] {
+            let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+            xp[c] += step;
+            xm[c] -= step;
+            let gp = lagrangian_gradient(t, &xp, sigma, lambda);
+            let gm = lagrangian_gradient(t, &xm, sigma, lambda);
+            for r in 0..n {
+                let fd = (gp[r] - gm[r]) / (2.0 * step);
+                best[r] = best[r].min((h[r][c] - fd).abs() / (1.0 + fd.abs()));
+            }
+        }
+        worst = best.iter().fold(worst, |w, e| w.max(*e));
+    }
+    worst
+}
+
+/// For each family (and the cost, as `None`): the worst error with random multipliers on
+/// that family's rows only.
+fn per_family(p: &Problem) -> BTreeMap<Option<Family>, f64> {
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let x = common::perturbed(&t.start.x, 11);
+    let rows = t.plan.rows();
+    let lambda = uniform(rows.len(), 5);
+    let mut out = BTreeMap::new();
+    out.insert(None, worst_error(&t, &x, 0.7, &vec![0.0; rows.len()]));
+    let mut families: Vec<Family> = rows.iter().map(|r| r.family).collect();
+    families.sort();
+    families.dedup();
+    for f in families {
+        let l: Vec<f64> = rows
+            .iter()
+            .zip(&lambda)
+            .map(|(r, l)| if r.family == f { *l } else { 0.0 })
+            .collect();
+        out.insert(Some(f), worst_error(&t, &x, 0.0, &l));
+    }
+    out
+}
+
+fn assert_all(what: &str, errs: &BTreeMap<Option<Family>, f64>, expected: &[Family]) {
+    for (f, e) in errs {
+        let name = f.map_or("cost", Family::name);
+        assert!(*e < 1e-5, "{what}, {name}: worst relative error {e:e}");
+    }
+    for f in expected {
+        assert!(
+            errs.contains_key(&Some(*f)),
+            "{what}: {} not exercised",
+            f.name()
+        );
+    }
+}
+
+#[test]
+fn every_family_in_every_mode_matches_differences_of_the_gradient() {
+    let all = [
+        Family::Torque,
+        Family::FrictionCone,
+        Family::ContactGeometry,
+        Family::FloatingContact,
+        Family::Bound,
+        Family::Discrete,
+        Family::PositionLimit,
+        Family::VelocityLimit,
+    ];
+    for mode in [Enclosure::Bernstein, Enclosure::Extrema, Enclosure::Grid(3)] {
+        let mut p = common::biped_all_families(1);
+        p.options.enclosure = mode;
+        assert_all(&format!("{mode:?}"), &per_family(&p), &all);
+    }
+}
+
+#[test]
+fn custom_constraints_match_differences_of_the_gradient() {
+    let mut p = common::biped_weight_shift(1);
+    p.constrain(ConstraintSpec::custom(mixed {}, -5.0, 5.0, Scope::All));
+    assert_all("custom", &per_family(&p), &[Family::Custom]);
+}
+
+#[test]
+fn the_arm_with_a_free_duration_matches_differences_of_the_gradient() {
+    let p = common::arm(Enclosure::Bernstein);
+    assert_all("arm", &per_family(&p), &[Family::Torque, Family::Discrete]);
+}
+
+#[test]
+fn values_do_not_depend_on_the_thread_count() {
+    let t = Transcription::new(common::biped_all_families(2).resolve().unwrap()).unwrap();
+    let x = common::perturbed(&t.start.x, 3);
+    let lambda = uniform(t.plan.m, 9);
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| t.hessian(&x, 0.3, &lambda).unwrap())
+    };
+    let one = run(1);
+    assert!(one.iter().any(|v| *v != 0.0));
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(4));
+}
+
+#[test]
+fn limited_memory_transcriptions_have_no_hessian() {
+    let mut p = common::biped_weight_shift(1);
+    p.options.hessian = Hessian::LimitedMemory;
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    assert!(t.hessian.is_none());
+    let err = t
+        .hessian(&t.start.x, 1.0, &vec![0.0; t.plan.m])
+        .unwrap_err();
+    assert!(err.0.contains("limited-memory"), "{err}");
+}
+
+#[test]
+fn ipopt_second_order_derivative_checker_passes_on_the_arm_and_the_biped() {
+    for p in [
+        common::arm(Enclosure::Bernstein),
+        common::biped_weight_shift(2),
+    ] {
+        let name = p.name.clone();
+        let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
+        let solver = IpoptSolver::new().option_num("point_perturbation_radius", 0.01);
+        let check = solver.check_second_derivatives(&mut nlp).unwrap();
+        assert!(
+            check.passed(),
+            "{name}: {} errors:\n{}",
+            check.errors,
+            check.report
+        );
+    }
+}
