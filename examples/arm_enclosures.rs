@@ -2,16 +2,55 @@
 //! solved with each enclosure mode, verified densely: guaranteed Bernstein rows against the
 //! paper's extrema and against time grids.
 //!
-//! `cargo run --release --example arm_enclosures`
+//! `cargo run --release --example arm_enclosures [-- --lbfgs] [-- --ipopt name=value ...]`
 
 #[path = "../dsl/tests/common/mod.rs"]
 mod common;
 
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
+use mcmotion::problem::Hessian;
 use mcmotion::solve::{solve, SolveSettings};
 
+/// `--lbfgs` (limited-memory Hessian) and `--ipopt name=value` (repeatable).
+fn flags() -> (bool, SolveSettings) {
+    let mut settings = SolveSettings::default();
+    let mut lbfgs = false;
+    let mut it = std::env::args().skip(1);
+    while let Some(f) = it.next() {
+        match (f.as_str(), it.next()) {
+            ("--lbfgs", v) => {
+                lbfgs = true;
+                if let Some(v) = v {
+                    eprintln!("unexpected `{v}`");
+                    std::process::exit(2);
+                }
+            }
+            ("--ipopt", Some(kv)) => {
+                let Some((k, v)) = kv.split_once('=') else {
+                    eprintln!("--ipopt takes name=value");
+                    std::process::exit(2);
+                };
+                let s = settings.solver;
+                settings.solver = if let Ok(i) = v.parse::<i32>() {
+                    s.option_int(k, i)
+                } else if let Ok(x) = v.parse::<f64>() {
+                    s.option_num(k, x)
+                } else {
+                    s.option_str(k, v)
+                };
+            }
+            _ => {
+                eprintln!("flags: --lbfgs, --ipopt name=value");
+                std::process::exit(2);
+            }
+        }
+    }
+    (lbfgs, settings)
+}
+
 fn main() {
+    let (lbfgs, settings) = flags();
     println!("| mode | Ipopt status | iterations | solve time (s) | duration T (s) | verified worst torque (rel. to limit, <= 0 holds) | where |");
     println!("| --- | --- | --- | --- | --- | --- | --- |");
     for mode in [
@@ -21,7 +60,11 @@ fn main() {
         Enclosure::Grid(2),
         Enclosure::Grid(1),
     ] {
-        let sol = match solve(&common::arm(mode), &SolveSettings::default()) {
+        let mut p = common::arm(mode);
+        if lbfgs {
+            p.options.hessian = Hessian::LimitedMemory;
+        }
+        let sol = match solve(&p, &settings) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{mode:?}: {e}");

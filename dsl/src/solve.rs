@@ -32,6 +32,13 @@ impl Default for SolveSettings {
 /// Ipopt quiet, `tol 1e-4`, `constr_viol_tol 1e-6`, at most 500 iterations. A success status
 /// is Ipopt's own optimality test (its acceptable-level heuristic keeps its defaults, which
 /// are tighter than `tol`). The Hessian follows `Options::hessian` (exact by default).
+///
+/// Two start-up settings, measured on `table_lean` from its standing start (README, "Solver
+/// defaults, measured"): rows are scaled so that their largest gradient entry is at most 3
+/// (`nlp_scaling_max_gradient`; Ipopt's default 100 leaves torque rows, whose gradients
+/// reach 1e3, much steeper than contact rows; 1 made the UR5's Extrema solve fail), and the constraint multipliers start at zero
+/// (`constr_mult_init_max 0`) rather than at a least-squares estimate, which at an infeasible
+/// start is large and makes the first Hessians of the Lagrangian strongly indefinite.
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
@@ -39,6 +46,8 @@ pub fn default_solver() -> IpoptSolver {
         .tol(1e-4)
         .option_num("constr_viol_tol", 1e-6)
         .max_iter(500)
+        .option_num("nlp_scaling_max_gradient", 3.0)
+        .option_num("constr_mult_init_max", 0.0)
 }
 
 /// `solver` with a stall-based acceptable stop (opt-in): a feasible point whose objective has

@@ -188,9 +188,11 @@ fn limited_memory_transcriptions_have_no_hessian() {
 
 #[test]
 fn ipopt_second_order_derivative_checker_passes_on_the_arm_and_the_biped() {
+    // One interval per phase on the biped: the checker differentiates every row's Hessian
+    // separately, so its cost grows with rows times variables.
     for p in [
         common::arm(Enclosure::Bernstein),
-        common::biped_weight_shift(2),
+        common::biped_weight_shift(1),
     ] {
         let name = p.name.clone();
         let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
