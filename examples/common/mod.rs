@@ -10,7 +10,7 @@ use mcmotion::enclosure::Enclosure;
 use mcmotion::output::{write_results, MotionRecord};
 use mcmotion::problem::Problem;
 use mcmotion::report;
-use mcmotion::solve::{default_solver, solve, Solution, SolveSettings};
+use mcmotion::solve::{default_solver, solve, with_stall_stop, Solution, SolveSettings};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::{BaseKind, Model};
 use std::path::{Path, PathBuf};
@@ -62,6 +62,12 @@ pub struct Args {
     /// `--grid`: solve in `Grid` mode with as many samples per interval as the Bernstein
     /// mode has coefficients (order + 1), writing to `out/<name>_grid/`.
     pub grid: bool,
+    /// `--lbfgs`: Ipopt's limited-memory Hessian instead of the exact one, writing to
+    /// `out/<name>_lbfgs/` (with `--grid`, `out/<name>_grid_lbfgs/`).
+    pub lbfgs: bool,
+    /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
+    /// `mcmotion::solve::with_stall_stop`).
+    pub stall_stop: bool,
     /// `--max-iter N`: Ipopt's iteration limit (default 500).
     pub max_iter: Option<i32>,
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
@@ -77,6 +83,8 @@ pub fn args() -> Args {
         match flag.as_str() {
             "--quiet" => a.quiet = true,
             "--grid" => a.grid = true,
+            "--lbfgs" => a.lbfgs = true,
+            "--stall-stop" => a.stall_stop = true,
             "--max-iter" => match it.next().and_then(|v| v.parse().ok()) {
                 Some(n) => a.max_iter = Some(n),
                 None => usage("--max-iter takes a whole number"),
@@ -92,24 +100,33 @@ pub fn args() -> Args {
 }
 
 fn usage(msg: &str) -> ! {
-    eprintln!("{msg}\nflags: --quiet, --grid, --max-iter N, --ipopt name=value");
+    eprintln!(
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --stall-stop, --max-iter N, --ipopt name=value"
+    );
     std::process::exit(2)
 }
 
 /// The output name and the problem for the mode `args` asks for (`--grid`: Grid with
 /// order + 1 samples, named `<name>_grid`).
 pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
+    let mut name = name.to_string();
     if args.grid {
         p.options.enclosure = Enclosure::Grid(p.options.order + 1);
-        (p, format!("{name}_grid"))
-    } else {
-        (p, name.to_string())
+        name.push_str("_grid");
     }
+    if args.lbfgs {
+        p.options.hessian = mcmotion::problem::Hessian::LimitedMemory;
+        name.push_str("_lbfgs");
+    }
+    (p, name)
 }
 
 /// Solver settings from the flags.
 pub fn settings(args: &Args) -> SolveSettings {
     let mut solver = default_solver();
+    if args.stall_stop {
+        solver = with_stall_stop(solver);
+    }
     if let Some(n) = args.max_iter {
         solver = solver.max_iter(n);
     }
