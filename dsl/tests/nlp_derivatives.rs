@@ -74,16 +74,7 @@ fn jacobian_of_every_family_matches_finite_differences() {
                 ),
             }
         }
-        for fam in [
-            Family::Torque,
-            Family::FrictionCone,
-            Family::ContactGeometry,
-            Family::FloatingContact,
-            Family::Bound,
-            Family::Discrete,
-            Family::PositionLimit,
-            Family::VelocityLimit,
-        ] {
+        for fam in common::ALL_FAMILIES {
             assert!(
                 worst.contains_key(&fam),
                 "{mode:?}: family {} not exercised",

@@ -126,20 +126,10 @@ fn assert_all(what: &str, errs: &BTreeMap<Option<Family>, f64>, expected: &[Fami
 
 #[test]
 fn every_family_in_every_mode_matches_differences_of_the_gradient() {
-    let all = [
-        Family::Torque,
-        Family::FrictionCone,
-        Family::ContactGeometry,
-        Family::FloatingContact,
-        Family::Bound,
-        Family::Discrete,
-        Family::PositionLimit,
-        Family::VelocityLimit,
-    ];
     for mode in [Enclosure::Bernstein, Enclosure::Extrema, Enclosure::Grid(3)] {
         let mut p = common::biped_all_families(1);
         p.options.enclosure = mode;
-        assert_all(&format!("{mode:?}"), &per_family(&p), &all);
+        assert_all(&format!("{mode:?}"), &per_family(&p), &common::ALL_FAMILIES);
     }
 }
 
@@ -196,7 +186,13 @@ fn ipopt_second_order_derivative_checker_passes_on_the_arm_and_the_biped() {
     ] {
         let name = p.name.clone();
         let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
-        let solver = IpoptSolver::new().option_num("point_perturbation_radius", 0.01);
+        // Tolerance 1e-3 rather than Ipopt's 1e-4: the checker's one-sided differences of
+        // the Jacobian are themselves off by ~2e-4 on the biped's torque rows (it reports
+        // entries (6, 15) and (15, 6) of one row's Hessian as -0.22097 and -0.22071, where
+        // the exact Hessian is symmetric), while a wrong term is off by O(1).
+        let solver = IpoptSolver::new()
+            .option_num("point_perturbation_radius", 0.01)
+            .option_num("derivative_test_tol", 1e-3);
         let check = solver.check_second_derivatives(&mut nlp).unwrap();
         assert!(
             check.passed(),

@@ -145,6 +145,21 @@ pub fn biped_all_families(intervals: usize) -> Problem {
     p
 }
 
+/// The families [`biped_all_families`] exercises (every built-in one).
+pub const ALL_FAMILIES: [mcmotion::constraints::Family; 8] = {
+    use mcmotion::constraints::Family;
+    [
+        Family::Torque,
+        Family::FrictionCone,
+        Family::ContactGeometry,
+        Family::FloatingContact,
+        Family::Bound,
+        Family::Discrete,
+        Family::PositionLimit,
+        Family::VelocityLimit,
+    ]
+};
+
 /// The UR5 moving point to point, rest to rest, with a free duration; velocity limits off so
 /// the torques are the binding limit.
 pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
