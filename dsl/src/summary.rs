@@ -1,7 +1,7 @@
 //! A deterministic, human-readable summary of a transcribed problem: what a specification
 //! generates (variables by block with their bounds, constraint rows by family and phase with
-//! their enclosure modes, Jacobian non-zeros, cost terms, phases, Taylor order, Ne). It holds
-//! no initial guess values and no floating-point results, so it is stable across machines and
+//! their enclosure modes, Jacobian and Hessian non-zeros, cost terms, phases, Taylor order,
+//! Ne). It holds no initial guess values and no floating-point results, so it is stable across machines and
 //! suited to snapshot tests: a change to what a spec generates shows up as a diff.
 //!
 //! ```
@@ -206,6 +206,14 @@ pub fn summary(t: &Transcription) -> String {
         "\nconstraint rows: {}, Jacobian non-zeros: {}",
         t.plan.m, t.plan.nnz
     );
+    let _ = match &t.hessian {
+        Some(h) => writeln!(
+            w,
+            "Hessian of the Lagrangian: exact, {} non-zeros (lower triangle)",
+            h.structure.len()
+        ),
+        None => writeln!(w, "Hessian of the Lagrangian: limited-memory (L-BFGS)"),
+    };
     // (family, phase) -> (rows, intervals with rows, items)
     type Counts = (usize, Vec<usize>, Vec<usize>);
     let mut by: BTreeMap<(Family, usize), Counts> = BTreeMap::new();
