@@ -1,8 +1,9 @@
 //! A deterministic, human-readable summary of a transcribed problem: what a specification
 //! generates (variables by block with their bounds, constraint rows by family and phase with
 //! their enclosure modes, Jacobian and Hessian non-zeros, cost terms, phases, Taylor order,
-//! Ne). It holds no initial guess values and no floating-point results, so it is stable across machines and
-//! suited to snapshot tests: a change to what a spec generates shows up as a diff.
+//! Ne). It holds no initial guess values and no floating-point results, so it is stable
+//! across machines and suited to snapshot tests: a change to what a spec generates shows up
+//! as a diff.
 //!
 //! ```
 //! # use mcmotion::problem::{Duration, Phase, Problem};
