@@ -202,3 +202,23 @@ fn ipopt_second_order_derivative_checker_passes_on_the_arm_and_the_biped() {
         );
     }
 }
+
+#[test]
+fn a_non_finite_point_or_a_wrong_length_is_an_error_not_a_panic() {
+    let t = Transcription::new(common::biped_weight_shift(1).resolve().unwrap()).unwrap();
+    let mut x = t.start.x.clone();
+    x[3] = f64::NAN;
+    let err = t.hessian(&x, 1.0, &vec![0.0; t.plan.m]).unwrap_err();
+    assert!(err.0.contains("x[3]"), "{err}");
+    let err = t.hessian(&t.start.x, 1.0, &[0.0; 3]).unwrap_err();
+    assert!(err.0.contains("multipliers"), "{err}");
+    // Through the solver interface: Ipopt's callback gets the error, not a panic.
+    let mut nlp = MotionNlp::new(t);
+    let n = nlp.t.hessian.as_ref().unwrap().structure.len();
+    let mut vals = vec![0.0; n];
+    use mcmotion::solver::Nlp;
+    let e = nlp
+        .hessian_values(&x, true, 1.0, &vec![0.0; nlp.m()], &mut vals)
+        .unwrap_err();
+    assert!(e.0.contains("not finite"), "{e}");
+}

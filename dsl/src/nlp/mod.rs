@@ -68,6 +68,15 @@ impl Transcription {
         let h = self.hessian.as_ref().ok_or_else(|| {
             EvalError::new("the problem was transcribed with a limited-memory Hessian")
         })?;
+        if x.len() != self.layout.n || lambda.len() != self.plan.m {
+            return Err(EvalError::new(format!(
+                "the Hessian takes {} variables and {} multipliers, got {} and {}",
+                self.layout.n,
+                self.plan.m,
+                x.len(),
+                lambda.len()
+            )));
+        }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(EvalError::new(format!("x[{i}] = {} is not finite", x[i])));
         }
