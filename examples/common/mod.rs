@@ -68,6 +68,9 @@ pub struct Args {
     /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
     /// `mcmotion::solve::with_stall_stop`).
     pub stall_stop: bool,
+    /// `--lbfgs-first N`: first N iterations with the limited-memory Hessian, then the exact
+    /// one warm-started from where they ended (a globalisation experiment).
+    pub lbfgs_first: Option<i32>,
     /// `--max-iter N`: Ipopt's iteration limit (default 500).
     pub max_iter: Option<i32>,
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
@@ -85,6 +88,10 @@ pub fn args() -> Args {
             "--grid" => a.grid = true,
             "--lbfgs" => a.lbfgs = true,
             "--stall-stop" => a.stall_stop = true,
+            "--lbfgs-first" => match it.next().and_then(|v| v.parse().ok()) {
+                Some(n) => a.lbfgs_first = Some(n),
+                None => usage("--lbfgs-first takes a whole number"),
+            },
             "--max-iter" => match it.next().and_then(|v| v.parse().ok()) {
                 Some(n) => a.max_iter = Some(n),
                 None => usage("--max-iter takes a whole number"),
@@ -101,7 +108,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --stall-stop, --max-iter N, --ipopt name=value"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
     );
     std::process::exit(2)
 }
@@ -149,7 +156,29 @@ pub fn settings(args: &Args) -> SolveSettings {
 /// `out/<name>/`, and returns the solution with its sampled record.
 pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
     let settings = settings(args);
-    let sol = match solve(p, &settings) {
+    let mut p = p.clone();
+    if let Some(n) = args.lbfgs_first {
+        let mut first = p.clone();
+        first.options.hessian = mcmotion::problem::Hessian::LimitedMemory;
+        let s1 = SolveSettings {
+            solver: settings.solver.clone().max_iter(n),
+            progress: settings.progress,
+        };
+        match solve(&first, &s1) {
+            Ok(s) => {
+                println!(
+                    "{name}: limited-memory stage {:?} after {} iterations, {:.1} s, objective {:.6}",
+                    s.status, s.iterations, s.solve_time, s.objective
+                );
+                p.initial = mcmotion::problem::InitialGuess::Warm(s.x);
+            }
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                std::process::exit(2);
+            }
+        }
+    }
+    let sol = match solve(&p, &settings) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("{name}: {e}");
