@@ -15,8 +15,9 @@
 //! ```
 //!
 //! so that `b` at the inputs is the block's columns of the Hessian. Constants are not
-//! recorded, and `x + c` shares the node of `x` (same derivatives), which keeps the tape
-//! short. Because [`TVar`] implements [`Scalar`], every generic routine of the crate (jets,
+//! recorded, `x + c` shares the node of `x` (same derivatives), and `acc += u * v` is one
+//! node `phi(u, v) + acc` with `acc` passed through, which keeps the tape short; nodes whose
+//! inputs all lie outside a block are skipped by its forward sweep. Because [`TVar`] implements [`Scalar`], every generic routine of the crate (jets,
 //! kinematics, RNEA, splines) runs on it unchanged.
 
 mod ops;
