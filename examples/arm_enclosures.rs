@@ -11,6 +11,7 @@ use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::problem::Hessian;
 use mcmotion::solve::{solve, SolveSettings};
+use mcmotion::solver::OptionValue;
 
 /// `--lbfgs` (limited-memory Hessian) and `--ipopt name=value` (repeatable).
 fn flags() -> (bool, SolveSettings) {
@@ -18,27 +19,17 @@ fn flags() -> (bool, SolveSettings) {
     let mut lbfgs = false;
     let mut it = std::env::args().skip(1);
     while let Some(f) = it.next() {
-        match (f.as_str(), it.next()) {
-            ("--lbfgs", v) => {
-                lbfgs = true;
-                if let Some(v) = v {
-                    eprintln!("unexpected `{v}`");
-                    std::process::exit(2);
-                }
-            }
-            ("--ipopt", Some(kv)) => {
-                let Some((k, v)) = kv.split_once('=') else {
+        match f.as_str() {
+            "--lbfgs" => lbfgs = true,
+            "--ipopt" => {
+                let Some((k, v)) = it.next().and_then(|kv| {
+                    kv.split_once('=')
+                        .map(|(k, v)| (k.to_string(), v.to_string()))
+                }) else {
                     eprintln!("--ipopt takes name=value");
                     std::process::exit(2);
                 };
-                let s = settings.solver;
-                settings.solver = if let Ok(i) = v.parse::<i32>() {
-                    s.option_int(k, i)
-                } else if let Ok(x) = v.parse::<f64>() {
-                    s.option_num(k, x)
-                } else {
-                    s.option_str(k, v)
-                };
+                settings.solver = settings.solver.option(&k, OptionValue::parse(&v));
             }
             _ => {
                 eprintln!("flags: --lbfgs, --ipopt name=value");

@@ -138,13 +138,7 @@ pub fn settings(args: &Args) -> SolveSettings {
         solver = solver.max_iter(n);
     }
     for (k, v) in &args.ipopt {
-        solver = if let Ok(i) = v.parse::<i32>() {
-            solver.option_int(k, i)
-        } else if let Ok(x) = v.parse::<f64>() {
-            solver.option_num(k, x)
-        } else {
-            solver.option_str(k, v)
-        };
+        solver = solver.option(k, mcmotion::solver::OptionValue::parse(v));
     }
     SolveSettings {
         solver,

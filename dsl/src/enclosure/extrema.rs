@@ -35,10 +35,15 @@ pub(super) fn sample_points<S: Scalar>(a: &[S], w: &S) -> Vec<f64> {
 /// moving stationary point `t*(p)` contributes: with it, the Hessian of the value is that of
 /// `max_t g(t, p)`, not of `g(t0, p)` at a frozen `t0`. Skipped where `g''(t0)` vanishes.
 pub(super) fn second_order_terms<S: Scalar>(a: &[S], w: &S, t: &[f64], out: &mut [S]) {
-    let Some(wp) = powers(w, a.len()) else {
-        return;
-    };
-    let c: Vec<S> = a.iter().zip(&wp).map(|(ai, wi)| ai.mul_ref(wi)).collect();
+    let mut wp = S::one();
+    let c: Vec<S> = a
+        .iter()
+        .map(|ai| {
+            let ci = ai.mul_ref(&wp);
+            wp = wp.mul_ref(w);
+            ci
+        })
+        .collect();
     let size: f64 = c.iter().map(|ci| ci.re().abs()).sum();
     for (tp, o) in t.iter().zip(out.iter_mut()) {
         if tp.abs() >= 1.0 {
@@ -57,20 +62,6 @@ pub(super) fn second_order_terms<S: Scalar>(a: &[S], w: &S, t: &[f64], out: &mut
         let corr = d1.sq() / (d2 * 2.0);
         *o -= corr;
     }
-}
-
-/// `[1, w, w^2, ...]` (`n` entries); `None` for `n == 0`.
-fn powers<S: Scalar>(w: &S, n: usize) -> Option<Vec<S>> {
-    let mut p = Vec::with_capacity(n);
-    if n == 0 {
-        return None;
-    }
-    p.push(S::one());
-    for i in 1..n {
-        let next = p[i - 1].mul_ref(w);
-        p.push(next);
-    }
-    Some(p)
 }
 
 /// Appends to `out` the times `s` in `(-w, w)`, ascending, where `g(s) = sum_i a[i] s^i`

@@ -16,7 +16,7 @@
 //! on the number of threads.
 
 use super::plan::{IntervalPlan, Plan};
-use crate::constraints::limit_values;
+use crate::constraints::{limit_values, RowInfo};
 use crate::ctrl::DofPoints;
 use crate::interval::eval::IntervalInput;
 use crate::interval::quantities::EvalFailure;
@@ -63,21 +63,14 @@ fn lower_pairs(vars: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
         .flat_map(move |a| (0..=a).map(move |b| (vars[a].max(vars[b]), vars[a].min(vars[b]))))
 }
 
-/// Tape input order of an interval's dependencies: durations and betas, then control points
-/// dof by dof in [`DofOrder`] (base, trunk, then each limb), then the rest. Every node of
-/// the recording then depends on a short range of inputs unless it mixes limbs, which lets
-/// the sweeps skip most of it for most input blocks (`mcmotion_core::tape`).
-fn tape_order(layout: &Layout, var_rank: &[usize], deps: &[usize]) -> Vec<usize> {
+/// Tape input order of an interval's dependencies (positions in `deps`), by `var_rank`:
+/// durations and betas, then control points dof by dof in [`DofOrder`] (base, trunk, then
+/// each limb), then the rest. Every node of the recording then depends on a short range of
+/// inputs unless it mixes limbs, which lets the sweeps skip most of it for most input
+/// blocks (`mcmotion_core::tape`).
+fn tape_order(var_rank: &[usize], deps: &[usize]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..deps.len()).collect();
-    let durations: Vec<usize> = layout.duration.iter().flatten().copied().collect();
-    let key = |v: usize| {
-        if durations.contains(&v) {
-            0
-        } else {
-            var_rank[v]
-        }
-    };
-    order.sort_by_key(|&p| (key(deps[p]), deps[p]));
+    order.sort_by_key(|&p| (var_rank[deps[p]], deps[p]));
     order
 }
 
@@ -87,10 +80,14 @@ impl HessianPlan {
         let mut joints = Vec::new();
         if layout.duration.iter().any(Option::is_some) {
             let base = r.model.base.ndof();
-            let mut row = plan.limit_start;
             for i in 0..r.model.joints.len() {
-                let rows = limit_row_count(r, layout, i);
                 let d = base + i;
+                // A joint's limit rows are consecutive in the plan, `item` being their dof.
+                let mine = |(info, _): &&(RowInfo, Vec<usize>)| info.item == d;
+                let Some(first) = plan.limits.iter().position(|l| mine(&l)) else {
+                    continue;
+                };
+                let rows = plan.limits.iter().filter(mine).count();
                 let mut vars: Vec<usize> = plan.ctrl_deps.deps[d]
                     .iter()
                     .flatten()
@@ -101,20 +98,17 @@ impl HessianPlan {
                 vars.extend(layout.duration.iter().flatten());
                 vars.sort_unstable();
                 vars.dedup();
-                if rows > 0 {
-                    joints.push(JointBlock {
-                        joint: i,
-                        row,
-                        rows,
-                        vars,
-                        pos: vec![],
-                    });
-                }
-                row += rows;
+                joints.push(JointBlock {
+                    joint: i,
+                    row: plan.limit_start + first,
+                    rows,
+                    vars,
+                    pos: vec![],
+                });
             }
         }
-        // Rank of each variable in the tape order: betas 1, control points 2 + the dof's
-        // place in `DofOrder`, everything else after.
+        // Rank of each variable in the tape order: durations 0, betas 1, control points
+        // 2 + the dof's place in `DofOrder`, everything else after.
         let dof_rank = {
             let order = DofOrder::new(&r.model).order;
             let mut rank = vec![0; layout.nv];
@@ -124,6 +118,9 @@ impl HessianPlan {
             rank
         };
         let mut var_rank = vec![2 + layout.nv; layout.n];
+        for v in layout.duration.iter().flatten() {
+            var_rank[*v] = 0;
+        }
         for v in layout.beta.iter().flatten().flatten() {
             var_rank[*v] = 1;
         }
@@ -136,13 +133,16 @@ impl HessianPlan {
                 }
             }
         }
+        let orders: Vec<Vec<usize>> = plan
+            .intervals
+            .iter()
+            .map(|ip| tape_order(&var_rank, &ip.deps))
+            .collect();
         let inputs: Vec<Vec<usize>> = plan
             .intervals
             .iter()
-            .map(|ip| {
-                let order = tape_order(layout, &var_rank, &ip.deps);
-                order.iter().map(|&p| ip.deps[p]).collect()
-            })
+            .zip(&orders)
+            .map(|(ip, order)| order.iter().map(|&p| ip.deps[p]).collect())
             .collect();
         let mut map: BTreeMap<(usize, usize), usize> = BTreeMap::new();
         for vars in &inputs {
@@ -155,11 +155,10 @@ impl HessianPlan {
             *v = i;
         }
         let at = |vars: &[usize]| lower_pairs(vars).map(|p| map[&p]).collect::<Vec<_>>();
-        let intervals = plan
-            .intervals
-            .iter()
+        let intervals = orders
+            .into_iter()
             .zip(&inputs)
-            .map(|(ip, vars)| (tape_order(layout, &var_rank, &ip.deps), at(vars)))
+            .map(|(order, vars)| (order, at(vars)))
             .collect();
         for jb in &mut joints {
             jb.pos = at(&jb.vars);
@@ -212,24 +211,6 @@ impl HessianPlan {
         }
         Ok(vals)
     }
-}
-
-/// Rows of joint `i` among the control-point limit rows.
-fn limit_row_count(r: &Resolved, layout: &Layout, i: usize) -> usize {
-    let d = r.model.base.ndof() + i;
-    let lim = r.model.joints[i].limits;
-    let mut n = 0;
-    for j in 0..layout.spans.len() {
-        if r.options.position_limits && lim.position().is_some() {
-            n += (0..layout.n_ctrl(j))
-                .filter(|&c| layout.ctrl_var(j, d, c).is_none())
-                .count();
-        }
-        if r.options.velocity_limits && lim.velocity_limit().is_some() {
-            n += layout.n_ctrl(j) - 1;
-        }
-    }
-    n
 }
 
 /// Phase durations on the tape: the inputs among `vars` where free, constants otherwise
@@ -291,7 +272,6 @@ fn interval_block(
         for &p in order {
             inputs[p] = TVar::variable(x[ip.deps[p]]);
         }
-        let inputs = inputs;
         let var = |v: usize| {
             let p = ip
                 .deps

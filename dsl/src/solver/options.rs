@@ -17,6 +17,20 @@ pub enum OptionValue {
     Num(f64),
 }
 
+impl OptionValue {
+    /// A value from command-line text: an integer if it parses as one, else a number, else a
+    /// string (so a numeric option given as `1` must be written `1.0`).
+    pub fn parse(text: &str) -> OptionValue {
+        if let Ok(i) = text.parse::<i32>() {
+            OptionValue::Int(i)
+        } else if let Ok(x) = text.parse::<f64>() {
+            OptionValue::Num(x)
+        } else {
+            OptionValue::Str(text.to_string())
+        }
+    }
+}
+
 impl fmt::Display for OptionValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
