@@ -212,10 +212,8 @@ fn torque_plot_of_thirty_joints_has_thirty_curves() {
         });
     let paths = write_plots(&dir, &rec, &model, None).unwrap();
     assert_eq!(paths.len(), 4);
-    let urdf = common::data().join("../../examples/robots/hrp2c.urdf");
-    mcmotion::report::write_viewer(&dir.join("viewer.html"), &rec, &model, Some(&urdf)).unwrap();
-    let robot = urdf_rs::read_file(&urdf).unwrap();
-    let shapes = mcmotion::report::viewer::shapes_from_urdf(&model, &robot);
+    mcmotion::report::write_viewer(&dir.join("viewer.html"), &rec, &model).unwrap();
+    let shapes = mcmotion::report::viewer::visual_shapes(&model);
     assert!(shapes.iter().any(|s| s.kind == "cylinder"));
     if std::env::var_os("MCMOTION_REPORT_DIR").is_none() {
         let _ = std::fs::remove_dir_all(&dir);

@@ -10,7 +10,7 @@ mod common;
 
 use mcmotion::output::{record, MotionRecord};
 use mcmotion::problem::{Duration, Phase};
-use mcmotion::report::viewer::{shapes_from_urdf, write_viewer};
+use mcmotion::report::viewer::{visual_shapes, write_viewer};
 use mcmotion::solve::{default_solver, solve, SolveSettings};
 use mcmotion_core::Model;
 use std::path::{Path, PathBuf};
@@ -127,13 +127,12 @@ fn attr<'a>(attrs: &'a [(String, String)], name: &str) -> Option<&'a str> {
 #[test]
 fn viewer_renders_the_motion_in_chromium() {
     let (rec, model) = motion();
-    let urdf = common::data().join("robots/biped.urdf");
     let keep = std::env::var_os("MCMOTION_REPORT_DIR").map(PathBuf::from);
     let dir = keep.clone().unwrap_or_else(|| {
         std::env::temp_dir().join(format!("mcmotion_report_viewer_{}", std::process::id()))
     });
     let page = dir.join("viewer.html");
-    write_viewer(&page, &rec, &model, Some(&urdf)).expect("viewer written");
+    write_viewer(&page, &rec, &model).expect("viewer written");
     let html = std::fs::read_to_string(&page).unwrap();
     // Self-contained: no external resource.
     for bad in ["<script src", "<link", "http://", "https://", "@import"] {
@@ -143,8 +142,8 @@ fn viewer_renders_the_motion_in_chromium() {
         );
     }
     // Every link of the biped has a box visual.
-    let robot = urdf_rs::read_file(&urdf).unwrap();
-    assert_eq!(shapes_from_urdf(&model, &robot).len(), robot.links.len());
+    let links = model.frames.iter().filter(|f| f.is_link).count();
+    assert_eq!(visual_shapes(&model).len(), links);
 
     let Some(exe) = chromium() else {
         if std::env::var("CI").as_deref() == Ok("true") {

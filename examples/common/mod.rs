@@ -200,8 +200,7 @@ fn write_all(dir: &Path, sol: &Solution) -> Result<MotionRecord, mcmotion::probl
     let rec = write_results(dir, sol, 0.01)?;
     let r = &sol.transcription.resolved;
     report::write_plots(dir, &rec, &r.model, report::fz_bounds(r))?;
-    let urdf = root().join("examples/robots/hrp2c.urdf");
-    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model, Some(&urdf))?;
+    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model)?;
     Ok(rec)
 }
 

@@ -103,6 +103,8 @@ fn tree(base: BaseKind) -> Model {
         joints,
         frames,
         gravity: Vector3::new(0.0, 0.0, -9.81),
+        shapes: Vec::new(),
+        source: Default::default(),
     }
 }
 

@@ -7,9 +7,11 @@
 //! `[x, y, z, roll, pitch, yaw]` (ZYX Euler: `R = Rz(yaw) Ry(pitch) Rx(roll)`).
 
 mod error;
+mod geometry;
 mod urdf;
 
 pub use error::ModelError;
+pub use geometry::{Geometry, Shape, ShapeRole, Source};
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -251,6 +253,10 @@ pub struct Model {
     pub frames: Vec<Frame>,
     /// Gravity in the world frame (default `[0, 0, -9.81]`).
     pub gravity: Vector3<f64>,
+    /// Visual and collision shapes of the links, in document order.
+    pub shapes: Vec<Shape>,
+    /// Where the model was read from.
+    pub source: Source,
 }
 
 impl Model {

@@ -28,10 +28,10 @@
 use crate::output::{write_atomic, MotionRecord};
 use crate::problem::ProblemError;
 use mcmotion_core::dynamics::forward_kinematics;
-use mcmotion_core::{Model, Placement};
+use mcmotion_core::model::{Geometry, ShapeRole};
+use mcmotion_core::Model;
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
-use std::collections::HashMap;
 use std::path::Path;
 
 const TEMPLATE: &str = include_str!("viewer.html");
@@ -122,62 +122,35 @@ const COLOURS: [[f64; 3]; 4] = [
     [0.72, 0.55, 0.62],
 ];
 
-/// The URDF's visual primitives, each placed in its body's frame. Links the model does not
-/// know (none normally) and mesh visuals are skipped.
-pub fn shapes_from_urdf(model: &Model, robot: &urdf_rs::Robot) -> Vec<Shape> {
-    let materials: HashMap<&str, [f64; 3]> = robot
-        .materials
-        .iter()
-        .filter_map(|m| {
-            m.color
-                .as_ref()
-                .map(|c| (m.name.as_str(), [c.rgba.0[0], c.rgba.0[1], c.rgba.0[2]]))
-        })
-        .collect();
+/// The model's visual primitives, each placed in its body's frame. Shapes on links the model
+/// does not know (none normally) and mesh visuals are skipped.
+pub fn visual_shapes(model: &Model) -> Vec<Shape> {
     let mut out = Vec::new();
-    for link in &robot.links {
-        let Some(frame) = model
-            .frames
-            .iter()
-            .find(|f| f.is_link && f.name == link.name)
-        else {
+    for v in model.shapes.iter().filter(|s| s.role == ShapeRole::Visual) {
+        let Some(frame) = model.frames.iter().find(|f| f.is_link && f.name == v.link) else {
             continue;
         };
-        for v in &link.visual {
-            let (kind, size) = match &v.geometry {
-                urdf_rs::Geometry::Box { size } => ("box", size.0),
-                urdf_rs::Geometry::Cylinder { radius, length } => {
-                    ("cylinder", [*radius, *length, 0.0])
-                }
-                urdf_rs::Geometry::Capsule { radius, length } => {
-                    ("capsule", [*radius, *length, 0.0])
-                }
-                urdf_rs::Geometry::Sphere { radius } => ("sphere", [*radius, 0.0, 0.0]),
-                urdf_rs::Geometry::Mesh { .. } => continue,
-            };
-            let local = frame
-                .placement
-                .compose(&Placement::from_xyz_rpy(v.origin.xyz.0, v.origin.rpy.0));
-            let colour = v
-                .material
-                .as_ref()
-                .and_then(|m| {
-                    m.color
-                        .as_ref()
-                        .map(|c| [c.rgba.0[0], c.rgba.0[1], c.rgba.0[2]])
-                        .or_else(|| materials.get(m.name.as_str()).copied())
-                })
-                .unwrap_or(COLOURS[frame.body % COLOURS.len()]);
-            out.push(Shape {
-                body: frame.body,
-                link: link.name.clone(),
-                kind: kind.into(),
-                size: size.map(round),
-                rot: rot9(&local.rot),
-                pos: arr3(&local.trans),
-                colour,
-            });
-        }
+        let (kind, size) = match &v.geometry {
+            Geometry::Box { size } => ("box", *size),
+            Geometry::Cylinder { radius, length } => ("cylinder", [*radius, *length, 0.0]),
+            Geometry::Capsule { radius, length } => ("capsule", [*radius, *length, 0.0]),
+            Geometry::Sphere { radius } => ("sphere", [*radius, 0.0, 0.0]),
+            Geometry::Mesh { .. } => continue,
+        };
+        let local = frame.placement.compose(&v.origin);
+        let colour = v
+            .rgba
+            .map(|c| [c[0], c[1], c[2]])
+            .unwrap_or(COLOURS[frame.body % COLOURS.len()]);
+        out.push(Shape {
+            body: frame.body,
+            link: v.link.clone(),
+            kind: kind.into(),
+            size: size.map(round),
+            rot: rot9(&local.rot),
+            pos: arr3(&local.trans),
+            colour,
+        });
     }
     out
 }
@@ -293,15 +266,9 @@ fn escape_html(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The viewer page for `rec`, drawing the primitives of `urdf` (a parsed URDF of the same
-/// robot; `None` draws every body as a rod).
-pub fn viewer_html(
-    rec: &MotionRecord,
-    model: &Model,
-    urdf: Option<&urdf_rs::Robot>,
-) -> Result<String, ProblemError> {
-    let shapes = urdf.map(|r| shapes_from_urdf(model, r)).unwrap_or_default();
-    let scene = scene(rec, model, shapes)?;
+/// The viewer page for `rec`, drawing the model's visual primitives (see [`visual_shapes`]).
+pub fn viewer_html(rec: &MotionRecord, model: &Model) -> Result<String, ProblemError> {
+    let scene = scene(rec, model, visual_shapes(model))?;
     let json =
         serde_json::to_string(&scene).map_err(|e| ProblemError::Invalid(format!("viewer: {e}")))?;
     // Inside <script>, "</" could close the element.
@@ -312,21 +279,8 @@ pub fn viewer_html(
         .replacen(DATA_MARK, &json, 1))
 }
 
-/// Writes `viewer.html` for `rec` to `path` (atomically). `urdf_path` is the robot's URDF,
-/// read for its visual primitives; `None` draws every body as a rod.
-pub fn write_viewer(
-    path: &Path,
-    rec: &MotionRecord,
-    model: &Model,
-    urdf_path: Option<&Path>,
-) -> Result<(), ProblemError> {
-    let robot = match urdf_path {
-        Some(p) => Some(urdf_rs::read_file(p).map_err(|e| ProblemError::Io {
-            path: p.display().to_string(),
-            reason: e.to_string(),
-        })?),
-        None => None,
-    };
-    let html = viewer_html(rec, model, robot.as_ref())?;
+/// Writes `viewer.html` for `rec` to `path` (atomically).
+pub fn write_viewer(path: &Path, rec: &MotionRecord, model: &Model) -> Result<(), ProblemError> {
+    let html = viewer_html(rec, model)?;
     write_atomic(path, html.as_bytes())
 }

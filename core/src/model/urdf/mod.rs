@@ -7,14 +7,15 @@
 //!   body it is welded into.
 //! - `<mimic>` is recorded in [`Joint::mimic`] but not enforced: the mimicking joint keeps an
 //!   independent dof, as in Pinocchio's reference data.
-//! - Geometry (`<visual>`, `<collision>`) is ignored; mesh files are never opened.
+//! - Geometry (`<visual>`, `<collision>`) is kept as [`Shape`]s; mesh files are never opened.
 
 mod checks;
 mod scan;
 mod tree;
 
 use crate::model::{
-    BaseKind, Frame, Inertia, Joint, JointKind, Mimic, Model, ModelError, Placement,
+    BaseKind, Frame, Geometry, Inertia, Joint, JointKind, Mimic, Model, ModelError, Placement,
+    Shape, ShapeRole, Source,
 };
 use nalgebra::Vector3;
 use std::collections::HashSet;
@@ -51,10 +52,70 @@ fn from_xml(xml: &str, base: BaseKind, path: Option<&Path>) -> Result<Model, Mod
     let robot = urdf_rs::read_from_string(xml).map_err(|e| {
         ModelError::Syntax(format!("{at}not a well-formed URDF <robot> document: {e}"))
     })?;
-    build(&robot, &scan::joints_with_limit(xml), base).map_err(|e| match e {
+    let mut model = build(&robot, &scan::joints_with_limit(xml), base).map_err(|e| match e {
         ModelError::Invalid(msg) => ModelError::Invalid(format!("{at}{msg}")),
         e => e,
-    })
+    })?;
+    model.shapes = shapes(&robot)?;
+    model.source = Source {
+        path: path.map(Path::to_path_buf),
+    };
+    Ok(model)
+}
+
+/// Every `<visual>` and `<collision>` of every link, materials resolved by name.
+fn shapes(robot: &urdf_rs::Robot) -> Result<Vec<Shape>, ModelError> {
+    let rgba = |c: &urdf_rs::Color| c.rgba.0;
+    let named: std::collections::HashMap<&str, [f64; 4]> = robot
+        .materials
+        .iter()
+        .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(c))))
+        .collect();
+    let geometry = |g: &urdf_rs::Geometry| match g {
+        urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
+        urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
+            filename: filename.clone(),
+            scale: scale.map_or([1.0; 3], |s| s.0),
+        },
+    };
+    let mut out = Vec::new();
+    for link in &robot.links {
+        let what = format!("link `{}` visual", link.name);
+        for v in &link.visual {
+            out.push(Shape {
+                link: link.name.clone(),
+                role: ShapeRole::Visual,
+                origin: checks::origin(&what, &v.origin)?,
+                geometry: geometry(&v.geometry),
+                rgba: v.material.as_ref().and_then(|m| {
+                    m.color
+                        .as_ref()
+                        .map(rgba)
+                        .or_else(|| named.get(m.name.as_str()).copied())
+                }),
+            });
+        }
+        let what = format!("link `{}` collision", link.name);
+        for c in &link.collision {
+            out.push(Shape {
+                link: link.name.clone(),
+                role: ShapeRole::Collision,
+                origin: checks::origin(&what, &c.origin)?,
+                geometry: geometry(&c.geometry),
+                rgba: None,
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// Where the tree walk goes next.
@@ -149,6 +210,8 @@ fn build(
         joints,
         frames,
         gravity: Vector3::new(0.0, 0.0, -9.81),
+        shapes: Vec::new(),
+        source: Source::default(),
     })
 }
 
