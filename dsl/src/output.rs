@@ -99,6 +99,8 @@ pub struct MotionRecord {
     pub dof_names: Vec<String>,
     /// Ipopt status.
     pub status: String,
+    /// Whether Ctrl-C (or a cancel) stopped the solve: the motion is its last iterate.
+    pub interrupted: bool,
     /// Ipopt iterations.
     pub iterations: usize,
     /// Solve wall time (s).
@@ -185,6 +187,7 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
         robot: r.model.name.clone(),
         dof_names: r.model.dof_names(),
         status: format!("{:?}", sol.status),
+        interrupted: sol.interrupted,
         iterations: sol.iterations,
         solve_time: sol.solve_time,
         timing: sol.timing,

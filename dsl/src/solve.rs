@@ -9,7 +9,6 @@ use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
 use crate::verify::{verify, VerifierReport};
 use serde::Serialize;
-use std::time::Instant;
 
 /// How to solve.
 #[derive(Clone, Debug)]
@@ -100,6 +99,8 @@ pub struct SolveTiming {
     pub callbacks: CallbackTime,
     /// Ipopt itself: `total` minus the callbacks (KKT factorisations, line search, L-BFGS).
     pub ipopt: f64,
+    /// Waiting for another solve of the process to release Ipopt (not in `total`).
+    pub lock_wait: f64,
 }
 
 impl SolveTiming {
@@ -128,9 +129,12 @@ pub struct Solution {
     pub transcription: Transcription,
     /// Ipopt's return status.
     pub status: IpoptStatus,
+    /// Whether a [`CancelToken`](crate::solver::CancelToken) (Ctrl-C) stopped the solve:
+    /// the status is then `UserRequestedStop` and the motion is the last iterate, verified.
+    pub interrupted: bool,
     /// Iterations.
     pub iterations: usize,
-    /// Wall-clock solve time (s).
+    /// Wall-clock solve time (s), Ipopt's run with its callbacks (no lock wait, no verifier).
     pub solve_time: f64,
     /// Where that time went.
     pub timing: SolveTiming,
@@ -219,7 +223,6 @@ pub fn solve_transcription(
     settings: &SolveSettings,
 ) -> Result<Solution, ProblemError> {
     let mut nlp = MotionNlp::new(t);
-    let start = Instant::now();
     let print = settings.progress;
     let result = settings
         .solver
@@ -237,11 +240,12 @@ pub fn solve_transcription(
             true
         })
         .map_err(|e| ProblemError::Solver(e.to_string()))?;
-    let solve_time = start.elapsed().as_secs_f64();
+    let solve_time = result.elapsed.as_secs_f64();
     let timing = SolveTiming {
         total: solve_time,
         callbacks: nlp.time,
         ipopt: (solve_time - nlp.time.total()).max(0.0),
+        lock_wait: result.lock_wait.as_secs_f64(),
     };
     let t = nlp.t;
     let x = result.x.clone();
@@ -277,6 +281,7 @@ pub fn solve_transcription(
     let trajectory = Trajectory::from_x(&t, &x);
     Ok(Solution {
         status: result.status,
+        interrupted: result.interrupted,
         iterations: result.iterations,
         solve_time,
         timing,

@@ -293,3 +293,64 @@ fn max_iter_is_honoured() {
     assert_eq!(r.status, IpoptStatus::MaximumIterationsExceeded);
     assert_eq!(r.iterations, 2);
 }
+
+#[test]
+fn cancel_token_stops_at_the_next_iteration_with_the_last_iterate() {
+    use mcmotion::solver::CancelToken;
+    let token = CancelToken::new();
+    let solver = quiet().cancel_on(token.clone());
+    let r = solver
+        .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+            // As a Ctrl-C would, from outside the solve's own decision.
+            if p.iteration == 2 {
+                token.cancel();
+            }
+            true
+        })
+        .unwrap();
+    assert_eq!(r.status, IpoptStatus::UserRequestedStop);
+    assert!(r.interrupted);
+    assert_eq!(r.iterations, 3);
+    assert!(r.callback_error.is_none());
+    // The last iterate, not the start and not the optimum.
+    assert!(r.x.iter().all(|v| v.is_finite()));
+    assert_ne!(r.x, [1.0, 5.0, 5.0, 1.0]);
+    assert!((r.objective - F_OPT).abs() > 1e-6);
+    // Still cancelled: the next solve stops at once; reset re-arms the token.
+    let again = solver.solve(&mut Hs071::new(Fault::None)).unwrap();
+    assert!(again.interrupted);
+    assert_eq!(again.iterations, 0);
+    token.reset();
+    let done = solver.solve(&mut Hs071::new(Fault::None)).unwrap();
+    assert!(!done.interrupted);
+    assert_optimal(&done);
+}
+
+#[test]
+fn a_solve_that_waits_for_the_lock_reports_the_wait_apart() {
+    use std::sync::mpsc;
+    use std::time::Duration;
+    let (holding, started) = mpsc::channel();
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(move || {
+            quiet()
+                .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+                    if p.iteration == 0 {
+                        holding.send(()).unwrap();
+                        std::thread::sleep(Duration::from_millis(300));
+                    }
+                    true
+                })
+                .unwrap()
+        });
+        started.recv().unwrap();
+        let b = quiet().solve(&mut Hs071::new(Fault::None)).unwrap();
+        (a.join().unwrap(), b)
+    });
+    assert_optimal(&a);
+    assert_optimal(&b);
+    // B waited for most of A's 300 ms pause; that wait is not B's solve time.
+    assert!(b.lock_wait > Duration::from_millis(100), "{:?}", b.lock_wait);
+    assert!(b.elapsed < b.lock_wait, "{:?} vs {:?}", b.elapsed, b.lock_wait);
+    assert!(a.lock_wait < Duration::from_millis(100));
+}

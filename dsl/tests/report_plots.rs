@@ -150,6 +150,7 @@ fn hrp2c_record() -> (MotionRecord, Model) {
         robot: model.name.clone(),
         dof_names: model.dof_names(),
         status: "synthetic".into(),
+        interrupted: false,
         iterations: 0,
         solve_time: 0.0,
         timing: Default::default(),

@@ -140,6 +140,11 @@ pub fn settings(args: &Args) -> SolveSettings {
     for (k, v) in &args.ipopt {
         solver = solver.option(k, mcmotion::solver::OptionValue::parse(v));
     }
+    // Ctrl-C stops Ipopt at its next iteration; the last iterate is verified and written.
+    match mcmotion::solver::sigint_token() {
+        Ok(token) => solver = solver.cancel_on(token),
+        Err(e) => eprintln!("warning: {e}; Ctrl-C will kill the solve"),
+    }
     SolveSettings {
         solver,
         progress: !args.quiet,

@@ -11,6 +11,7 @@ use std::slice;
 use std::time::Instant;
 
 use super::ffi::{self, Bool, Index, Number, UserDataPtr, FALSE, TRUE};
+use super::cancel::CancelToken;
 use super::ipopt::Progress;
 use super::nlp::{EvalError, Nlp};
 
@@ -18,6 +19,10 @@ use super::nlp::{EvalError, Nlp};
 pub(super) struct Ctx<'a, P: ?Sized> {
     pub nlp: &'a mut P,
     pub progress: Option<&'a mut dyn FnMut(&Progress) -> bool>,
+    /// Polled once per iteration.
+    pub cancel: Option<CancelToken>,
+    /// Set when `cancel` stopped the solve.
+    pub interrupted: bool,
     pub n: usize,
     pub m: usize,
     pub rows: Vec<Index>,
@@ -244,6 +249,10 @@ pub(super) unsafe extern "C" fn intermediate<P: Nlp + ?Sized>(
     let c = unsafe { ctx::<P>(ud) };
     c.iterations = usize::try_from(iter_count).unwrap_or(0);
     if c.error.is_some() {
+        return FALSE;
+    }
+    if c.cancel.as_ref().is_some_and(CancelToken::is_cancelled) {
+        c.interrupted = true;
         return FALSE;
     }
     let Some(cb) = c.progress.as_mut() else {

@@ -3,6 +3,9 @@
 /// Errors detected before or around the solve (not Ipopt's own status).
 #[derive(Debug, thiserror::Error)]
 pub enum SolverError {
+    /// The SIGINT handler could not be installed.
+    #[error("cannot handle SIGINT: {0}")]
+    Signal(String),
     /// Ipopt rejected an option (unknown name, wrong type or bad value).
     #[error("Ipopt rejected option `{name}` = {value}")]
     OptionRejected {

@@ -5,6 +5,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use super::callbacks::{self, Ctx};
+use super::cancel::CancelToken;
 use super::ffi::{self, Index};
 use super::nlp::Nlp;
 use super::options::{self, OptionValue};
@@ -21,6 +22,7 @@ static SOLVE_LOCK: Mutex<()> = Mutex::new(());
 #[derive(Debug, Clone)]
 pub struct IpoptSolver {
     pub(super) options: Vec<(String, OptionValue)>,
+    pub(super) cancel: Option<CancelToken>,
 }
 
 /// Per-iteration state handed to the progress closure.
@@ -69,8 +71,13 @@ pub struct SolveResult {
     pub mult_x_u: Vec<f64>,
     /// Last iteration number seen by the intermediate callback.
     pub iterations: usize,
-    /// Wall time of the solve.
+    /// Wall time of the solve (from when it held the solve lock).
     pub elapsed: Duration,
+    /// Time spent waiting for another solve of this process to finish (not in `elapsed`).
+    pub lock_wait: Duration,
+    /// Whether the solver's [`CancelToken`] stopped the solve (status `UserRequestedStop`,
+    /// `x` the last iterate).
+    pub interrupted: bool,
     /// First panic or [`EvalError`](super::EvalError) raised by a callback;
     /// Ipopt then typically ends with `InvalidNumberDetected` or
     /// `UserRequestedStop`.
@@ -123,7 +130,9 @@ impl IpoptSolver {
         let exact = pattern.is_some();
         let (hess_rows, hess_cols) = pattern.unwrap_or_default();
         let nele_hess = hess_rows.len() as Index;
+        let waiting = Instant::now();
         let _guard = SOLVE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+        let lock_wait = waiting.elapsed();
         // SAFETY: arrays have the declared lengths; Ipopt copies the bounds.
         let raw = unsafe {
             ffi::CreateIpoptProblem(
@@ -166,6 +175,8 @@ impl IpoptSolver {
         let mut ctx = Ctx {
             nlp,
             progress,
+            cancel: self.cancel.clone(),
+            interrupted: false,
             n,
             m,
             rows: std::mem::take(&mut d.rows),
@@ -205,6 +216,8 @@ impl IpoptSolver {
             mult_x_u,
             iterations: ctx.iterations,
             elapsed: ctx.start.elapsed(),
+            lock_wait,
+            interrupted: ctx.interrupted,
             callback_error: ctx.error,
         })
     }

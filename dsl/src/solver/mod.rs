@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 mod callbacks;
+mod cancel;
 mod dcheck;
 mod error;
 pub mod ffi;
@@ -15,6 +16,7 @@ mod options;
 mod status;
 mod validate;
 
+pub use cancel::{sigint_token, CancelToken};
 pub use dcheck::DerivativeCheck;
 pub use ipopt::{IpoptSolver, Progress, SolveResult, SolverError};
 pub use nlp::{EvalError, Nlp};

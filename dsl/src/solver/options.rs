@@ -3,6 +3,7 @@
 use std::ffi::CString;
 use std::fmt;
 
+use super::cancel::CancelToken;
 use super::ffi;
 use super::ipopt::{IpoptSolver, SolverError};
 
@@ -55,7 +56,16 @@ impl IpoptSolver {
     pub fn new() -> Self {
         Self {
             options: Vec::new(),
+            cancel: None,
         }
+    }
+
+    /// Stops every solve of this solver at the next iteration once `token` is cancelled
+    /// ([`IpoptStatus::UserRequestedStop`](super::IpoptStatus), with
+    /// [`SolveResult::interrupted`](super::SolveResult) set and the last iterate returned).
+    pub fn cancel_on(mut self, token: CancelToken) -> Self {
+        self.cancel = Some(token);
+        self
     }
 
     /// Sets `tol`, the convergence tolerance.
