@@ -13,6 +13,7 @@
 //! truncated Taylor series of either.
 
 pub mod bspline;
+pub mod caps;
 pub mod dual;
 pub mod dynamics;
 pub mod jet;

@@ -191,14 +191,23 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
     format!("{}: {at}, {item}", row.family.name())
 }
 
-/// The `count` most violated rows of `g` (amount > `tol`), worst first.
+/// The `count` most violated rows of `g` (amount > `tol`), worst first; rows whose value is
+/// NaN or infinite come first, with an infinite amount.
 pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<Violation> {
     let mut v: Vec<(f64, RowInfo)> = t
         .plan
         .rows()
         .into_iter()
         .zip(g)
-        .map(|(row, &val)| ((val - row.upper).max(row.lower - val), row))
+        // A non-finite row value (what ends a solve `InvalidNumberDetected`) ranks first.
+        .map(|(row, &val)| {
+            let amount = if val.is_finite() {
+                (val - row.upper).max(row.lower - val)
+            } else {
+                f64::INFINITY
+            };
+            (amount, row)
+        })
         .filter(|(a, _)| *a > tol)
         .collect();
     v.sort_by(|a, b| b.0.total_cmp(&a.0));

@@ -60,8 +60,15 @@ fn sigint_twice_cancels_then_exits() {
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "stdout: {stdout}\nstderr: {stderr}");
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "stdout: {stdout}\nstderr: {stderr}"
+    );
     assert!(stdout.contains("interrupted solve returned"), "{stdout}");
     assert!(!stdout.contains("still alive"), "{stdout}");
-    assert!(stderr.contains("stopping at the next iteration"), "{stderr}");
+    assert!(
+        stderr.contains("stopping at the next iteration"),
+        "{stderr}"
+    );
 }

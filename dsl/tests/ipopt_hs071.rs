@@ -350,7 +350,16 @@ fn a_solve_that_waits_for_the_lock_reports_the_wait_apart() {
     assert_optimal(&a);
     assert_optimal(&b);
     // B waited for most of A's 300 ms pause; that wait is not B's solve time.
-    assert!(b.lock_wait > Duration::from_millis(100), "{:?}", b.lock_wait);
-    assert!(b.elapsed < b.lock_wait, "{:?} vs {:?}", b.elapsed, b.lock_wait);
+    assert!(
+        b.lock_wait > Duration::from_millis(100),
+        "{:?}",
+        b.lock_wait
+    );
+    assert!(
+        b.elapsed < b.lock_wait,
+        "{:?} vs {:?}",
+        b.elapsed,
+        b.lock_wait
+    );
     assert!(a.lock_wait < Duration::from_millis(100));
 }

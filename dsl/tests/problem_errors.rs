@@ -186,3 +186,116 @@ fn inconsistent_options_and_bounds_are_rejected() {
         "{e}"
     );
 }
+
+fn com_bound(lower: f64, upper: f64, scope: mcmotion::problem::Scope) -> ConstraintSpec {
+    ConstraintSpec::Bound {
+        quantity: mcmotion::problem::Quantity::Com(2),
+        lower,
+        upper,
+        scope,
+    }
+}
+
+#[test]
+fn bounds_that_admit_nothing_or_constrain_nothing_are_named() {
+    use mcmotion::problem::Scope;
+    let inf = f64::INFINITY;
+    for (lo, hi, says) in [
+        (inf, inf, "admits no finite value"),
+        (-inf, -inf, "admits no finite value"),
+        (-inf, inf, "constrains nothing"),
+        (0.0, 1e300, "upper bound = 1e300 is beyond the cap"),
+    ] {
+        let mut p = base();
+        p.constrain(com_bound(lo, hi, Scope::All));
+        let e = err(&p);
+        assert!(e.contains("bound on com.z") && e.contains(says), "{e}");
+    }
+    let mut p = base();
+    p.constrain(com_bound(0.5, inf, Scope::Phases(vec![])));
+    let e = err(&p);
+    assert!(
+        e.contains("bound on com.z") && e.contains("phase list is empty"),
+        "{e}"
+    );
+    // A one-sided bound is fine.
+    let mut p = base();
+    p.constrain(com_bound(0.5, inf, Scope::All));
+    assert!(p.resolve().is_ok());
+}
+
+#[test]
+fn sizes_are_capped_before_anything_is_allocated() {
+    let mut p = base();
+    p.phases[0].intervals = usize::MAX;
+    let e = err(&p);
+    assert!(e.contains("intervals in all exceed the cap of 2000"), "{e}");
+
+    let mut p = base();
+    p.phases[0].intervals = 100_000;
+    assert!(err(&p).contains("100000 intervals in all"));
+
+    let mut p = base();
+    p.options.enclosure = mcmotion::enclosure::Enclosure::Grid(1_000_000);
+    assert!(err(&p).contains("Grid(1000000) exceeds the cap of 256"));
+
+    let mut p = base();
+    p.options.verifier_samples = 1_000_000_000;
+    assert!(err(&p).contains("1000000000 verifier samples per interval exceed"));
+}
+
+#[test]
+fn magnitudes_that_would_overflow_ipopt_are_named() {
+    let mut p = base();
+    p.phases[0].duration = Duration::Fixed(1e300);
+    let e = err(&p);
+    assert!(e.contains("duration of phase `shift` = 1e300"), "{e}");
+
+    let mut p = base();
+    p.options.cost.b = 1e300;
+    assert!(err(&p).contains("cost weight b = 1e300"));
+
+    let mut p = base();
+    p.contacts[0].friction = Some(1e-300);
+    let e = err(&p);
+    assert!(
+        e.contains("contact `left`: friction coefficient 1e-300 is outside"),
+        "{e}"
+    );
+
+    let mut p = base();
+    p.contacts[1].target[2] = Component::Fixed(1e9);
+    let e = err(&p);
+    assert!(e.contains("target z of contact `right` = 1e9"), "{e}");
+}
+
+#[test]
+fn a_robot_with_nothing_to_move_is_explained() {
+    let urdf = r#"<robot name="brick"><link name="block"><inertial><mass value="1"/>
+        <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>"#;
+    let m = mcmotion_core::Model::from_urdf_str(urdf, mcmotion_core::BaseKind::Fixed).unwrap();
+    let mut p = Problem::new(m);
+    p.phase(Phase::new("still", Duration::Fixed(1.0), 2, &[]));
+    let e = err(&p);
+    assert!(
+        e.contains("robot `brick` has nothing to move") && e.contains("free-flyer"),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_finite_rows_are_named_first_among_the_worst() {
+    let t = mcmotion::nlp::Transcription::new(base().resolve().unwrap()).unwrap();
+    let mut g = t.evaluate(&t.start.x, false).unwrap().g;
+    let rows = t.plan.rows();
+    let (bad, _) = rows
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.family == mcmotion::constraints::Family::Torque)
+        .unwrap();
+    g[bad] = f64::NAN;
+    let worst = mcmotion::solve::worst_rows(&t, &g, 3, 1e-6);
+    assert_eq!(worst[0].amount, f64::INFINITY);
+    assert_eq!(worst[0].what, mcmotion::solve::describe(&t, &rows[bad]));
+    assert!(worst[0].what.starts_with("torque"), "{}", worst[0].what);
+}

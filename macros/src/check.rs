@@ -4,7 +4,7 @@
 
 use crate::model::*;
 use crate::parse::nearest;
-use mcmotion_core::{BaseKind, Model};
+use mcmotion_core::{caps, BaseKind, Model};
 use proc_macro2::Span;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -66,8 +66,20 @@ fn fmt(v: f64) -> String {
     format!("{v:?}")
 }
 
-/// `lo <= hi` when both are literals; `what` names the range in the message.
+/// `lo <= hi` when both are literals, and literals finite; `what` names the range.
 fn check_range(e: &mut Errors, r: &Range, what: &str) {
+    for n in [&r.lo, &r.hi].into_iter().flatten() {
+        if let Some(v) = n.value().filter(|v| !v.is_finite()) {
+            e.sp(
+                n.span(),
+                format!(
+                    "{what}: this number reads as {} (beyond f64's range); leave the side \
+                     open instead",
+                    fmt(v)
+                ),
+            );
+        }
+    }
     if let (Some(lo), Some(hi)) = (
         r.lo.as_ref().and_then(Num::value),
         r.hi.as_ref().and_then(Num::value),
@@ -291,6 +303,14 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         .collect();
 
     // Phases.
+    let mut total_intervals = 0usize;
+    for p in &spec.phases {
+        total_intervals = total_intervals.saturating_add(p.intervals.0);
+        if let Err(msg) = caps::intervals(total_intervals) {
+            e.at(p.intervals.1, msg);
+            break;
+        }
+    }
     if spec.phases.is_empty() {
         e.at(
             Span::call_site(),
@@ -472,9 +492,17 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         if let Some(Enclosure::Grid(0, s)) = o.enclosure {
             e.at(s, "`grid(k)` needs at least one sample");
         }
+        if let Some(Enclosure::Grid(k, s)) = o.enclosure {
+            if let Err(msg) = caps::grid(k, total_intervals) {
+                e.at(s, msg);
+            }
+        }
         if let Some((n, s)) = o.verifier_samples {
             if n < 2 {
                 e.at(s, "the verifier needs at least 2 samples per interval");
+            }
+            if let Err(msg) = caps::verifier(n, total_intervals) {
+                e.at(s, msg);
             }
         }
         if let Some(Beta::Free(r)) = &o.beta {

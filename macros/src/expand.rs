@@ -373,10 +373,14 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         });));
     }
     quote!({
-        let mut #p = ::mcmotion::problem::Problem::new(
-            ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
-                .expect(#expect),
-        );
+        let mut #p = ::mcmotion::problem::Problem::new({
+            let mut model =
+                ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
+                    .expect(#expect);
+            // Where relative and `package://` mesh names resolve (the viewer).
+            model.source.path = ::std::option::Option::Some(::std::path::PathBuf::from(#urdf));
+            model
+        });
         #(#body)*
         #p
     })

@@ -47,6 +47,26 @@ pub enum Quantity {
     Dof(String),
 }
 
+impl Quantity {
+    /// How reports name it: `D2[Fz]`, `l_sole.z`, `l_sole.yaw`, `com.x`, or the dof's name.
+    pub fn label(&self) -> String {
+        let pick = |names: &[&str], k: usize| names.get(k).copied().unwrap_or("?").to_string();
+        match self {
+            Quantity::BaseWrench(k) => {
+                format!("D2[{}]", pick(&["Mx", "My", "Mz", "Fx", "Fy", "Fz"], *k))
+            }
+            Quantity::FramePosition { frame, axis } => {
+                format!("{frame}.{}", pick(&["x", "y", "z"], *axis))
+            }
+            Quantity::FrameOrientation { frame, axis } => {
+                format!("{frame}.{}", pick(&["roll", "pitch", "yaw"], *axis))
+            }
+            Quantity::Com(axis) => format!("com.{}", pick(&["x", "y", "z"], *axis)),
+            Quantity::Dof(name) => name.clone(),
+        }
+    }
+}
+
 /// A constraint the user adds to the problem.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ConstraintSpec {

@@ -8,6 +8,7 @@
 //!  .phase(Phase::new("stand", Duration::free(0.5, 2.0), 8, &["left", "right"]));
 //! ```
 
+mod caps;
 mod constraint;
 mod contact;
 mod environment;

@@ -330,6 +330,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     if p.phases.is_empty() {
         return Err(ProblemError::Invalid("the problem has no phase".into()));
     }
+    super::caps::check(p)?;
     unique("surface", p.surfaces.iter().map(|s| s.name.as_str()))?;
     unique("contact", p.contacts.iter().map(|c| c.name.as_str()))?;
     unique("phase", p.phases.iter().map(|c| c.name.as_str()))?;
@@ -501,38 +502,19 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
                 upper,
                 scope,
             } => {
-                let (q, label, n) = match quantity {
-                    Quantity::BaseWrench(k) => (
-                        ResolvedQuantity::BaseWrench(*k),
-                        format!(
-                            "D2[{}]",
-                            ["Mx", "My", "Mz", "Fx", "Fy", "Fz"].get(*k).unwrap_or(&"?")
-                        ),
-                        6,
-                    ),
+                let label = quantity.label();
+                let (q, n) = match quantity {
+                    Quantity::BaseWrench(k) => (ResolvedQuantity::BaseWrench(*k), 6),
                     Quantity::FramePosition { frame, axis } => (
                         ResolvedQuantity::FramePosition(model.frame_id(frame)?, *axis),
-                        format!("{frame}.{}", ["x", "y", "z"].get(*axis).unwrap_or(&"?")),
                         3,
                     ),
                     Quantity::FrameOrientation { frame, axis } => (
                         ResolvedQuantity::FrameOrientation(model.frame_id(frame)?, *axis),
-                        format!(
-                            "{frame}.{}",
-                            ["roll", "pitch", "yaw"].get(*axis).unwrap_or(&"?")
-                        ),
                         3,
                     ),
-                    Quantity::Com(axis) => (
-                        ResolvedQuantity::Com(*axis),
-                        format!("com.{}", ["x", "y", "z"].get(*axis).unwrap_or(&"?")),
-                        3,
-                    ),
-                    Quantity::Dof(name) => (
-                        ResolvedQuantity::Dof(model.dof_id(name)?),
-                        name.clone(),
-                        usize::MAX,
-                    ),
+                    Quantity::Com(axis) => (ResolvedQuantity::Com(*axis), 3),
+                    Quantity::Dof(name) => (ResolvedQuantity::Dof(model.dof_id(name)?), usize::MAX),
                 };
                 let axis = match &q {
                     ResolvedQuantity::BaseWrench(k) | ResolvedQuantity::Com(k) => *k,

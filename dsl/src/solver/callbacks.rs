@@ -10,8 +10,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 use std::time::Instant;
 
-use super::ffi::{self, Bool, Index, Number, UserDataPtr, FALSE, TRUE};
 use super::cancel::CancelToken;
+use super::ffi::{self, Bool, Index, Number, UserDataPtr, FALSE, TRUE};
 use super::ipopt::Progress;
 use super::nlp::{EvalError, Nlp};
 

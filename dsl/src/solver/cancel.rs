@@ -79,7 +79,9 @@ fn install() -> Result<(), SolverError> {
     if ok {
         Ok(())
     } else {
-        Err(SolverError::Signal(std::io::Error::last_os_error().to_string()))
+        Err(SolverError::Signal(
+            std::io::Error::last_os_error().to_string(),
+        ))
     }
 }
 
