@@ -12,73 +12,66 @@
 //! as having too few degrees of freedom; a small band keeps the problem regular, and the
 //! verifier reports the resulting drift.
 
-use super::Family;
+use super::{Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
 use crate::layout::Layout;
 use crate::problem::{Component, Resolved};
 use mcmotion_core::{Jet, Scalar};
 
-/// One row: `value - x[floating]` (or `value` without a floating variable) within the contact
-/// tolerance.
-#[derive(Clone, Debug)]
-pub struct ContactRow<S> {
-    /// Fixed or floating.
-    pub family: Family,
-    /// `slot * 6 + component`.
-    pub item: usize,
-    /// Taylor coefficient index.
-    pub index: usize,
-    /// `a_i w^i` (for coefficient 0: minus the fixed target).
-    pub value: S,
-    /// The floating variable subtracted from coefficient 0.
-    pub floating: Option<usize>,
-}
-
-/// Appends the contact rows of phase `j`.
-pub fn contact_rows<S: Scalar, const K: usize>(
-    r: &Resolved,
-    layout: &Layout,
-    j: usize,
-    q: &Quantities<Jet<S, K>>,
-    w: &S,
-    out: &mut Vec<ContactRow<S>>,
-) {
-    let ne = r.options.ne;
-    let mut wi = Vec::with_capacity(ne + 1);
-    wi.push(S::one());
-    for i in 1..=ne {
-        wi.push(wi[i - 1].mul_ref(w));
-    }
+/// The declared rows of phase `j`'s contacts on interval `k`, in evaluation order: per slot,
+/// per pose component, coefficients `0..=Ne`; item `slot * 6 + component`, index the
+/// coefficient; coefficient 0 of a floating component subtracts the stance's variable.
+pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
+    let tol = r.options.contact_tolerance;
+    let mut out = Vec::new();
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let stance = r.stance_of[j][slot];
-        for (k, comp) in r.contacts[c].target.iter().enumerate() {
-            let pose = &q.contact_pose[slot][k];
-            for (i, wpow) in wi.iter().enumerate() {
-                let mut value = pose.coeff(i).mul_ref(wpow);
-                let (family, floating) = match *comp {
-                    Component::Fixed(v) => {
-                        if i == 0 {
-                            value -= v;
-                        }
-                        (Family::ContactGeometry, None)
-                    }
+        for (comp, target) in r.contacts[c].target.iter().enumerate() {
+            for index in 0..=r.options.ne {
+                let (family, subtract) = match target {
+                    Component::Fixed(_) => (Family::ContactGeometry, None),
                     Component::Floating { .. } => (
                         Family::FloatingContact,
-                        if i == 0 {
-                            layout.floating[stance][k]
-                        } else {
-                            None
-                        },
+                        layout.floating[stance][comp].filter(|_| index == 0),
                     ),
                 };
-                out.push(ContactRow {
+                out.push(RowInfo {
                     family,
-                    item: slot * 6 + k,
-                    index: i,
-                    value,
-                    floating,
+                    phase: j,
+                    interval: Some(k),
+                    item: slot * 6 + comp,
+                    index,
+                    lower: -tol,
+                    upper: tol,
+                    subtract,
                 });
             }
         }
+    }
+    out
+}
+
+/// Appends the contact rows of interval `k` of phase `j` ([`contact_specs`]): `a_i w^i`, minus
+/// the fixed target for coefficient 0 of a fixed component.
+pub fn contact_rows<S: Scalar, const K: usize>(
+    r: &Resolved,
+    layout: &Layout,
+    (j, k): (usize, usize),
+    q: &Quantities<Jet<S, K>>,
+    w: &S,
+    out: &mut Vec<Row<S>>,
+) {
+    let mut wi = Vec::with_capacity(r.options.ne + 1);
+    wi.push(S::one());
+    for i in 1..=r.options.ne {
+        wi.push(wi[i - 1].mul_ref(w));
+    }
+    for info in contact_specs(r, layout, j, k) {
+        let (slot, comp, i) = (info.item / 6, info.item % 6, info.index);
+        let mut value = q.contact_pose[slot][comp].coeff(i).mul_ref(&wi[i]);
+        if let (Component::Fixed(v), 0) = (r.contacts[r.phase_contacts[j][slot]].target[comp], i) {
+            value -= v;
+        }
+        out.push(Row { info, value });
     }
 }

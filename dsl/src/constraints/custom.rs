@@ -461,17 +461,30 @@ pub(crate) fn prepare(
     Ok(names)
 }
 
-/// Appends the value of every custom constraint covering phase `j`.
+/// One spec per custom constraint covering phase `j` (item: index in `Resolved::customs`).
+pub fn custom_specs(r: &Resolved, j: usize) -> Vec<super::ContinuousSpec> {
+    r.customs
+        .iter()
+        .enumerate()
+        .filter(|(_, rc)| rc.phases.contains(&j))
+        .map(|(item, rc)| super::ContinuousSpec {
+            family: Family::Custom,
+            item,
+            lower: rc.lower,
+            upper: rc.upper,
+        })
+        .collect()
+}
+
+/// Appends the value of every custom constraint covering phase `j`, in [`custom_specs`] order.
 pub fn custom_constraints<T: Scalar>(
     r: &Resolved,
     j: usize,
     q: &Quantities<T>,
     out: &mut Vec<Continuous<T>>,
 ) {
-    for (item, rc) in r.customs.iter().enumerate() {
-        if !rc.phases.contains(&j) {
-            continue;
-        }
+    for spec in custom_specs(r, j) {
+        let rc = &r.customs[spec.item];
         let ctx = Context::new(r, j, q, &rc.names);
         let value = evaluate_on(&*rc.constraint, &ctx).unwrap_or_else(|| {
             panic!(
@@ -479,13 +492,7 @@ pub fn custom_constraints<T: Scalar>(
                 std::any::type_name::<T>()
             )
         });
-        out.push(Continuous {
-            family: Family::Custom,
-            item,
-            value,
-            lower: rc.lower,
-            upper: rc.upper,
-        });
+        out.push(spec.with(value));
     }
 }
 

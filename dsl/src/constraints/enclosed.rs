@@ -4,8 +4,8 @@
 //! truncation error (`|a_K| w^K`, smoothed), so a two-sided bound needs two rows per
 //! coefficient. `Extrema` and `Grid` rows are polynomial values, two-sided in one row.
 
-use super::Continuous;
-use crate::enclosure::{enclosure_values, Enclosure};
+use super::{Continuous, Row, RowInfo};
+use crate::enclosure::{count, enclosure_values, Enclosure};
 use mcmotion_core::{Jet, Scalar};
 
 /// Relative width of the smoothing of `|x|` in the margin. The margin is
@@ -22,40 +22,78 @@ pub fn margin<S: Scalar, const K: usize>(g: &Jet<S, K>, w: &S, scale: f64) -> S 
     (x.sq() + e * e).sqrt()
 }
 
-/// Appends the rows `(value, lower, upper)` of one continuous quantity.
+/// The bounds of the rows one continuous quantity with bounds `[lo, hi]` yields under `mode`
+/// at Taylor order `order`, in row order: Bernstein gives an upper row per coefficient, then
+/// a lower row per coefficient (each side that is finite); Extrema and Grid one two-sided
+/// row per value; a quantity with no finite bound yields none.
+pub fn enclosure_bounds(mode: Enclosure, order: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+    let per = count(mode, order);
+    if !lo.is_finite() && !hi.is_finite() {
+        return Vec::new();
+    }
+    match mode {
+        Enclosure::Bernstein => {
+            let mut out = Vec::with_capacity(2 * per);
+            if hi.is_finite() {
+                out.extend(std::iter::repeat_n((f64::NEG_INFINITY, hi), per));
+            }
+            if lo.is_finite() {
+                out.extend(std::iter::repeat_n((lo, f64::INFINITY), per));
+            }
+            out
+        }
+        Enclosure::Extrema | Enclosure::Grid(_) => vec![(lo, hi); per],
+    }
+}
+
+/// Appends the rows of one continuous quantity on interval `k` of phase `j`, with the bounds
+/// of [`enclosure_bounds`].
 pub fn enclosed<S: Scalar, const K: usize>(
     mode: Enclosure,
     c: &Continuous<Jet<S, K>>,
     w: &S,
-    out: &mut Vec<(S, f64, f64)>,
+    (j, k): (usize, usize),
+    out: &mut Vec<Row<S>>,
 ) {
     let (lo, hi) = (c.lower, c.upper);
-    if !lo.is_finite() && !hi.is_finite() {
+    let bounds = enclosure_bounds(mode, K, lo, hi);
+    if bounds.is_empty() {
         return;
     }
     let coeffs: Vec<S> = c.value.iter().cloned().collect();
     let mut vals = Vec::with_capacity(K + 1);
     enclosure_values(mode, &coeffs, w, &mut vals);
-    match mode {
+    let values: Vec<S> = match mode {
         Enclosure::Bernstein => {
             let scale = [lo, hi]
                 .iter()
                 .filter(|b| b.is_finite())
                 .fold(1.0f64, |m, b| m.max(b.abs()));
             let mu = margin(&c.value, w, scale);
+            let mut values = Vec::with_capacity(bounds.len());
             if hi.is_finite() {
-                for v in &vals {
-                    out.push((v.clone() + &mu, f64::NEG_INFINITY, hi));
-                }
+                values.extend(vals.iter().map(|v| v.clone() + &mu));
             }
             if lo.is_finite() {
-                for v in vals {
-                    out.push((v - &mu, lo, f64::INFINITY));
-                }
+                values.extend(vals.into_iter().map(|v| v - &mu));
             }
+            values
         }
-        Enclosure::Extrema | Enclosure::Grid(_) => {
-            out.extend(vals.into_iter().map(|v| (v, lo, hi)));
-        }
+        Enclosure::Extrema | Enclosure::Grid(_) => vals,
+    };
+    for (index, (value, (lower, upper))) in values.into_iter().zip(bounds).enumerate() {
+        out.push(Row {
+            info: RowInfo {
+                family: c.family,
+                phase: j,
+                interval: Some(k),
+                item: c.item,
+                index,
+                lower,
+                upper,
+                subtract: None,
+            },
+            value,
+        });
     }
 }

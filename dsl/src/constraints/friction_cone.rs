@@ -5,7 +5,7 @@
 //! The rows are divided by `F_ref^2`, `F_ref` the point's share of the robot's weight, so
 //! they are of order one whatever the robot (better scaling for the solver).
 
-use super::{Continuous, Family};
+use super::{Continuous, ContinuousSpec, Family};
 use crate::interval::quantities::Quantities;
 use crate::problem::Resolved;
 use mcmotion_core::spatial::Vec3;
@@ -27,6 +27,32 @@ pub fn reference_force(r: &Resolved, j: usize) -> f64 {
     r.model.total_mass() * r.model.gravity.norm() / points.max(1) as f64
 }
 
+/// One spec per contact point of phase `j` (item: the point's index in the phase, slot by
+/// slot), with the friction coefficient of its contact.
+fn points(r: &Resolved, j: usize) -> impl Iterator<Item = (ContinuousSpec, f64)> + '_ {
+    r.phase_contacts[j]
+        .iter()
+        .flat_map(|&c| {
+            let mu = r.contacts[c].mu;
+            (0..r.contacts[c].points.len()).map(move |_| mu)
+        })
+        .enumerate()
+        .map(|(i, mu)| {
+            let spec = ContinuousSpec {
+                family: Family::FrictionCone,
+                item: i,
+                lower: f64::NEG_INFINITY,
+                upper: 0.0,
+            };
+            (spec, mu)
+        })
+}
+
+/// One spec per contact point of phase `j`.
+pub fn friction_specs(r: &Resolved, j: usize) -> Vec<ContinuousSpec> {
+    points(r, j).map(|(s, _)| s).collect()
+}
+
 /// Appends one quantity per contact point of phase `j` (scaled by `1 / F_ref^2`).
 pub fn friction_cones<T: Scalar>(
     r: &Resolved,
@@ -35,16 +61,7 @@ pub fn friction_cones<T: Scalar>(
     out: &mut Vec<Continuous<T>>,
 ) {
     let inv = 1.0 / reference_force(r, j).powi(2).max(f64::MIN_POSITIVE);
-    for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
-        let mu = r.contacts[c].mu;
-        for i in q.slot_points[slot].clone() {
-            out.push(Continuous {
-                family: Family::FrictionCone,
-                item: i,
-                value: friction_cone(&q.forces[i], mu) * inv,
-                lower: f64::NEG_INFINITY,
-                upper: 0.0,
-            });
-        }
+    for (s, mu) in points(r, j) {
+        out.push(s.with(friction_cone(&q.forces[s.item], mu) * inv));
     }
 }

@@ -25,84 +25,37 @@ pub struct LimitRow {
     pub grad: Vec<f64>,
 }
 
-/// All control-point limit rows at the given control points.
-pub fn limit_rows(
-    r: &Resolved,
-    layout: &Layout,
-    deps: &CtrlDeps,
-    ctrl: &CtrlValues,
-) -> Vec<LimitRow> {
+/// Every control-point row's origin and bounds, in row order: per joint, per phase, the
+/// computed position control points (item the dof, index the control point), then the
+/// velocity control points `c` (between points `c` and `c + 1`).
+pub fn limit_specs(r: &Resolved, layout: &Layout) -> Vec<RowInfo> {
     let mut rows = Vec::new();
     let base = r.model.base.ndof();
     for (i, joint) in r.model.joints.iter().enumerate() {
         let d = base + i;
         let lim = joint.limits;
+        let row = |family, j, index, lower, upper| RowInfo {
+            family,
+            phase: j,
+            interval: None,
+            item: d,
+            index,
+            lower,
+            upper,
+            subtract: None,
+        };
         for j in 0..layout.spans.len() {
             if let (true, Some((lower, upper))) = (r.options.position_limits, lim.position()) {
                 for c in 0..layout.n_ctrl(j) {
-                    if layout.ctrl_var(j, d, c).is_some() {
-                        continue; // a variable bound does it
+                    // An owned control point is a variable, bounded as such.
+                    if layout.ctrl_var(j, d, c).is_none() {
+                        rows.push(row(Family::PositionLimit, j, c, lower, upper));
                     }
-                    rows.push(LimitRow {
-                        info: RowInfo {
-                            family: Family::PositionLimit,
-                            phase: j,
-                            interval: None,
-                            item: d,
-                            index: c,
-                            lower,
-                            upper,
-                        },
-                        value: ctrl.value[d][j][c],
-                        deps: deps.deps[d][j][c].clone(),
-                        grad: ctrl.grad[d][j][c].clone(),
-                    });
                 }
             }
             if let (true, Some(vmax)) = (r.options.velocity_limits, lim.velocity_limit()) {
-                let spline = ClampedCubic::new(layout.spans[j]);
-                let t = ctrl.durations[j];
                 for c in 0..layout.n_ctrl(j) - 1 {
-                    // Q = k (P_{c+1} - P_c) / T with k = 3 n / (u_{c+4} - u_{c+1}) in knot units.
-                    let k = 3.0 * layout.spans[j] as f64
-                        / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1));
-                    let (p0, p1) = (ctrl.value[d][j][c], ctrl.value[d][j][c + 1]);
-                    let value = k * (p1 - p0) / t;
-                    let mut acc: Vec<(usize, f64)> = Vec::new();
-                    for (v, g) in deps.deps[d][j][c + 1].iter().zip(&ctrl.grad[d][j][c + 1]) {
-                        acc.push((*v, k / t * g));
-                    }
-                    for (v, g) in deps.deps[d][j][c].iter().zip(&ctrl.grad[d][j][c]) {
-                        acc.push((*v, -k / t * g));
-                    }
-                    if let Some(tv) = layout.duration[j] {
-                        acc.push((tv, -value / t));
-                    }
-                    acc.sort_by_key(|e| e.0);
-                    let mut dv: Vec<usize> = Vec::new();
-                    let mut gv: Vec<f64> = Vec::new();
-                    for (v, g) in acc {
-                        if dv.last() == Some(&v) {
-                            *gv.last_mut().expect("same length") += g;
-                        } else {
-                            dv.push(v);
-                            gv.push(g);
-                        }
-                    }
-                    rows.push(LimitRow {
-                        info: RowInfo {
-                            family: Family::VelocityLimit,
-                            phase: j,
-                            interval: None,
-                            item: d,
-                            index: c,
-                            lower: -vmax,
-                            upper: vmax,
-                        },
-                        value,
-                        deps: dv,
-                        grad: gv,
-                    });
+                    rows.push(row(Family::VelocityLimit, j, c, -vmax, vmax));
                 }
             }
         }
@@ -110,7 +63,90 @@ pub fn limit_rows(
     rows
 }
 
-/// The values of joint `i`'s rows of [`limit_rows`], in the same order, on any scalar (the
+/// `Q_c = k (P_{c+1} - P_c) / T`: the factor `k = 3 n / (u_{c+4} - u_{c+1})` in knot units.
+fn velocity_factor(layout: &Layout, j: usize, c: usize) -> f64 {
+    let spline = ClampedCubic::new(layout.spans[j]);
+    3.0 * layout.spans[j] as f64 / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1))
+}
+
+/// The variables a velocity row touches: both control points' and the phase duration.
+fn velocity_deps(layout: &Layout, deps: &CtrlDeps, info: &RowInfo) -> Vec<usize> {
+    let (d, j, c) = (info.item, info.phase, info.index);
+    let mut v: Vec<usize> = deps.deps[d][j][c]
+        .iter()
+        .chain(&deps.deps[d][j][c + 1])
+        .copied()
+        .chain(layout.duration[j])
+        .collect();
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
+/// Every control-point row with the variables it touches (declared, never evaluated).
+pub fn limit_structure(
+    r: &Resolved,
+    layout: &Layout,
+    deps: &CtrlDeps,
+) -> Vec<(RowInfo, Vec<usize>)> {
+    limit_specs(r, layout)
+        .into_iter()
+        .map(|info| {
+            let touched = match info.family {
+                Family::PositionLimit => deps.deps[info.item][info.phase][info.index].clone(),
+                _ => velocity_deps(layout, deps, &info),
+            };
+            (info, touched)
+        })
+        .collect()
+}
+
+/// All control-point limit rows ([`limit_specs`]) at the given control points.
+pub fn limit_rows(
+    r: &Resolved,
+    layout: &Layout,
+    deps: &CtrlDeps,
+    ctrl: &CtrlValues,
+) -> Vec<LimitRow> {
+    limit_specs(r, layout)
+        .into_iter()
+        .map(|info| {
+            let (d, j, c) = (info.item, info.phase, info.index);
+            if info.family == Family::PositionLimit {
+                return LimitRow {
+                    info,
+                    value: ctrl.value[d][j][c],
+                    deps: deps.deps[d][j][c].clone(),
+                    grad: ctrl.grad[d][j][c].clone(),
+                };
+            }
+            let (k, t) = (velocity_factor(layout, j, c), ctrl.durations[j]);
+            let value = k * (ctrl.value[d][j][c + 1] - ctrl.value[d][j][c]) / t;
+            let dv = velocity_deps(layout, deps, &info);
+            let mut gv = vec![0.0; dv.len()];
+            let mut add = |v: usize, g: f64| {
+                gv[dv.binary_search(&v).expect("declared dependency")] += g;
+            };
+            for (v, g) in deps.deps[d][j][c + 1].iter().zip(&ctrl.grad[d][j][c + 1]) {
+                add(*v, k / t * g);
+            }
+            for (v, g) in deps.deps[d][j][c].iter().zip(&ctrl.grad[d][j][c]) {
+                add(*v, -k / t * g);
+            }
+            if let Some(tv) = layout.duration[j] {
+                add(tv, -value / t);
+            }
+            LimitRow {
+                info,
+                value,
+                deps: dv,
+                grad: gv,
+            }
+        })
+        .collect()
+}
+
+/// The values of joint `i`'s rows of [`limit_specs`], in the same order, on any scalar (the
 /// second-order path evaluates them on a recording scalar; `pts` are that joint's dof's
 /// control points).
 pub fn limit_values<S: Scalar, F: Fn(usize) -> S>(
@@ -121,23 +157,13 @@ pub fn limit_values<S: Scalar, F: Fn(usize) -> S>(
     out: &mut Vec<S>,
 ) {
     let d = r.model.base.ndof() + i;
-    let lim = r.model.joints[i].limits;
-    for j in 0..layout.spans.len() {
-        if let (true, Some(_)) = (r.options.position_limits, lim.position()) {
-            for c in 0..layout.n_ctrl(j) {
-                if layout.ctrl_var(j, d, c).is_none() {
-                    out.push(pts.point(j, c));
-                }
-            }
-        }
-        if let (true, Some(_)) = (r.options.velocity_limits, lim.velocity_limit()) {
-            let spline = ClampedCubic::new(layout.spans[j]);
-            for c in 0..layout.n_ctrl(j) - 1 {
-                let k = 3.0 * layout.spans[j] as f64
-                    / (spline.unit_knot(c + 4) - spline.unit_knot(c + 1));
-                let dp = pts.point(j, c + 1) - pts.point(j, c);
-                out.push(dp * k / pts.duration(j));
-            }
+    for info in limit_specs(r, layout).into_iter().filter(|s| s.item == d) {
+        let (j, c) = (info.phase, info.index);
+        if info.family == Family::PositionLimit {
+            out.push(pts.point(j, c));
+        } else {
+            let dp = pts.point(j, c + 1) - pts.point(j, c);
+            out.push(dp * velocity_factor(layout, j, c) / pts.duration(j));
         }
     }
 }

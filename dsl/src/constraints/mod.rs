@@ -1,6 +1,10 @@
 //! Constraint families, one file each. Continuous families yield a quantity `g(t)` with
 //! bounds; the optimiser turns each into finite rows with an [`Enclosure`] (see
 //! [`enclosed`]), the verifier samples it densely.
+//!
+//! Every family emits the one row type [`Row`] (origin, bounds, the variable it subtracts,
+//! value), and declares its rows from the resolved problem alone ([`structure`]): the
+//! program's structure is known before anything is evaluated.
 
 mod contact_geometry;
 pub mod custom;
@@ -9,18 +13,18 @@ mod enclosed;
 mod friction_cone;
 mod joint_limits;
 mod quantity_bounds;
+pub mod structure;
 mod torque_limits;
 
-pub use contact_geometry::{contact_rows, ContactRow};
+pub use contact_geometry::{contact_rows, contact_specs};
 pub use custom::{custom_constraints, Context, CustomConstraint};
-pub use discrete::discrete_rows;
-pub use enclosed::{enclosed, margin};
-pub use friction_cone::{friction_cone, friction_cones, reference_force};
-pub use joint_limits::{limit_rows, limit_values, LimitRow};
-pub use quantity_bounds::quantity_bounds;
-pub use torque_limits::torque_limits;
+pub use discrete::{discrete_rows, discrete_specs};
+pub use enclosed::{enclosed, enclosure_bounds, margin};
+pub use friction_cone::{friction_cone, friction_cones, friction_specs, reference_force};
+pub use joint_limits::{limit_rows, limit_structure, limit_values, LimitRow};
+pub use quantity_bounds::{bound_specs, quantity_bounds};
+pub use torque_limits::{torque_limits, torque_specs};
 
-use crate::enclosure::Enclosure;
 use crate::interval::quantities::Quantities;
 use crate::problem::Resolved;
 use mcmotion_core::Scalar;
@@ -82,6 +86,45 @@ pub struct RowInfo {
     pub lower: f64,
     /// Upper bound.
     pub upper: f64,
+    /// A decision variable subtracted from the value (a floating contact's stance variable),
+    /// beyond the interval's own parameters.
+    pub subtract: Option<usize>,
+}
+
+/// One constraint row as every family emits it: where it comes from, its bounds, and its
+/// value on the scalar of the evaluation (`f64`, a dual, a recording scalar).
+#[derive(Clone, Debug)]
+pub struct Row<S> {
+    /// Origin, bounds and subtracted variable (the declared part, see [`structure`]).
+    pub info: RowInfo,
+    /// Value, before `subtract` is subtracted.
+    pub value: S,
+}
+
+/// A continuous constraint's declared part: family, item and bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContinuousSpec {
+    /// Family.
+    pub family: Family,
+    /// Item (see [`Family`]).
+    pub item: usize,
+    /// Lower bound (may be `-inf`).
+    pub lower: f64,
+    /// Upper bound (may be `inf`).
+    pub upper: f64,
+}
+
+impl ContinuousSpec {
+    /// The quantity with this spec.
+    pub fn with<T>(self, value: T) -> Continuous<T> {
+        Continuous {
+            family: self.family,
+            item: self.item,
+            value,
+            lower: self.lower,
+            upper: self.upper,
+        }
+    }
 }
 
 /// A continuous quantity with its bounds, before enclosure.
@@ -99,24 +142,22 @@ pub struct Continuous<T> {
     pub upper: f64,
 }
 
-/// Every continuous inequality of phase `j` at the given quantities.
+/// Every continuous inequality of phase `j` at the given quantities, in the order of
+/// [`continuous_specs`].
 pub fn continuous<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>) -> Vec<Continuous<T>> {
     let mut out = Vec::new();
-    if r.options.torque_limits {
-        torque_limits(r, q, &mut out);
-    }
+    torque_limits(r, q, &mut out);
     friction_cones(r, j, q, &mut out);
     quantity_bounds(r, j, q, &mut out);
     custom_constraints(r, j, q, &mut out);
     out
 }
 
-/// Rows a continuous constraint yields under `mode` (used for counting and reports).
-pub fn rows_per_quantity(mode: Enclosure, order: usize, lower: f64, upper: f64) -> usize {
-    let per = crate::enclosure::count(mode, order);
-    match (mode, lower.is_finite(), upper.is_finite()) {
-        (_, false, false) => 0,
-        (Enclosure::Bernstein, true, true) => 2 * per,
-        _ => per,
-    }
+/// The declared part of every continuous inequality of phase `j`.
+pub fn continuous_specs(r: &Resolved, j: usize) -> Vec<ContinuousSpec> {
+    let mut out = torque_specs(r);
+    out.extend(friction_specs(r, j));
+    out.extend(bound_specs(r, j));
+    out.extend(custom::custom_specs(r, j));
+    out
 }

@@ -2,26 +2,32 @@
 //! `560 <= F_z <= 580` N during a platform crossing), a frame position or orientation
 //! component, the centre of mass, or a coordinate.
 
-use super::{Continuous, Family};
+use super::{Continuous, ContinuousSpec, Family};
 use crate::interval::quantities::{phase_bounds, Quantities};
 use crate::problem::Resolved;
 use mcmotion_core::Scalar;
 
-/// Appends one quantity per bound active in phase `j`.
+/// One spec per bound active in phase `j` (item: index in `Resolved::bounds`).
+pub fn bound_specs(r: &Resolved, j: usize) -> Vec<ContinuousSpec> {
+    phase_bounds(r, j)
+        .into_iter()
+        .map(|b| ContinuousSpec {
+            family: Family::Bound,
+            item: b,
+            lower: r.bounds[b].lower,
+            upper: r.bounds[b].upper,
+        })
+        .collect()
+}
+
+/// Appends one quantity per [`bound_specs`] entry (`q.bound_values` is in the same order).
 pub fn quantity_bounds<T: Scalar>(
     r: &Resolved,
     j: usize,
     q: &Quantities<T>,
     out: &mut Vec<Continuous<T>>,
 ) {
-    for (k, b) in phase_bounds(r, j).into_iter().enumerate() {
-        let rb = &r.bounds[b];
-        out.push(Continuous {
-            family: Family::Bound,
-            item: b,
-            value: q.bound_values[k].clone(),
-            lower: rb.lower,
-            upper: rb.upper,
-        });
+    for (s, v) in bound_specs(r, j).into_iter().zip(&q.bound_values) {
+        out.push(s.with(v.clone()));
     }
 }

@@ -2,8 +2,9 @@
 //! dual gives the exact gradient of every row with respect to the interval's local
 //! parameters (4 control points per dof, the phase duration, the phase's betas).
 
+use super::cost::interval_cost;
 use super::quantities::{quantities, EvalFailure};
-use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Family, RowInfo};
+use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Row};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 use mcmotion_core::bspline::{span_poly_centred, SpanMatrix};
@@ -23,12 +24,11 @@ pub struct IntervalInput<S> {
 /// The rows and cost of one interval.
 #[derive(Clone, Debug)]
 pub struct IntervalRows<S> {
-    /// Row values (a floating contact's variable not yet subtracted: see `floating`).
-    pub values: Vec<S>,
-    /// Origin and bounds of each row.
-    pub info: Vec<RowInfo>,
-    /// `(row, variable)`: rows from which the variable `x[variable]` is to be subtracted.
-    pub floating: Vec<(usize, usize)>,
+    /// Rows in the order [`crate::constraints::structure::interval_structure`] declares them
+    /// (a floating contact's variable not yet subtracted: see [`RowInfo::subtract`]).
+    ///
+    /// [`RowInfo::subtract`]: crate::constraints::RowInfo::subtract
+    pub rows: Vec<Row<S>>,
     /// Cost contribution of the interval.
     pub cost: S,
 }
@@ -73,69 +73,18 @@ pub fn evaluate<S: Scalar, const K: usize>(
         .collect();
     let qty = quantities(r, j, &q, &qd, &qdd, &betas)?;
 
-    let mut values = Vec::new();
-    let mut info = Vec::new();
-    let mut floating = Vec::new();
-    let row = |family, item, index, lower, upper| RowInfo {
-        family,
-        phase: j,
-        interval: Some(k),
-        item,
-        index,
-        lower,
-        upper,
-    };
-    let mut enc = Vec::new();
+    let mut rows = Vec::new();
     for c in continuous(r, j, &qty) {
-        enc.clear();
-        enclosed(r.options.enclosure, &c, &w, &mut enc);
-        for (index, (v, lo, hi)) in enc.drain(..).enumerate() {
-            values.push(v);
-            info.push(row(c.family, c.item, index, lo, hi));
-        }
+        enclosed(r.options.enclosure, &c, &w, (j, k), &mut rows);
     }
-    let mut crows = Vec::new();
-    contact_rows(r, layout, j, &qty, &w, &mut crows);
-    for c in crows {
-        if let Some(var) = c.floating {
-            floating.push((values.len(), var));
-        }
-        values.push(c.value);
-        let tol = r.options.contact_tolerance;
-        info.push(row(c.family, c.item, c.index, -tol, tol));
-    }
-    let mut drows = Vec::new();
+    contact_rows(r, layout, (j, k), &qty, &w, &mut rows);
     for (at_end, s) in [(false, -w.clone()), (true, w.clone())] {
         if (!at_end && k == 0) || (at_end && k + 1 == n) {
             let qs: Vec<S> = polys.iter().map(|p| p.value(&s)).collect();
             let qds: Vec<S> = polys.iter().map(|p| p.velocity(&s)).collect();
-            discrete_rows(r, j, at_end, &qs, &qds, &mut drows);
+            discrete_rows(r, (j, k), at_end, &qs, &qds, &mut rows);
         }
     }
-    for (v, lo, hi, item, index) in drows {
-        values.push(v);
-        info.push(row(Family::Discrete, item, index, lo, hi));
-    }
-
-    // Cost (Eq. 15): a h + b sum_joints int Gamma^2 + c sum_dofs int jerk^2 over [-w, w].
-    let cw = r.options.cost;
-    let base = r.model.base.ndof();
-    let mut cost = h * cw.a;
-    if cw.b != 0.0 {
-        for t in &qty.tau[base..] {
-            cost.add_scaled_assign(&t.integral_of_square(&w), cw.b);
-        }
-    }
-    if cw.c != 0.0 {
-        let two_w = w.clone() * 2.0;
-        for jk in &jerk {
-            cost.add_scaled_assign(&jk.sq().mul_ref(&two_w), cw.c);
-        }
-    }
-    Ok(IntervalRows {
-        values,
-        info,
-        floating,
-        cost,
-    })
+    let cost = interval_cost(r, &h, &w, &qty.tau, &jerk);
+    Ok(IntervalRows { rows, cost })
 }

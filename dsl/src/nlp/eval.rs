@@ -84,7 +84,8 @@ pub fn interval_input(
 /// the limbs' joints follow in depth-first order, so a body's gradients span the head and its
 /// own chain only (see [`DofOrder`]). `local` below is the natural order `4 d + s`, `4 nv`,
 /// then the betas.
-struct Seeding {
+#[derive(Clone, Debug)]
+pub(crate) struct Seeding {
     /// Internal index of control point 0 of each dof.
     dof: Vec<usize>,
     /// Internal index of beta 0.
@@ -98,7 +99,7 @@ struct Seeding {
 }
 
 impl Seeding {
-    fn new(model: &mcmotion_core::Model, nbetas: usize) -> Seeding {
+    pub(crate) fn new(model: &mcmotion_core::Model, nbetas: usize) -> Seeding {
         let nv = model.nv();
         let order = DofOrder::new(model);
         let n = 4 * nv + 1 + nbetas;
@@ -204,37 +205,36 @@ fn block(
     let t0 = Instant::now();
     let rows_time;
     let (mut values, jac, cost, cost_grad) = if derivatives {
-        let seeding = Seeding::new(&r.model, input.betas.len());
-        let rows = interval_rows(r, layout, j, k, span, &dual_input(&input, &seeding))?;
+        let seeding = &plan.seedings[j];
+        let out = interval_rows(r, layout, j, k, span, &dual_input(&input, seeding))?;
         rows_time = t0.elapsed().as_secs_f64();
         let mut local = vec![0.0; seeding.n];
-        let mut jac = vec![0.0; rows.values.len() * nd];
-        for (i, v) in rows.values.iter().enumerate() {
-            seeding.local_gradient(v, &mut local);
+        let mut jac = vec![0.0; out.rows.len() * nd];
+        for (i, row) in out.rows.iter().enumerate() {
+            seeding.local_gradient(&row.value, &mut local);
             chain(ip, cv, &local, &mut jac[i * nd..(i + 1) * nd]);
         }
         let mut cg = vec![0.0; nd];
-        seeding.local_gradient(&rows.cost, &mut local);
+        seeding.local_gradient(&out.cost, &mut local);
         chain(ip, cv, &local, &mut cg);
         (
-            rows.values.iter().map(|v| v.re()).collect::<Vec<f64>>(),
+            out.rows
+                .iter()
+                .map(|row| row.value.re())
+                .collect::<Vec<f64>>(),
             jac,
-            rows.cost.re(),
+            out.cost.re(),
             cg,
         )
     } else {
-        let rows = interval_rows(r, layout, j, k, span, &input)?;
+        let out = interval_rows(r, layout, j, k, span, &input)?;
         rows_time = t0.elapsed().as_secs_f64();
-        (rows.values, vec![], rows.cost, vec![])
+        let values = out.rows.into_iter().map(|row| row.value).collect();
+        (values, vec![], out.cost, vec![])
     };
     let chain_time = t0.elapsed().as_secs_f64() - rows_time;
-    if values.len() != ip.info.len() {
-        return Err(EvalFailure(format!(
-            "interval {k} of phase {j}: {} rows, expected {}",
-            values.len(),
-            ip.info.len()
-        )));
-    }
+    // The rows are the declared ones (`constraints::structure`, tests/nlp_structure.rs).
+    debug_assert_eq!(values.len(), ip.info.len(), "interval {k} of phase {j}");
     let mut jac = jac;
     for &(row, pos) in &ip.floating {
         values[row] -= x[ip.deps[pos]];
@@ -305,9 +305,6 @@ pub fn evaluate_timed(
     for (i, lr) in limits.iter().enumerate() {
         g[plan.limit_start + i] = lr.value;
         if let Some(jv) = jac.as_mut() {
-            if lr.deps != plan.limits[i].1 {
-                return Err(EvalFailure("control-point row structure changed".into()));
-            }
             jv.extend_from_slice(&lr.grad);
         }
     }

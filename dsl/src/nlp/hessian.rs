@@ -296,13 +296,13 @@ fn interval_block(
         interval_rows(r, layout, j, k, &plan.span_matrices[j][k], &input)
     })
     .map_err(tape_error)?;
-    let rows = rows?;
-    let mut outputs: Vec<(TVar, f64)> = Vec::with_capacity(rows.values.len() + 1);
-    outputs.push((rows.cost, sigma));
-    for (i, v) in rows.values.iter().enumerate() {
+    let out = rows?;
+    let mut outputs: Vec<(TVar, f64)> = Vec::with_capacity(out.rows.len() + 1);
+    outputs.push((out.cost, sigma));
+    for (i, row) in out.rows.iter().enumerate() {
         let l = lambda[ip.row_start + i];
         if l != 0.0 {
-            outputs.push((*v, l));
+            outputs.push((row.value, l));
         }
     }
     Ok(lower(rec, &outputs))

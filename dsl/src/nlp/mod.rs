@@ -13,6 +13,19 @@ use crate::problem::{Hessian, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
 use std::sync::Arc;
 
+/// Every interval evaluates at the start point (an impossible stance, say, is reported at
+/// transcription rather than at Ipopt's first call).
+fn check_start(r: &Resolved, l: &Layout, plan: &Plan, s: &Start) -> Result<(), ProblemError> {
+    let cv = crate::ctrl::evaluate(l, &plan.ctrl_deps, &plan.fixed_durations, &s.x);
+    for ip in &plan.intervals {
+        let (j, k) = (ip.phase, ip.span);
+        let input = interval_input(l, &cv, j, k, &s.x);
+        interval_rows(r, l, j, k, &plan.span_matrices[j][k], &input)
+            .map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
+    }
+    Ok(())
+}
+
 /// Everything fixed about a transcribed problem.
 #[derive(Clone, Debug)]
 pub struct Transcription {
@@ -33,15 +46,8 @@ impl Transcription {
     pub fn new(resolved: Resolved) -> Result<Self, ProblemError> {
         let layout = Layout::new(&resolved);
         let start = layout.initial(&resolved)?;
-        let plan = {
-            let r = &resolved;
-            let (l, s) = (&layout, &start);
-            Plan::new(r, l, s, |plan, j, k| {
-                let cv = crate::ctrl::evaluate(l, &plan.ctrl_deps, &plan.fixed_durations, &s.x);
-                let input = interval_input(l, &cv, j, k, &s.x);
-                interval_rows(r, l, j, k, &plan.span_matrices[j][k], &input)
-            })?
-        };
+        let plan = Plan::new(&resolved, &layout);
+        check_start(&resolved, &layout, &plan, &start)?;
         let hessian = (resolved.options.hessian == Hessian::Exact)
             .then(|| HessianPlan::new(&resolved, &layout, &plan));
         Ok(Transcription {

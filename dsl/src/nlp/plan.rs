@@ -1,12 +1,13 @@
-//! The structure of the nonlinear program, computed once: which variables each interval
-//! depends on, where its rows start, and the sparse Jacobian pattern.
+//! The structure of the nonlinear program, declared once from the resolved problem (nothing
+//! is evaluated): which variables each interval depends on, its rows and where they start,
+//! and the sparse Jacobian pattern.
 
-use crate::constraints::{limit_rows, RowInfo};
-use crate::ctrl::{self, CtrlDeps};
-use crate::interval::eval::IntervalRows;
-use crate::interval::quantities::EvalFailure;
-use crate::layout::{Layout, Start};
-use crate::problem::{Duration, ProblemError, Resolved};
+use super::eval::Seeding;
+use crate::constraints::structure::interval_structure;
+use crate::constraints::{limit_structure, RowInfo};
+use crate::ctrl::CtrlDeps;
+use crate::layout::Layout;
+use crate::problem::Resolved;
 use mcmotion_core::bspline::{ClampedCubic, SpanMatrix};
 
 /// One interval's place in the program.
@@ -51,6 +52,8 @@ pub struct Plan {
     pub span_matrices: Vec<Vec<SpanMatrix>>,
     /// Control-point dependencies.
     pub ctrl_deps: CtrlDeps,
+    /// Numbering of each phase's local parameters in the Jacobian pass.
+    pub(crate) seedings: Vec<Seeding>,
 }
 
 fn position(deps: &[usize], v: usize) -> usize {
@@ -59,24 +62,11 @@ fn position(deps: &[usize], v: usize) -> usize {
 }
 
 impl Plan {
-    /// Builds the structure; `first` evaluates an interval at the start point to learn its
-    /// rows.
-    pub fn new(
-        r: &Resolved,
-        layout: &Layout,
-        start: &Start,
-        mut first: impl FnMut(&Plan, usize, usize) -> Result<IntervalRows<f64>, EvalFailure>,
-    ) -> Result<Plan, ProblemError> {
+    /// Declares the structure of `r` laid out as `layout`.
+    pub fn new(r: &Resolved, layout: &Layout) -> Plan {
         let nv = r.model.nv();
         let ctrl_deps = CtrlDeps::new(layout);
-        let fixed_durations: Vec<f64> = r
-            .phases
-            .iter()
-            .map(|p| match p.duration {
-                Duration::Fixed(t) => t,
-                Duration::Free { init, .. } => init,
-            })
-            .collect();
+        let fixed_durations: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
         let span_matrices = layout
             .spans
             .iter()
@@ -91,6 +81,11 @@ impl Plan {
             fixed_durations,
             span_matrices,
             ctrl_deps,
+            seedings: layout
+                .beta
+                .iter()
+                .map(|b| Seeding::new(&r.model, b.len()))
+                .collect(),
         };
         for j in 0..layout.spans.len() {
             for k in 0..layout.spans[j] {
@@ -122,43 +117,33 @@ impl Plan {
                     .iter()
                     .map(|b| b.map(|v| position(&deps, v)))
                     .collect();
+                let info = interval_structure(r, layout, j, k);
+                let floating = info
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(row, i)| i.subtract.map(|v| (row, position(&deps, v))))
+                    .collect();
                 plan.intervals.push(IntervalPlan {
                     phase: j,
                     span: k,
+                    row_start: plan.m,
                     deps,
                     ctrl_pos,
                     t_pos,
                     beta_pos,
-                    row_start: 0,
-                    info: vec![],
-                    floating: vec![],
+                    info,
+                    floating,
                 });
+                let ip = plan.intervals.last().expect("just pushed");
+                plan.m += ip.info.len();
+                plan.nnz += ip.info.len() * ip.deps.len();
             }
         }
-        let mut row = 0;
-        for i in 0..plan.intervals.len() {
-            let (j, k) = (plan.intervals[i].phase, plan.intervals[i].span);
-            let rows = first(&plan, j, k)
-                .map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
-            let ip = &mut plan.intervals[i];
-            ip.row_start = row;
-            row += rows.info.len();
-            ip.floating = rows
-                .floating
-                .iter()
-                .map(|&(rw, v)| (rw, position(&ip.deps, v)))
-                .collect();
-            ip.info = rows.info;
-            plan.nnz += ip.info.len() * ip.deps.len();
-        }
-        plan.limit_start = row;
-        let cv = ctrl::evaluate(layout, &plan.ctrl_deps, &plan.fixed_durations, &start.x);
-        for lr in limit_rows(r, layout, &plan.ctrl_deps, &cv) {
-            plan.nnz += lr.deps.len();
-            plan.limits.push((lr.info, lr.deps));
-        }
-        plan.m = row + plan.limits.len();
-        Ok(plan)
+        plan.limit_start = plan.m;
+        plan.limits = limit_structure(r, layout, &plan.ctrl_deps);
+        plan.m += plan.limits.len();
+        plan.nnz += plan.limits.iter().map(|(_, d)| d.len()).sum::<usize>();
+        plan
     }
 
     /// The Jacobian's (row, column) pattern, in the order values are written.

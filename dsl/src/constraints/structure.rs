@@ -1,0 +1,37 @@
+//! The program's rows, declared from the resolved problem before anything is evaluated: what
+//! every family yields on an interval, in evaluation order (the control-point rows are
+//! [`super::limit_structure`]). The plan is built from these; `tests/nlp_structure.rs` checks them against an evaluation of
+//! every test spec.
+
+use super::{contact_specs, continuous_specs, discrete_specs, enclosure_bounds, RowInfo};
+use crate::layout::Layout;
+use crate::problem::Resolved;
+
+/// The rows of interval `k` of phase `j`: the continuous families' enclosure rows, the
+/// contact rows, then the discrete rows at the phase's start (first interval) and end (last).
+pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
+    let mut out = Vec::new();
+    for c in continuous_specs(r, j) {
+        let bounds = enclosure_bounds(r.options.enclosure, r.options.order, c.lower, c.upper);
+        for (index, (lower, upper)) in bounds.into_iter().enumerate() {
+            out.push(RowInfo {
+                family: c.family,
+                phase: j,
+                interval: Some(k),
+                item: c.item,
+                index,
+                lower,
+                upper,
+                subtract: None,
+            });
+        }
+    }
+    out.extend(contact_specs(r, layout, j, k));
+    if k == 0 {
+        out.extend(discrete_specs(r, j, k, false));
+    }
+    if k + 1 == layout.spans[j] {
+        out.extend(discrete_specs(r, j, k, true));
+    }
+    out
+}
