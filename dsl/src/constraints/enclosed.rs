@@ -4,7 +4,7 @@
 //! truncation error (`|a_K| w^K`, smoothed), so a two-sided bound needs two rows per
 //! coefficient. `Extrema` and `Grid` rows are polynomial values, two-sided in one row.
 
-use super::{Continuous, Row, RowInfo};
+use super::{Continuous, ContinuousSpec, Row, RowInfo};
 use crate::enclosure::{count, enclosure_values, Enclosure};
 use mcmotion_core::{Jet, Scalar};
 
@@ -46,8 +46,31 @@ pub fn enclosure_bounds(mode: Enclosure, order: usize, lo: f64, hi: f64) -> Vec<
     }
 }
 
-/// Appends the rows of one continuous quantity on interval `k` of phase `j`, with the bounds
-/// of [`enclosure_bounds`].
+/// The declared rows of one continuous quantity on interval `k` of phase `j`.
+pub fn enclosure_rows(
+    mode: Enclosure,
+    order: usize,
+    c: &ContinuousSpec,
+    (j, k): (usize, usize),
+) -> Vec<RowInfo> {
+    enclosure_bounds(mode, order, c.lower, c.upper)
+        .into_iter()
+        .enumerate()
+        .map(|(index, (lower, upper))| RowInfo {
+            family: c.family,
+            phase: j,
+            interval: Some(k),
+            item: c.item,
+            index,
+            lower,
+            upper,
+            subtract: None,
+        })
+        .collect()
+}
+
+/// Appends the rows of one continuous quantity on interval `k` of phase `j`
+/// ([`enclosure_rows`]).
 pub fn enclosed<S: Scalar, const K: usize>(
     mode: Enclosure,
     c: &Continuous<Jet<S, K>>,
@@ -56,8 +79,14 @@ pub fn enclosed<S: Scalar, const K: usize>(
     out: &mut Vec<Row<S>>,
 ) {
     let (lo, hi) = (c.lower, c.upper);
-    let bounds = enclosure_bounds(mode, K, lo, hi);
-    if bounds.is_empty() {
+    let spec = ContinuousSpec {
+        family: c.family,
+        item: c.item,
+        lower: lo,
+        upper: hi,
+    };
+    let infos = enclosure_rows(mode, K, &spec, (j, k));
+    if infos.is_empty() {
         return;
     }
     let coeffs: Vec<S> = c.value.iter().cloned().collect();
@@ -70,7 +99,7 @@ pub fn enclosed<S: Scalar, const K: usize>(
                 .filter(|b| b.is_finite())
                 .fold(1.0f64, |m, b| m.max(b.abs()));
             let mu = margin(&c.value, w, scale);
-            let mut values = Vec::with_capacity(bounds.len());
+            let mut values = Vec::with_capacity(infos.len());
             if hi.is_finite() {
                 values.extend(vals.iter().map(|v| v.clone() + &mu));
             }
@@ -81,19 +110,10 @@ pub fn enclosed<S: Scalar, const K: usize>(
         }
         Enclosure::Extrema | Enclosure::Grid(_) => vals,
     };
-    for (index, (value, (lower, upper))) in values.into_iter().zip(bounds).enumerate() {
-        out.push(Row {
-            info: RowInfo {
-                family: c.family,
-                phase: j,
-                interval: Some(k),
-                item: c.item,
-                index,
-                lower,
-                upper,
-                subtract: None,
-            },
-            value,
-        });
-    }
+    out.extend(
+        values
+            .into_iter()
+            .zip(infos)
+            .map(|(value, info)| Row { info, value }),
+    );
 }

@@ -19,7 +19,7 @@ mod torque_limits;
 pub use contact_geometry::{contact_rows, contact_specs};
 pub use custom::{custom_constraints, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
-pub use enclosed::{enclosed, enclosure_bounds, margin};
+pub use enclosed::{enclosed, enclosure_bounds, enclosure_rows, margin};
 pub use friction_cone::{friction_cone, friction_cones, friction_specs, reference_force};
 pub use joint_limits::{limit_rows, limit_structure, limit_values, LimitRow};
 pub use quantity_bounds::{bound_specs, quantity_bounds};

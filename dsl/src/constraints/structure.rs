@@ -3,29 +3,18 @@
 //! [`super::limit_structure`]). The plan is built from these; `tests/nlp_structure.rs` checks them against an evaluation of
 //! every test spec.
 
-use super::{contact_specs, continuous_specs, discrete_specs, enclosure_bounds, RowInfo};
+use super::{contact_specs, continuous_specs, discrete_specs, enclosure_rows, RowInfo};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 
 /// The rows of interval `k` of phase `j`: the continuous families' enclosure rows, the
 /// contact rows, then the discrete rows at the phase's start (first interval) and end (last).
 pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
-    let mut out = Vec::new();
-    for c in continuous_specs(r, j) {
-        let bounds = enclosure_bounds(r.options.enclosure, r.options.order, c.lower, c.upper);
-        for (index, (lower, upper)) in bounds.into_iter().enumerate() {
-            out.push(RowInfo {
-                family: c.family,
-                phase: j,
-                interval: Some(k),
-                item: c.item,
-                index,
-                lower,
-                upper,
-                subtract: None,
-            });
-        }
-    }
+    let (mode, order) = (r.options.enclosure, r.options.order);
+    let mut out: Vec<RowInfo> = continuous_specs(r, j)
+        .iter()
+        .flat_map(|c| enclosure_rows(mode, order, c, (j, k)))
+        .collect();
     out.extend(contact_specs(r, layout, j, k));
     if k == 0 {
         out.extend(discrete_specs(r, j, k, false));
