@@ -150,10 +150,7 @@ impl Nlp for Keyframe<'_> {
 /// World position of contact `c`'s target (floating components at their initial values).
 fn target_position(r: &Resolved, c: usize) -> Vector3<f64> {
     let rc = &r.contacts[c];
-    let v = |k: usize| match rc.target[k] {
-        Component::Fixed(v) => v,
-        Component::Floating { init, .. } => init,
-    };
+    let v = |k: usize| rc.target[k].initial();
     rc.surface_pose.rot * Vector3::new(v(0), v(1), v(2)) + rc.surface_pose.trans
 }
 
@@ -277,7 +274,7 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
         let (a, b) = (&keys[j], &keys[j + 1]);
         let mut phase = Vec::with_capacity(n);
         for i in 0..n {
-            let g = (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0 / n_spans as f64;
+            let g = spline.greville(i) / n_spans as f64;
             let s = progress(i, n, g);
             if s == 0.0 || s == 1.0 {
                 phase.push(if s == 0.0 { a.clone() } else { b.clone() });

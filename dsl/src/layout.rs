@@ -53,6 +53,14 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The betas of phase `j`'s active contacts at `x` (1 where a beta is not a variable).
+    pub fn betas(&self, j: usize, x: &[f64]) -> Vec<f64> {
+        self.beta[j]
+            .iter()
+            .map(|b| b.map_or(1.0, |v| x[v]))
+            .collect()
+    }
+
     /// Lays out the variables of a resolved problem.
     pub fn new(r: &Resolved) -> Layout {
         let nv = r.model.nv();
@@ -173,8 +181,7 @@ impl Layout {
                             InitialGuess::Posture(q) => x[v] = q[d],
                             InitialGuess::Interpolate(a, b) => {
                                 // Control points at their Greville abscissae give the line.
-                                let g: f64 =
-                                    (1..4).map(|k| spline.unit_knot(i + k)).sum::<f64>() / 3.0;
+                                let g = spline.greville(i);
                                 let tau = (start + g * durations[j] / spans as f64) / total;
                                 x[v] = a[d] + (b[d] - a[d]) * tau;
                             }

@@ -7,7 +7,7 @@ use crate::nlp::{CallbackTime, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
-use crate::verify::{verify, VerifierReport};
+use crate::verify::{verify_trajectory, VerifierReport};
 use serde::Serialize;
 
 /// How to solve.
@@ -286,8 +286,8 @@ pub fn solve_transcription(
             }
         }
     }
-    let report = verify(&t, &x, r.options.verifier_samples);
     let trajectory = Trajectory::from_x(&t, &x);
+    let report = verify_trajectory(&t, &x, &trajectory, r.options.verifier_samples);
     Ok(Solution {
         status: result.status,
         interrupted: result.interrupted,

@@ -154,14 +154,6 @@ pub fn target_placement(t: &Transcription, x: &[f64], stance: usize) -> Placemen
     ))
 }
 
-/// Betas of phase `j`'s active contacts at `x`.
-pub fn betas(t: &Transcription, x: &[f64], j: usize) -> Vec<f64> {
-    t.layout.beta[j]
-        .iter()
-        .map(|b| b.map_or(1.0, |v| x[v]))
-        .collect()
-}
-
 /// Quantities of phase `j` at an instant.
 pub fn sample(
     t: &Transcription,
@@ -169,13 +161,22 @@ pub fn sample(
     j: usize,
     s: &State,
 ) -> Result<Quantities<f64>, String> {
-    quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &betas(t, x, j)).map_err(|e| e.0)
+    quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &t.layout.betas(j, x)).map_err(|e| e.0)
 }
 
 /// Verifies the motion encoded by `x` with `samples` points per interval.
 pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
+    verify_trajectory(t, x, &Trajectory::from_x(t, x), samples)
+}
+
+/// [`verify`], given the motion `traj` that `x` encodes (`Trajectory::from_x(t, x)`).
+pub fn verify_trajectory(
+    t: &Transcription,
+    x: &[f64],
+    traj: &Trajectory,
+    samples: usize,
+) -> VerifierReport {
     let r = &t.resolved;
-    let traj = Trajectory::from_x(t, x);
     let names = r.model.dof_names();
     let base = r.model.base.ndof();
     let mut acc = Acc { fams: Vec::new() };

@@ -13,6 +13,12 @@ impl ClampedCubic {
         i.saturating_sub(3).min(self.n_spans) as f64
     }
 
+    /// Greville abscissa of control point `i` in units of `h`: the mean of knots `i + 1..=i + 3`.
+    /// Control points placed on a line at their abscissae give that line.
+    pub fn greville(&self, i: usize) -> f64 {
+        (1..4).map(|k| self.unit_knot(i + k)).sum::<f64>() / 3.0
+    }
+
     /// The knot vector for `T = n` (`h = 1`): `[0, 0, 0, 0, 1, .., n-1, n, n, n, n]`.
     pub fn unit_knots(&self) -> Vec<f64> {
         (0..self.n_spans + 7).map(|i| self.unit_knot(i)).collect()

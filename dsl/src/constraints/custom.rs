@@ -47,7 +47,7 @@
 //! line there (a plain scalar, or a jet base scalar for every Taylor order 3..=8).
 
 use super::{Continuous, Family};
-use crate::interval::quantities::{rpy_of, Quantities};
+use crate::interval::quantities::{contact_pose_of, rpy_of, Quantities};
 use crate::problem::{ProblemError, Resolved};
 use mcmotion_core::dynamics::center_of_mass;
 use mcmotion_core::model::nearest;
@@ -389,15 +389,7 @@ impl<'a, S: Scalar> Context<'a, S> {
         let c = self.lookup(NameKind::Contact, contact);
         match (&self.src, c) {
             (Source::Live { r, qty, .. }, Some(c)) => {
-                let rc = &r.contacts[c];
-                let rst = rc.surface_pose.rot.transpose();
-                let (rot, pos) = qty.kin.frame_pose(&r.model, rc.frame);
-                let p = pos
-                    .sub(&Vec3::from_f64(&rc.surface_pose.trans))
-                    .rotated_by_f64(&rst);
-                let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
-                let [x, y, z] = p.0;
-                [x, y, z, roll, pitch, yaw]
+                contact_pose_of(&r.model, &qty.kin, &r.contacts[c])
             }
             _ => self.probe_or_nan(None),
         }

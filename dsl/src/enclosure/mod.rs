@@ -24,14 +24,12 @@
 mod bernstein;
 mod extrema;
 mod grid;
-mod margin;
 #[cfg(test)]
 mod tests;
 
 pub use bernstein::{bernstein_matrix, MAX_BERNSTEIN_ORDER};
 pub use extrema::{max_min_on_interval, stationary_points};
 pub use grid::grid_fraction;
-pub use margin::{truncation_margin, TRUNCATION_FACTOR};
 
 use mcmotion_core::Scalar;
 

@@ -420,25 +420,3 @@ fn gradients_match_finite_differences_extrema() {
         "only {checked_with_interior} cases"
     );
 }
-
-// ---------------------------------------------------------------- Margin
-
-#[test]
-fn truncation_margin_zero_without_top_term_and_grows_with_w() {
-    assert_eq!(truncation_margin(&[1.0, -2.0, 0.0], &0.5), 0.0);
-    assert_eq!(truncation_margin::<f64>(&[], &0.5), 0.0);
-    let a = [0.3, 1.0, -0.5, 2.0];
-    let mut last = 0.0;
-    for w in [0.01, 0.1, 0.5, 1.0, 2.0] {
-        let m = truncation_margin(&a, &w);
-        assert!(m > last, "margin {m} at w={w} not above {last}");
-        assert!((m - TRUNCATION_FACTOR * 2.0 * w * w * w).abs() <= 1e-15 * m);
-        last = m;
-    }
-    // The dual version gives the same plain number.
-    let ad: Vec<_> = a.iter().map(|&v| dual_variable(v, 1, 0)).collect();
-    assert_eq!(
-        truncation_margin(&ad, &dual_variable(0.5, 1, 0)),
-        truncation_margin(&a, &0.5)
-    );
-}

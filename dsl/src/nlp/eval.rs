@@ -59,7 +59,7 @@ pub fn interval_rows<S: Scalar>(
     }
 }
 
-/// The f64 local parameters of interval `ip` at `x`.
+/// The f64 local parameters of interval `k` of phase `j` at `x`.
 pub fn interval_input(
     layout: &Layout,
     cv: &CtrlValues,
@@ -72,10 +72,7 @@ pub fn interval_input(
             .map(|d| std::array::from_fn(|s| cv.value[d][j][k + s]))
             .collect(),
         duration: cv.durations[j],
-        betas: layout.beta[j]
-            .iter()
-            .map(|b| b.map_or(1.0, |v| x[v]))
-            .collect(),
+        betas: layout.betas(j, x),
     }
 }
 

@@ -29,6 +29,13 @@ impl Component {
         };
         Component::Floating { lower, upper, init }
     }
+    /// The fixed value, or the floating component's initial value.
+    pub fn initial(&self) -> f64 {
+        match *self {
+            Component::Fixed(v) => v,
+            Component::Floating { init, .. } => init,
+        }
+    }
     /// Whether the component is a decision variable.
     pub fn is_floating(&self) -> bool {
         matches!(self, Component::Floating { .. })

@@ -267,10 +267,7 @@ fn check_phase(p: &Phase) -> Result<(), ProblemError> {
 
 /// World position of a contact's points at its target (floating components at their initial guess).
 fn target_points(c: &ResolvedContact) -> Vec<Vector3<f64>> {
-    let v = |k: usize| match c.target[k] {
-        Component::Fixed(x) => x,
-        Component::Floating { init, .. } => init,
-    };
+    let v = |k: usize| c.target[k].initial();
     let local = Placement::from_xyz_rpy([v(0), v(1), v(2)], [v(3), v(4), v(5)]);
     let x = c.surface_pose.compose(&local);
     c.points.iter().map(|p| x.rot * p + x.trans).collect()
