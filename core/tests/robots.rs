@@ -537,46 +537,31 @@ fn left_right_mirror_symmetry() {
 fn joint_limits_are_parsed_and_plausible() {
     for r in Robot::both() {
         let path = repo_path(if r.name() == "hrp2c" { HRP2C } else { BIPED });
-        let urdf = urdf_rs::read_file(&path).unwrap();
-        let revolute: Vec<_> = urdf
-            .joints
-            .iter()
-            .filter(|j| j.joint_type == urdf_rs::JointType::Revolute)
-            .collect();
+        let revolute = revolute_limits(&std::fs::read_to_string(&path).unwrap());
         assert_eq!(revolute.len(), r.model.joints.len());
-        for uj in revolute {
-            let l = r.model.joints[r.model.joint_id(&uj.name).unwrap()].limits;
-            assert_eq!(
-                (l.lower, l.upper, l.velocity, l.effort),
-                (
-                    uj.limit.lower,
-                    uj.limit.upper,
-                    uj.limit.velocity,
-                    uj.limit.effort
-                ),
-                "{}",
-                uj.name
-            );
+        for (name, expected) in revolute {
+            let l = r.model.joints[r.model.joint_id(&name).unwrap()].limits;
+            assert_eq!([l.lower, l.upper, l.velocity, l.effort], expected, "{name}");
             assert!(
                 l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper,
                 "{}: {l:?}",
-                uj.name
+                name
             );
             assert!(
                 l.lower <= 0.0 && 0.0 <= l.upper,
                 "{}: q = 0 outside {l:?}",
-                uj.name
+                name
             );
             assert!(
                 (1.0..=10.0).contains(&l.velocity),
                 "{}: velocity {}",
-                uj.name,
+                name,
                 l.velocity
             );
             assert!(
                 (5.0..=250.0).contains(&l.effort),
                 "{}: effort {}",
-                uj.name,
+                name,
                 l.effort
             );
         }
@@ -923,4 +908,43 @@ fn hrp2c_readme_joint_table_matches_the_urdf() {
         seen.push(name.to_string());
     }
     assert_eq!(seen.len(), 30, "README rows: {seen:?}");
+}
+
+/// `(name, [lower, upper, velocity, effort])` of every revolute joint, read with quick-xml
+/// directly: an independent check of the loader's limits.
+fn revolute_limits(xml: &str) -> Vec<(String, [f64; 4])> {
+    use quick_xml::events::Event;
+    let attr = |tag: &quick_xml::events::BytesStart, key: &str| {
+        tag.try_get_attribute(key)
+            .unwrap()
+            .map(|a| a.unescape_value().unwrap().into_owned())
+    };
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut out = Vec::new();
+    let mut joint: Option<String> = None;
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Start(t) if t.name().as_ref() == b"joint" => {
+                joint = (attr(&t, "type").as_deref() == Some("revolute"))
+                    .then(|| attr(&t, "name").unwrap());
+            }
+            Event::Empty(t) if t.name().as_ref() == b"limit" => {
+                if let Some(name) = joint.take() {
+                    let value = |k| attr(&t, k).unwrap().parse::<f64>().unwrap();
+                    out.push((
+                        name,
+                        [
+                            value("lower"),
+                            value("upper"),
+                            value("velocity"),
+                            value("effort"),
+                        ],
+                    ));
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    out
 }

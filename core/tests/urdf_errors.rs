@@ -149,7 +149,7 @@ const DIAG: &str = r#"ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1""#;
 #[test]
 fn bad_mass() {
     assert!(invalid(&with_inertial("-1", DIAG, ""), &["arm"]).contains("negative mass"));
-    assert!(invalid(&with_inertial("nan", DIAG, ""), &["arm"]).contains("not finite"));
+    assert!(invalid(&with_inertial("nan", DIAG, ""), &["arm"]).contains("non-finite"));
 }
 
 #[test]
@@ -241,7 +241,7 @@ fn malformed_xml_is_a_syntax_error() {
         "not xml at all",
     ] {
         match Model::from_urdf_str(xml, BaseKind::Fixed) {
-            Err(ModelError::Syntax(msg)) => assert!(msg.contains("not a well-formed URDF")),
+            Err(ModelError::Syntax(msg)) => assert!(msg.starts_with("<string>:1:"), "{msg}"),
             other => panic!("{xml:?}: expected a Syntax error, got {other:?}"),
         }
     }

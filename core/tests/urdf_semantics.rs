@@ -88,7 +88,7 @@ fn joint_kinds_axes_and_limits() {
 
 #[test]
 fn explicit_all_zero_limit_is_accepted() {
-    // The double pendulum's limits: urdf-rs alone cannot tell these from a missing <limit>.
+    // The double pendulum's limits: must not be read as a missing <limit>.
     let zero = r#"<limit lower="0" upper="0" effort="0" velocity="0"/>"#;
     let m = robot(
         &[

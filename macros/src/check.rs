@@ -4,7 +4,7 @@
 
 use crate::model::*;
 use crate::parse::nearest;
-use mcmotion_core::{BaseKind, Model};
+use mcmotion_core::{BaseKind, Model, ModelError};
 use proc_macro2::Span;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -132,21 +132,19 @@ pub fn urdf_path(robot: &Robot, manifest_dir: &Path) -> PathBuf {
 pub fn load(robot: &Robot, manifest_dir: &Path) -> Result<(PathBuf, Model), syn::Error> {
     let path = urdf_path(robot, manifest_dir);
     let shown = robot.path.value();
-    let xml = std::fs::read_to_string(&path).map_err(|err| {
-        syn::Error::new(
-            robot.path.span(),
-            format!("cannot read the URDF `{shown}` (paths are relative to the directory of the crate's Cargo.toml): {err}"),
-        )
-    })?;
     let base = match robot.base {
         Base::FreeFlyer => BaseKind::FreeFlyer,
         Base::Fixed => BaseKind::Fixed,
     };
-    let model = Model::from_urdf_str(&xml, base).map_err(|err| {
-        syn::Error::new(
-            robot.path.span(),
-            format!("cannot load the URDF `{shown}`: {err}"),
-        )
+    // From the file rather than its text, so that errors give `path:line:column`.
+    let model = Model::from_urdf_file(&path, base).map_err(|err| {
+        let msg = match err {
+            ModelError::Io { reason, .. } => format!(
+                "cannot read the URDF `{shown}` (paths are relative to the directory of the crate's Cargo.toml): {reason}"
+            ),
+            err => format!("cannot load the URDF `{shown}`: {err}"),
+        };
+        syn::Error::new(robot.path.span(), msg)
     })?;
     Ok((path, model))
 }

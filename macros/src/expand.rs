@@ -373,10 +373,17 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         });));
     }
     quote!({
-        let mut #p = ::mcmotion::problem::Problem::new(
-            ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
-                .expect(#expect),
-        );
+        let mut #p = ::mcmotion::problem::Problem::new({
+            let mut __motion_model =
+                ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
+                    .expect(#expect);
+            // Read from the embedded text, but from this file: the viewer resolves meshes
+            // against it, as for a model read with `from_urdf_file`.
+            __motion_model.source = ::mcmotion::core::model::Source {
+                path: ::std::option::Option::Some(::std::path::PathBuf::from(#urdf)),
+            };
+            __motion_model
+        });
         #(#body)*
         #p
     })

@@ -13,7 +13,8 @@ pub enum ModelError {
         /// OS error text.
         reason: String,
     },
-    /// The XML is not a URDF (urdf-rs's message).
+    /// The text is not well-formed XML or has no `<robot>` element. The message starts with
+    /// `path:line:column:` (`<string>:line:column:` for [`crate::Model::from_urdf_str`]).
     #[error("malformed URDF: {0}")]
     Syntax(String),
     /// A name that does not exist.
@@ -26,7 +27,8 @@ pub enum ModelError {
         /// The closest existing names.
         near: Vec<String>,
     },
-    /// Something in the URDF is not a valid or supported robot.
+    /// Something in the URDF is not a valid or supported robot. The message starts with
+    /// `path:line:column:` and names the link, joint or element at fault.
     #[error("invalid URDF: {0}")]
     Invalid(String),
 }

@@ -7,25 +7,31 @@
 //!   body it is welded into.
 //! - `<mimic>` is recorded in [`Joint::mimic`] but not enforced: the mimicking joint keeps an
 //!   independent dof, as in Pinocchio's reference data.
-//! - Geometry (`<visual>`, `<collision>`) is kept as [`Shape`]s; mesh files are never opened.
+//! - Geometry (`<visual>`, `<collision>`) is kept as [`crate::model::Shape`]s; mesh files are
+//!   never opened.
+//! - One XML pass (`xml`) keeps the first `<robot>` element as a small tree; `parse` reads
+//!   what the model uses with urdfdom's defaults and ignores the rest; `checks` rejects
+//!   non-finite and absurd numbers; `tree` checks the kinematic tree. Every error names the
+//!   element, link or joint and its `line:column`.
 
 mod checks;
-mod scan;
+mod parse;
 mod tree;
+mod xml;
 
 use crate::model::{
-    BaseKind, Frame, Geometry, Inertia, Joint, JointKind, Mimic, Model, ModelError, Placement,
-    Shape, ShapeRole, Source,
+    BaseKind, Frame, Inertia, Joint, JointKind, Mimic, Model, ModelError, Placement, Source,
 };
 use nalgebra::Vector3;
+use parse::{Kind, Robot, UrdfJoint};
 use std::collections::HashSet;
 use std::path::Path;
 use tree::Tree;
 
 impl Model {
-    /// Reads a URDF file. I/O failures are [`ModelError::Io`], XML/URDF syntax errors
-    /// [`ModelError::Syntax`], and invalid robots [`ModelError::Invalid`] (both prefixed with
-    /// the path).
+    /// Reads a URDF file. I/O failures are [`ModelError::Io`], XML syntax errors
+    /// [`ModelError::Syntax`], and invalid robots [`ModelError::Invalid`]; the message of
+    /// both starts with `path:line:column:` and names the element, link or joint at fault.
     pub fn from_urdf_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, ModelError> {
         let path = path.as_ref();
         let xml = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
@@ -35,87 +41,66 @@ impl Model {
         from_xml(&xml, base, Some(path))
     }
 
-    /// Reads a URDF document from a string (see [`Model::from_urdf_file`]).
+    /// Reads a URDF document from a string (see [`Model::from_urdf_file`]; messages start
+    /// with `<string>:line:column:`).
     pub fn from_urdf_str(xml: &str, base: BaseKind) -> Result<Model, ModelError> {
         from_xml(xml, base, None)
     }
 }
 
-fn invalid(msg: String) -> ModelError {
-    ModelError::Invalid(msg)
+/// A reading failure at a byte offset of the document, before the path and line are known.
+struct Fail {
+    pos: usize,
+    msg: String,
+    /// XML syntax ([`ModelError::Syntax`]) rather than URDF content ([`ModelError::Invalid`]).
+    syntax: bool,
+}
+
+impl Fail {
+    fn invalid(pos: usize, msg: String) -> Fail {
+        Fail {
+            pos,
+            msg,
+            syntax: false,
+        }
+    }
+}
+
+/// `line:column` (both from 1, column in characters) of byte offset `pos` in `text`.
+fn line_col(text: &str, pos: usize) -> String {
+    let mut pos = pos.min(text.len());
+    while !text.is_char_boundary(pos) {
+        pos -= 1;
+    }
+    let before = &text[..pos];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[start..].chars().count() + 1;
+    format!("{line}:{column}")
 }
 
 fn from_xml(xml: &str, base: BaseKind, path: Option<&Path>) -> Result<Model, ModelError> {
-    let at = path.map_or(String::new(), |p| format!("{}: ", p.display()));
-    // urdf-rs reports only the XML library's words (e.g. "No elements found"), so say what
-    // was being read.
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| {
-        ModelError::Syntax(format!("{at}not a well-formed URDF <robot> document: {e}"))
+    let mut shapes = Vec::new();
+    let read = xml::read_robot(xml)
+        .and_then(|root| parse::robot(&root, &mut shapes))
+        .and_then(|robot| build(&robot, base));
+    let mut model = read.map_err(|f| {
+        let at = match path {
+            Some(p) => p.display().to_string(),
+            None => "<string>".to_string(),
+        };
+        let msg = format!("{at}:{}: {}", line_col(xml, f.pos), f.msg);
+        if f.syntax {
+            ModelError::Syntax(msg)
+        } else {
+            ModelError::Invalid(msg)
+        }
     })?;
-    let mut model = build(&robot, &scan::joints_with_limit(xml), base).map_err(|e| match e {
-        ModelError::Invalid(msg) => ModelError::Invalid(format!("{at}{msg}")),
-        e => e,
-    })?;
-    model.shapes = shapes(&robot)?;
+    model.shapes = shapes;
     model.source = Source {
         path: path.map(Path::to_path_buf),
     };
     Ok(model)
-}
-
-/// Every `<visual>` and `<collision>` of every link, materials resolved by name.
-fn shapes(robot: &urdf_rs::Robot) -> Result<Vec<Shape>, ModelError> {
-    let rgba = |c: &urdf_rs::Color| c.rgba.0;
-    let named: std::collections::HashMap<&str, [f64; 4]> = robot
-        .materials
-        .iter()
-        .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(c))))
-        .collect();
-    let geometry = |g: &urdf_rs::Geometry| match g {
-        urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
-        urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
-            radius: *radius,
-            length: *length,
-        },
-        urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
-            radius: *radius,
-            length: *length,
-        },
-        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
-        urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
-            filename: filename.clone(),
-            scale: scale.map_or([1.0; 3], |s| s.0),
-        },
-    };
-    let mut out = Vec::new();
-    for link in &robot.links {
-        let what = format!("link `{}` visual", link.name);
-        for v in &link.visual {
-            out.push(Shape {
-                link: link.name.clone(),
-                role: ShapeRole::Visual,
-                origin: checks::origin(&what, &v.origin)?,
-                geometry: geometry(&v.geometry),
-                rgba: v.material.as_ref().and_then(|m| {
-                    m.color
-                        .as_ref()
-                        .map(rgba)
-                        .or_else(|| named.get(m.name.as_str()).copied())
-                }),
-            });
-        }
-        let what = format!("link `{}` collision", link.name);
-        for c in &link.collision {
-            out.push(Shape {
-                link: link.name.clone(),
-                role: ShapeRole::Collision,
-                origin: checks::origin(&what, &c.origin)?,
-                geometry: geometry(&c.geometry),
-                rgba: None,
-            });
-        }
-    }
-    Ok(out)
 }
 
 /// Where the tree walk goes next.
@@ -126,17 +111,8 @@ enum Visit {
     Joint(usize, usize, Placement),
 }
 
-fn build(
-    robot: &urdf_rs::Robot,
-    has_limit: &HashSet<String>,
-    base: BaseKind,
-) -> Result<Model, ModelError> {
+fn build(robot: &Robot, base: BaseKind) -> Result<Model, Fail> {
     let tree = Tree::new(robot)?;
-    let link_inertia = robot
-        .links
-        .iter()
-        .map(checks::link_inertia)
-        .collect::<Result<Vec<_>, _>>()?;
     let joint_names: HashSet<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
 
     let mut joints: Vec<Joint> = Vec::new();
@@ -153,17 +129,14 @@ fn build(
                     placement: x,
                     is_link: true,
                 });
-                body_inertia[body] = merge(&body_inertia[body], &x, &link_inertia[l]);
+                body_inertia[body] = merge(&body_inertia[body], &x, &robot.links[l].inertia);
                 for &j in tree.children[l].iter().rev() {
                     stack.push(Visit::Joint(j, body, x));
                 }
             }
             Visit::Joint(j, parent_body, x_parent) => {
                 let uj = &robot.joints[j];
-                let x = x_parent.compose(&checks::origin(
-                    &format!("joint `{}`", uj.name),
-                    &uj.origin,
-                )?);
+                let x = x_parent.compose(&uj.origin);
                 let child = tree.ends[j].1;
                 let Some(kind) = joint_kind(uj)? else {
                     frames.push(Frame {
@@ -175,7 +148,8 @@ fn build(
                     stack.push(Visit::Link(child, parent_body, x));
                     continue;
                 };
-                let continuous = uj.joint_type == urdf_rs::JointType::Continuous;
+                let what = format!("joint `{}`", uj.name);
+                let continuous = uj.kind == Kind::Continuous;
                 let body = joints.len() + 1;
                 joints.push(Joint {
                     name: uj.name.clone(),
@@ -183,7 +157,7 @@ fn build(
                     parent: parent_body,
                     placement: x,
                     idx_v: base.ndof() + joints.len(),
-                    limits: checks::limits(uj, has_limit.contains(&uj.name), continuous)?,
+                    limits: checks::limits(&what, uj.pos, uj.limit.as_ref(), continuous)?,
                     inertia: Inertia::zero(),
                     child_link: robot.links[child].name.clone(),
                     mimic: mimic(uj, &joint_names)?,
@@ -229,44 +203,39 @@ fn merge(body: &Inertia, x: &Placement, link: &Inertia) -> Inertia {
 }
 
 /// The motion of a URDF joint; `None` for a fixed joint.
-fn joint_kind(joint: &urdf_rs::Joint) -> Result<Option<JointKind>, ModelError> {
-    use urdf_rs::JointType as T;
-    Ok(Some(match joint.joint_type {
-        T::Fixed => return Ok(None),
-        T::Revolute => JointKind::Revolute {
-            axis: checks::axis(joint)?,
+fn joint_kind(joint: &UrdfJoint) -> Result<Option<JointKind>, Fail> {
+    let what = format!("joint `{}`", joint.name);
+    let axis = || checks::axis(&what, joint.axis.0, joint.axis.1);
+    Ok(Some(match joint.kind {
+        Kind::Fixed => return Ok(None),
+        Kind::Revolute => JointKind::Revolute {
+            axis: axis()?,
             continuous: false,
         },
-        T::Continuous => JointKind::Revolute {
-            axis: checks::axis(joint)?,
+        Kind::Continuous => JointKind::Revolute {
+            axis: axis()?,
             continuous: true,
         },
-        T::Prismatic => JointKind::Prismatic {
-            axis: checks::axis(joint)?,
-        },
-        ref t @ (T::Floating | T::Planar | T::Spherical) => {
-            return Err(invalid(format!(
-                "joint `{}`: type {t:?} is not supported (only revolute, continuous, prismatic \
-                 and fixed joints)",
-                joint.name
-            )))
-        }
+        Kind::Prismatic => JointKind::Prismatic { axis: axis()? },
     }))
 }
 
-fn mimic(joint: &urdf_rs::Joint, names: &HashSet<&str>) -> Result<Option<Mimic>, ModelError> {
+fn mimic(joint: &UrdfJoint, names: &HashSet<&str>) -> Result<Option<Mimic>, Fail> {
     let Some(m) = &joint.mimic else {
         return Ok(None);
     };
     if !names.contains(m.joint.as_str()) {
-        return Err(invalid(format!(
-            "joint `{}`: mimics joint `{}`, which does not exist",
-            joint.name, m.joint
-        )));
+        return Err(Fail::invalid(
+            m.pos,
+            format!(
+                "joint `{}`: mimics joint `{}`, which does not exist",
+                joint.name, m.joint
+            ),
+        ));
     }
     Ok(Some(Mimic {
         joint: m.joint.clone(),
-        multiplier: m.multiplier.unwrap_or(1.0),
-        offset: m.offset.unwrap_or(0.0),
+        multiplier: m.multiplier,
+        offset: m.offset,
     }))
 }

@@ -1,10 +1,10 @@
 //! The URDF's kinematic tree: names resolved to indices, and every way it can fail to be a tree.
 
-use super::invalid;
-use crate::model::ModelError;
+use super::parse::{LinkRef, Robot};
+use super::Fail;
 use std::collections::HashMap;
 
-/// Links and joints of a URDF as an index tree (indices into `robot.links` / `robot.joints`).
+/// Links and joints of a URDF as an index tree (indices into [`Robot::links`] / [`Robot::joints`]).
 pub(super) struct Tree {
     /// The one link without a parent joint.
     pub root: usize,
@@ -16,31 +16,43 @@ pub(super) struct Tree {
 
 impl Tree {
     /// Resolves names and checks that the links and joints form exactly one tree.
-    pub fn new(robot: &urdf_rs::Robot) -> Result<Tree, ModelError> {
-        let links = unique_names("link", robot.links.iter().map(|l| l.name.as_str()))?;
-        unique_names("joint", robot.joints.iter().map(|j| j.name.as_str()))?;
+    pub fn new(robot: &Robot) -> Result<Tree, Fail> {
+        let links = unique_names("link", robot.links.iter().map(|l| (l.name.as_str(), l.pos)))?;
+        unique_names(
+            "joint",
+            robot.joints.iter().map(|j| (j.name.as_str(), j.pos)),
+        )?;
         if robot.links.is_empty() {
-            return Err(invalid("the robot has no links".to_string()));
+            return Err(Fail::invalid(
+                robot.pos,
+                "the robot has no links".to_string(),
+            ));
         }
-        let find = |joint: &urdf_rs::Joint, role: &str, link: &str| {
-            links.get(link).copied().ok_or_else(|| {
-                invalid(format!(
-                    "joint `{}`: {role} link `{link}` does not exist",
-                    joint.name
-                ))
+        let find = |joint: &str, role: &str, link: &LinkRef| {
+            links.get(link.link.as_str()).copied().ok_or_else(|| {
+                Fail::invalid(
+                    link.pos,
+                    format!(
+                        "joint `{joint}`: {role} link `{}` does not exist",
+                        link.link
+                    ),
+                )
             })
         };
         let mut ends = Vec::with_capacity(robot.joints.len());
         let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
         let mut children = vec![Vec::new(); robot.links.len()];
         for (j, joint) in robot.joints.iter().enumerate() {
-            let parent = find(joint, "parent", &joint.parent.link)?;
-            let child = find(joint, "child", &joint.child.link)?;
+            let parent = find(&joint.name, "parent", &joint.parent)?;
+            let child = find(&joint.name, "child", &joint.child)?;
             if let Some(other) = parent_joint[child] {
-                return Err(invalid(format!(
-                    "link `{}` has two parent joints: `{}` and `{}`",
-                    robot.links[child].name, robot.joints[other].name, joint.name
-                )));
+                return Err(Fail::invalid(
+                    joint.child.pos,
+                    format!(
+                        "link `{}` has two parent joints: `{}` and `{}`",
+                        robot.links[child].name, robot.joints[other].name, joint.name
+                    ),
+                ));
             }
             parent_joint[child] = Some(j);
             children[parent].push(j);
@@ -52,21 +64,25 @@ impl Tree {
         let root = match roots[..] {
             [root] => root,
             [] => {
-                return Err(invalid(format!(
-                    "no root link (every link is some joint's child): {}",
-                    cycle(robot, &parent_joint, &ends, 0)
-                )))
+                let (pos, text) = cycle(robot, &parent_joint, &ends, 0);
+                return Err(Fail::invalid(
+                    pos,
+                    format!("no root link (every link is some joint's child): {text}"),
+                ));
             }
             _ => {
                 let names: Vec<String> = roots
                     .iter()
                     .map(|&l| format!("`{}`", robot.links[l].name))
                     .collect();
-                return Err(invalid(format!(
-                    "{} root links (links without a parent joint), expected one: {}",
-                    roots.len(),
-                    names.join(", ")
-                )));
+                return Err(Fail::invalid(
+                    robot.links[roots[1]].pos,
+                    format!(
+                        "{} root links (links without a parent joint), expected one: {}",
+                        roots.len(),
+                        names.join(", ")
+                    ),
+                ));
             }
         };
         // With one root and at most one parent per link, a link the root cannot reach lies
@@ -78,11 +94,14 @@ impl Tree {
             stack.extend(children[l].iter().map(|&j| ends[j].1));
         }
         if let Some(lost) = reached.iter().position(|r| !r) {
-            return Err(invalid(format!(
-                "{}, not connected to root link `{}`",
-                cycle(robot, &parent_joint, &ends, lost),
-                robot.links[root].name
-            )));
+            let (pos, text) = cycle(robot, &parent_joint, &ends, lost);
+            return Err(Fail::invalid(
+                pos,
+                format!(
+                    "{text}, not connected to root link `{}`",
+                    robot.links[root].name
+                ),
+            ));
         }
         Ok(Tree {
             root,
@@ -92,27 +111,31 @@ impl Tree {
     }
 }
 
+/// Name -> index; a repeated name is an error at its second occurrence.
 fn unique_names<'a>(
     what: &str,
-    names: impl Iterator<Item = &'a str>,
-) -> Result<HashMap<&'a str, usize>, ModelError> {
+    names: impl Iterator<Item = (&'a str, usize)>,
+) -> Result<HashMap<&'a str, usize>, Fail> {
     let mut map = HashMap::new();
-    for (i, name) in names.enumerate() {
+    for (i, (name, pos)) in names.enumerate() {
         if map.insert(name, i).is_some() {
-            return Err(invalid(format!("duplicate {what} name `{name}`")));
+            return Err(Fail::invalid(
+                pos,
+                format!("duplicate {what} name `{name}`"),
+            ));
         }
     }
     Ok(map)
 }
 
 /// Describes the cycle reached by walking up parent joints from `start` (every link on the way
-/// must have a parent joint).
+/// must have a parent joint), and gives the offset of one of its joints.
 fn cycle(
-    robot: &urdf_rs::Robot,
+    robot: &Robot,
     parent_joint: &[Option<usize>],
     ends: &[(usize, usize)],
     start: usize,
-) -> String {
+) -> (usize, String) {
     let mut seen = vec![false; parent_joint.len()];
     let mut l = start;
     while !seen[l] {
@@ -121,6 +144,7 @@ fn cycle(
     }
     // `l` is on the cycle: walk it once more to name it.
     let first = l;
+    let pos = parent_joint[l].map_or(robot.pos, |j| robot.joints[j].pos);
     let mut text = format!("kinematic cycle: link `{}`", robot.links[l].name);
     while let Some(j) = parent_joint[l] {
         l = ends[j].0;
@@ -132,5 +156,5 @@ fn cycle(
             break;
         }
     }
-    text
+    (pos, text)
 }
