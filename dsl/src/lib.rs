@@ -20,6 +20,7 @@ pub mod nlp;
 pub mod output;
 pub mod problem;
 pub mod report;
+pub mod solution_table;
 pub mod solve;
 pub mod solver;
 pub mod summary;

@@ -117,8 +117,7 @@ fn four_plots_are_written() {
 /// A made-up motion of hrp2c (30 joints, box and cylinder visuals): every joint swings and
 /// its torque follows as a fraction of its limit. No solve.
 fn hrp2c_record() -> (MotionRecord, Model) {
-    use mcmotion::output::{PhaseRecord, SampleRecord, SurfaceRecord};
-    use mcmotion::verify::VerifierReport;
+    use mcmotion::output::SurfaceRecord;
     let path = common::data().join("../../examples/robots/hrp2c.urdf");
     let model = Model::from_urdf_file(path, mcmotion_core::BaseKind::FreeFlyer).unwrap();
     let nv = model.nv();
@@ -133,58 +132,19 @@ fn hrp2c_record() -> (MotionRecord, Model) {
                 q[j.idx_v] = 0.3 * w;
                 tau[j.idx_v] = w * (0.2 + 0.03 * k as f64) * j.limits.effort_limit().unwrap_or(1.0);
             }
-            SampleRecord {
-                t,
-                phase: 0,
-                qd: vec![0.0; nv],
-                qdd: vec![0.0; nv],
-                q,
-                tau,
+            mcmotion::output::SampleRecord {
                 d2: Some([0.0, 0.0, 0.0, 0.0, 0.0, model.total_mass() * 9.81]),
-                forces: vec![],
+                ..common::still_sample(t, q, tau)
             }
         })
         .collect();
-    let rec = MotionRecord {
-        name: "hrp2c_wave".into(),
-        robot: model.name.clone(),
-        dof_names: model.dof_names(),
-        status: "synthetic".into(),
-        iterations: 0,
-        solve_time: 0.0,
-        timing: Default::default(),
-        objective: 0.0,
-        variables: 0,
-        constraints: 0,
-        jacobian_nonzeros: 0,
-        intervals: 1,
-        enclosure: String::new(),
-        phases: vec![PhaseRecord {
-            name: "wave".into(),
-            start: 0.0,
-            duration: 1.0,
-            intervals: 1,
-            contacts: vec![],
-        }],
-        contacts: vec![],
-        surfaces: vec![SurfaceRecord {
-            name: "block".into(),
-            translation: [0.4, 0.0, 0.3],
-            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-            extent: Some([0.3, 0.6, 0.3]),
-        }],
-        floating: vec![],
-        verifier: VerifierReport {
-            samples_per_interval: 0,
-            families: vec![],
-            drift: vec![],
-            balance_residual: 0.0,
-            cost: 0.0,
-        },
-        worst_rows: vec![],
-        samples,
-        x: vec![],
-    };
+    let mut rec = common::synthetic_record(&model, "hrp2c_wave", samples);
+    rec.surfaces = vec![SurfaceRecord {
+        name: "block".into(),
+        translation: [0.4, 0.0, 0.3],
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        extent: Some([0.3, 0.6, 0.3]),
+    }];
     (rec, model)
 }
 
@@ -212,7 +172,8 @@ fn torque_plot_of_thirty_joints_has_thirty_curves() {
         });
     let paths = write_plots(&dir, &rec, &model, None).unwrap();
     assert_eq!(paths.len(), 4);
-    mcmotion::report::write_viewer(&dir.join("viewer.html"), &rec, &model).unwrap();
+    let none = mcmotion::report::MeshSearch::new(Vec::new());
+    mcmotion::report::write_viewer(&dir.join("viewer.html"), &rec, &model, &none).unwrap();
     let shapes = mcmotion::report::viewer::visual_shapes(&model);
     assert!(shapes.iter().any(|s| s.kind == "cylinder"));
     if std::env::var_os("MCMOTION_REPORT_DIR").is_none() {

@@ -2,6 +2,9 @@
 //! own status element (read from the dumped DOM) counts the frames it drew and the samples
 //! it knows, and a screenshot of it is a real picture.
 //!
+//! The mesh robot (`dsl/tests/data/mesh_robot/`) is drawn from its STL and OBJ meshes: the
+//! page reports the mesh faces it drew.
+//!
 //! Needs Chromium (`chromium`, or `chromium-browser` / `google-chrome` on PATH, or the path
 //! in `CHROMIUM`): when it is missing the test fails under `CI=true` and is skipped (with a
 //! notice) otherwise. `MCMOTION_REPORT_DIR` keeps the page and screenshot there.
@@ -11,6 +14,7 @@ mod common;
 use mcmotion::output::{record, MotionRecord};
 use mcmotion::problem::{Duration, Phase};
 use mcmotion::report::viewer::{visual_shapes, write_viewer};
+use mcmotion::report::MeshSearch;
 use mcmotion::solve::{default_solver, solve, SolveSettings};
 use mcmotion_core::Model;
 use std::path::{Path, PathBuf};
@@ -124,6 +128,74 @@ fn attr<'a>(attrs: &'a [(String, String)], name: &str) -> Option<&'a str> {
         .map(|(_, v)| v.as_str())
 }
 
+/// Chromium, or `None` (with a notice) when it is missing outside CI.
+fn chromium_or_skip() -> Option<PathBuf> {
+    let exe = chromium();
+    if exe.is_none() {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("chromium is not installed (apt-get install -y chromium)");
+        }
+        eprintln!("NOTICE: chromium not found; skipping the viewer rendering check");
+    }
+    exe
+}
+
+/// The status attributes of `page` after Chromium ran it, checked free of script errors.
+fn rendered_status(exe: &Path, page: &Path, dir: &Path) -> Vec<(String, String)> {
+    let dom = run_chromium(
+        exe,
+        page,
+        &dir.join("profile-dom"),
+        &["--dump-dom".to_string()],
+    );
+    let attrs = status_attributes(&dom);
+    assert_eq!(attr(&attrs, "data-error"), None, "script error: {attrs:?}");
+    attrs
+}
+
+fn num_attr(attrs: &[(String, String)], name: &str) -> usize {
+    attr(attrs, name)
+        .unwrap_or_else(|| panic!("status lacks {name}: {attrs:?}"))
+        .parse()
+        .unwrap()
+}
+
+fn scratch(tag: &str) -> (PathBuf, bool) {
+    match std::env::var_os("MCMOTION_REPORT_DIR") {
+        Some(d) => (PathBuf::from(d).join(tag), true),
+        None => (
+            std::env::temp_dir().join(format!("mcmotion_report_{tag}_{}", std::process::id())),
+            false,
+        ),
+    }
+}
+
+#[test]
+fn viewer_draws_the_mesh_robot_in_chromium() {
+    let model = common::mesh_robot();
+    let rec = common::swing_record(&model, 41);
+    let (dir, keep) = scratch("mesh_viewer");
+    let page = dir.join("viewer.html");
+    let search = MeshSearch::new(vec![common::mesh_robot_dir().join("share")]);
+    let warnings = write_viewer(&page, &rec, &model, &search).expect("viewer written");
+    assert_eq!(
+        warnings.len(),
+        1,
+        "only the ghost mesh is missing: {warnings:?}"
+    );
+    let Some(exe) = chromium_or_skip() else {
+        return;
+    };
+    let attrs = rendered_status(&exe, &page.canonicalize().unwrap(), &dir);
+    // Box 12 + cylinder 96 + cylinder 64 + OBJ box 12, none culled.
+    assert_eq!(num_attr(&attrs, "data-mesh-faces"), 184, "{attrs:?}");
+    assert!(num_attr(&attrs, "data-frames-rendered") > 1, "{attrs:?}");
+    assert_eq!(num_attr(&attrs, "data-samples"), 41, "{attrs:?}");
+    if !keep {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
 #[test]
 fn viewer_renders_the_motion_in_chromium() {
     let (rec, model) = motion();
@@ -132,7 +204,9 @@ fn viewer_renders_the_motion_in_chromium() {
         std::env::temp_dir().join(format!("mcmotion_report_viewer_{}", std::process::id()))
     });
     let page = dir.join("viewer.html");
-    write_viewer(&page, &rec, &model).expect("viewer written");
+    let warnings =
+        write_viewer(&page, &rec, &model, &MeshSearch::new(Vec::new())).expect("viewer written");
+    assert!(warnings.is_empty(), "{warnings:?}");
     let html = std::fs::read_to_string(&page).unwrap();
     // Self-contained: no external resource.
     for bad in ["<script src", "<link", "http://", "https://", "@import"] {
@@ -145,29 +219,14 @@ fn viewer_renders_the_motion_in_chromium() {
     let links = model.frames.iter().filter(|f| f.is_link).count();
     assert_eq!(visual_shapes(&model).len(), links);
 
-    let Some(exe) = chromium() else {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("chromium is not installed (apt-get install -y chromium)");
-        }
-        eprintln!("NOTICE: chromium not found; skipping the viewer rendering check");
+    let Some(exe) = chromium_or_skip() else {
         return;
     };
     let page = page.canonicalize().unwrap();
 
-    let dom = run_chromium(
-        &exe,
-        &page,
-        &dir.join("profile-dom"),
-        &["--dump-dom".to_string()],
-    );
-    let attrs = status_attributes(&dom);
-    assert_eq!(attr(&attrs, "data-error"), None, "script error: {attrs:?}");
-    let num = |name: &str| -> usize {
-        attr(&attrs, name)
-            .unwrap_or_else(|| panic!("status lacks {name}: {attrs:?}"))
-            .parse()
-            .unwrap()
-    };
+    let attrs = rendered_status(&exe, &page, &dir);
+    let num = |name: &str| num_attr(&attrs, name);
+    assert_eq!(num("data-mesh-faces"), 0, "the biped has no meshes");
     assert_eq!(num("data-samples"), rec.samples.len(), "{attrs:?}");
     assert!(num("data-frames-rendered") > 1, "{attrs:?}");
     assert!(

@@ -7,9 +7,8 @@ mod specs;
 pub use specs::*;
 
 use mcmotion::enclosure::Enclosure;
-use mcmotion::output::{write_results, MotionRecord};
+use mcmotion::output::{MotionRecord, OutputDir};
 use mcmotion::problem::Problem;
-use mcmotion::report;
 use mcmotion::solve::{default_solver, solve, with_stall_stop, Solution, SolveSettings};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::{BaseKind, Model};
@@ -146,9 +145,17 @@ pub fn settings(args: &Args) -> SolveSettings {
     }
 }
 
-/// Solves with progress lines (unless `--quiet`), prints the result table, writes
-/// `out/<name>/`, and returns the solution with its sampled record.
+/// Checks that `out/<name>/` can be written, solves with progress lines (unless `--quiet`),
+/// prints the result table, writes `out/<name>/`, and returns the solution with its sampled
+/// record.
 pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
+    let out = match OutputDir::prepare(root().join("out").join(name)) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            std::process::exit(3);
+        }
+    };
     let settings = settings(args);
     let mut p = p.clone();
     if let Some(n) = args.lbfgs_first {
@@ -179,29 +186,22 @@ pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
             std::process::exit(2);
         }
     };
-    print_table(name, &sol);
-    let dir = root().join("out").join(name);
-    let rec = match write_all(&dir, &sol) {
-        Ok(r) => r,
+    println!("\n{}", sol.table(name));
+    let written = match out.write(&sol) {
+        Ok(w) => w,
         Err(e) => {
             eprintln!("{name}: {e}");
             std::process::exit(3);
         }
     };
+    for w in &written.warnings {
+        eprintln!("{name}: {w}");
+    }
     println!(
         "results written to {} (motion.json, trajectory.csv, *.svg, viewer.html)",
-        display(&dir)
+        display(out.path())
     );
-    (sol, rec)
-}
-
-/// `motion.json`, `trajectory.csv`, the four plots and `viewer.html`.
-fn write_all(dir: &Path, sol: &Solution) -> Result<MotionRecord, mcmotion::problem::ProblemError> {
-    let rec = write_results(dir, sol, 0.01)?;
-    let r = &sol.transcription.resolved;
-    report::write_plots(dir, &rec, &r.model, report::fz_bounds(r))?;
-    report::write_viewer(&dir.join("viewer.html"), &rec, &r.model)?;
-    Ok(rec)
+    (sol, written.record)
 }
 
 /// Smallest and largest D2 F_z over the record's samples, in percent of the weight m g.
@@ -220,68 +220,4 @@ fn display(p: &Path) -> String {
         .unwrap_or_else(|_| p.to_path_buf())
         .display()
         .to_string()
-}
-
-/// The result table every example prints.
-pub fn print_table(name: &str, sol: &Solution) {
-    let t = &sol.transcription;
-    println!("\n== {name} ==");
-    println!(
-        "variables {}  constraints {}  jacobian non-zeros {}  intervals {}",
-        t.layout.n,
-        t.plan.m,
-        t.plan.nnz,
-        t.plan.intervals.len()
-    );
-    println!(
-        "ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}",
-        sol.status, sol.iterations, sol.solve_time, sol.objective
-    );
-    let tm = &sol.timing;
-    let (si, sa, sh, sp) = tm.shares();
-    println!(
-        "time: interval jets {:.1} s ({si:.0}%), jacobian assembly {:.1} s ({sa:.0}%), hessian {:.1} s ({sh:.0}%), ipopt {:.1} s ({sp:.0}%); {} value, {} derivative and {} hessian evaluations",
-        tm.callbacks.intervals,
-        tm.callbacks.assembly,
-        tm.callbacks.hessian,
-        tm.ipopt,
-        tm.callbacks.value_evaluations,
-        tm.callbacks.derivative_evaluations,
-        tm.callbacks.hessian_evaluations
-    );
-    for (j, ph) in sol.trajectory.phases.iter().enumerate() {
-        println!(
-            "phase {:10} starts {:6.3} s  lasts {:6.3} s",
-            t.resolved.phases[j].name, ph.start, ph.duration
-        );
-    }
-    for f in &sol.floating {
-        println!(
-            "floating {} {} = {:.4} (bounds {} .. {})",
-            f.contact, f.component, f.value, f.lower, f.upper
-        );
-    }
-    println!(
-        "verifier ({} samples per interval): worst violation per family (<= 0 holds):",
-        sol.report.samples_per_interval
-    );
-    for f in &sol.report.families {
-        let at =
-            f.at.as_ref()
-                .map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item))
-                .unwrap_or_default();
-        println!("  {:24} {:>12.3e}{at}", f.family, f.worst);
-    }
-    for d in &sol.report.drift {
-        println!(
-            "  drift {:10} in {:10} {:8.3} mm",
-            d.contact, d.phase, d.max_mm
-        );
-    }
-    if !sol.worst_rows.is_empty() {
-        println!("worst violated rows at the returned point:");
-        for v in &sol.worst_rows {
-            println!("  {:.3e}  {}", v.amount, v.what);
-        }
-    }
 }

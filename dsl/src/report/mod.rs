@@ -1,9 +1,14 @@
 //! Results a person can look at: SVG plots of forces, torques and friction over time
-//! ([`plots`]) and a self-contained HTML page that plays the motion in 3D ([`viewer`]).
+//! ([`plots`]) and a self-contained HTML page that plays the motion in 3D ([`viewer`]), with
+//! the robot's STL/OBJ meshes ([`mesh`], found by [`mesh_search`]).
 
+pub mod mesh;
+pub mod mesh_search;
+mod mesh_visuals;
 pub mod plots;
 pub mod viewer;
 
+pub use mesh_search::MeshSearch;
 pub use plots::write_plots;
 pub use viewer::write_viewer;
 

@@ -7,9 +7,11 @@
 //! body with the body's pose.
 //!
 //! What is drawn:
-//! - each link's URDF visual primitives (box, cylinder, sphere, capsule) with their
-//!   material colour; a body none of whose links has a primitive (meshes are not loaded)
-//!   is drawn as a rod from its parent body's origin to its own;
+//! - each link's URDF visual primitives (box, cylinder, sphere, capsule) and meshes (STL or
+//!   OBJ, found and decimated as [`super::mesh_search`] and [`super::mesh`] say) with their
+//!   material colour; a mesh that cannot be found or read is skipped with a warning, and a
+//!   body left without any drawable is drawn as a rod from its parent body's origin to its
+//!   own;
 //! - each environment surface with an extent as a box of that size below its frame
 //!   (centred in x and y), and the others as a grid patch in their plane;
 //! - every contact point (grey while its contact is inactive), and the force at each
@@ -19,12 +21,15 @@
 //! choice, orbit (drag), zoom (wheel) and a reset button. It reports in
 //! `<div id="status">`: `data-samples` (number of samples in the motion),
 //! `data-frames-rendered`, `data-sample` (last sample drawn) with its `data-time`,
-//! `data-samples-shown` (distinct samples drawn so far) and `data-error` (a script error,
-//! if any).
+//! `data-samples-shown` (distinct samples drawn so far), `data-mesh-faces` (mesh triangles
+//! in the last frame drawn) and `data-error` (a script error, if any).
 //!
 //! Limits: faces are depth-sorted as wholes (painter's algorithm) and the environment is
 //! drawn before the robot, so a robot part behind a box can show through it.
 
+pub use super::mesh_visuals::{visual_meshes, MeshShape, VisualMeshes};
+
+use super::mesh_search::MeshSearch;
 use crate::output::{write_atomic, MotionRecord};
 use crate::problem::ProblemError;
 use mcmotion_core::dynamics::forward_kinematics;
@@ -86,7 +91,8 @@ struct Scene {
     /// Per sample, per body: 9 rotation entries (row-major) then 3 translation entries.
     poses: Vec<Vec<f64>>,
     shapes: Vec<Shape>,
-    /// `[body, parent body]` rods for bodies without primitives.
+    meshes: Vec<MeshShape>,
+    /// `[body, parent body]` rods for bodies without primitives or meshes.
     rods: Vec<[usize; 2]>,
     surfaces: Vec<SurfaceView>,
     contacts: Vec<String>,
@@ -99,7 +105,7 @@ struct Scene {
     bounds: [[f64; 3]; 2],
 }
 
-fn round(v: f64) -> f64 {
+pub(super) fn round(v: f64) -> f64 {
     if v.is_finite() {
         (v * 1e4).round() / 1e4
     } else {
@@ -107,11 +113,11 @@ fn round(v: f64) -> f64 {
     }
 }
 
-fn rot9(r: &Matrix3<f64>) -> [f64; 9] {
+pub(super) fn rot9(r: &Matrix3<f64>) -> [f64; 9] {
     std::array::from_fn(|k| round(r[(k / 3, k % 3)]))
 }
 
-fn arr3(v: &Vector3<f64>) -> [f64; 3] {
+pub(super) fn arr3(v: &Vector3<f64>) -> [f64; 3] {
     [round(v.x), round(v.y), round(v.z)]
 }
 
@@ -122,8 +128,8 @@ const COLOURS: [[f64; 3]; 4] = [
     [0.72, 0.55, 0.62],
 ];
 
-/// The model's visual primitives, each placed in its body's frame. Shapes on links the model
-/// does not know (none normally) and mesh visuals are skipped.
+/// The model's visual primitives, each placed in its body's frame (meshes: see
+/// [`visual_meshes`]). Shapes on links the model does not know (none normally) are skipped.
 pub fn visual_shapes(model: &Model) -> Vec<Shape> {
     let mut out = Vec::new();
     for v in model.shapes.iter().filter(|s| s.role == ShapeRole::Visual) {
@@ -138,10 +144,7 @@ pub fn visual_shapes(model: &Model) -> Vec<Shape> {
             Geometry::Mesh { .. } => continue,
         };
         let local = frame.placement.compose(&v.origin);
-        let colour = v
-            .rgba
-            .map(|c| [c[0], c[1], c[2]])
-            .unwrap_or(COLOURS[frame.body % COLOURS.len()]);
+        let colour = colour_of(v.rgba, frame.body);
         out.push(Shape {
             body: frame.body,
             link: v.link.clone(),
@@ -155,7 +158,17 @@ pub fn visual_shapes(model: &Model) -> Vec<Shape> {
     out
 }
 
-fn scene(rec: &MotionRecord, model: &Model, shapes: Vec<Shape>) -> Result<Scene, ProblemError> {
+pub(super) fn colour_of(rgba: Option<[f64; 4]>, body: usize) -> [f64; 3] {
+    rgba.map(|c| [c[0], c[1], c[2]])
+        .unwrap_or(COLOURS[body % COLOURS.len()])
+}
+
+fn scene(
+    rec: &MotionRecord,
+    model: &Model,
+    shapes: Vec<Shape>,
+    meshes: Vec<MeshShape>,
+) -> Result<Scene, ProblemError> {
     let nb = model.nbodies();
     let mut poses = Vec::with_capacity(rec.samples.len());
     let mut points = Vec::with_capacity(rec.samples.len());
@@ -214,8 +227,12 @@ fn scene(rec: &MotionRecord, model: &Model, shapes: Vec<Shape>) -> Result<Scene,
         (lo, hi) = ([-0.5; 3], [0.5; 3]);
     }
     let mut with_shape = vec![false; nb];
-    for s in &shapes {
-        with_shape[s.body] = true;
+    for b in shapes
+        .iter()
+        .map(|s| s.body)
+        .chain(meshes.iter().map(|m| m.body))
+    {
+        with_shape[b] = true;
     }
     let rods = (1..nb)
         .filter(|&b| !with_shape[b])
@@ -241,6 +258,7 @@ fn scene(rec: &MotionRecord, model: &Model, shapes: Vec<Shape>) -> Result<Scene,
             .collect(),
         poses,
         shapes,
+        meshes,
         rods,
         surfaces: rec
             .surfaces
@@ -266,21 +284,45 @@ fn escape_html(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The viewer page for `rec`, drawing the model's visual primitives (see [`visual_shapes`]).
-pub fn viewer_html(rec: &MotionRecord, model: &Model) -> Result<String, ProblemError> {
-    let scene = scene(rec, model, visual_shapes(model))?;
+/// A viewer page and what it had to leave out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewerPage {
+    /// The self-contained HTML.
+    pub html: String,
+    /// Meshes skipped (see [`VisualMeshes::warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// The viewer page for `rec`, drawing the model's visual primitives (see [`visual_shapes`])
+/// and meshes (see [`visual_meshes`]).
+pub fn viewer_page(
+    rec: &MotionRecord,
+    model: &Model,
+    search: &MeshSearch,
+) -> Result<ViewerPage, ProblemError> {
+    let meshes = visual_meshes(model, search);
+    let scene = scene(rec, model, visual_shapes(model), meshes.meshes)?;
     let json =
         serde_json::to_string(&scene).map_err(|e| ProblemError::Invalid(format!("viewer: {e}")))?;
     // Inside <script>, "</" could close the element.
     let json = json.replace("</", "<\\/");
     let title = escape_html(&format!("{} ({})", rec.name, rec.robot));
-    Ok(TEMPLATE
-        .replace(TITLE_MARK, &title)
-        .replacen(DATA_MARK, &json, 1))
+    Ok(ViewerPage {
+        html: TEMPLATE
+            .replace(TITLE_MARK, &title)
+            .replacen(DATA_MARK, &json, 1),
+        warnings: meshes.warnings,
+    })
 }
 
-/// Writes `viewer.html` for `rec` to `path` (atomically).
-pub fn write_viewer(path: &Path, rec: &MotionRecord, model: &Model) -> Result<(), ProblemError> {
-    let html = viewer_html(rec, model)?;
-    write_atomic(path, html.as_bytes())
+/// Writes `viewer.html` for `rec` to `path` (atomically); returns the mesh warnings.
+pub fn write_viewer(
+    path: &Path,
+    rec: &MotionRecord,
+    model: &Model,
+    search: &MeshSearch,
+) -> Result<Vec<String>, ProblemError> {
+    let page = viewer_page(rec, model, search)?;
+    write_atomic(path, page.html.as_bytes())?;
+    Ok(page.warnings)
 }

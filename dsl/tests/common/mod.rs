@@ -222,3 +222,93 @@ pub fn perturbed(x: &[f64], seed: u64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// `dsl/tests/data/mesh_robot/`: a 4-joint arm whose visuals are all meshes.
+pub fn mesh_robot_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mesh_robot")
+}
+
+/// The mesh robot (fixed base).
+pub fn mesh_robot() -> Model {
+    Model::from_urdf_file(
+        mesh_robot_dir().join("mesh_robot_description/urdf/mesh_robot.urdf"),
+        BaseKind::Fixed,
+    )
+    .unwrap()
+}
+
+/// A motion record of `model` swinging every joint through `samples` samples over 1 s,
+/// without contacts or forces (for the viewer; no solve needed).
+pub fn swing_record(model: &Model, samples: usize) -> mcmotion::output::MotionRecord {
+    let nv = model.nv();
+    let samples = (0..samples)
+        .map(|i| {
+            let t = i as f64 / (samples.max(2) - 1) as f64;
+            let q = (0..nv)
+                .map(|k| 0.6 * (std::f64::consts::TAU * t + k as f64).sin())
+                .collect();
+            still_sample(t, q, vec![0.0; nv])
+        })
+        .collect();
+    synthetic_record(model, "swing", samples)
+}
+
+/// A sample at `t` with coordinates `q` and torques `tau`, at rest, without forces.
+pub fn still_sample(t: f64, q: Vec<f64>, tau: Vec<f64>) -> mcmotion::output::SampleRecord {
+    let nv = q.len();
+    mcmotion::output::SampleRecord {
+        t,
+        phase: 0,
+        q,
+        qd: vec![0.0; nv],
+        qdd: vec![0.0; nv],
+        tau,
+        d2: None,
+        forces: Vec::new(),
+    }
+}
+
+/// A motion record of `model` made of `samples` (one phase `name` over them, no contacts, no
+/// surfaces, no solver data): for the reports, without a solve.
+pub fn synthetic_record(
+    model: &Model,
+    name: &str,
+    samples: Vec<mcmotion::output::SampleRecord>,
+) -> mcmotion::output::MotionRecord {
+    use mcmotion::output::{MotionRecord, PhaseRecord};
+    MotionRecord {
+        name: name.into(),
+        robot: model.name.clone(),
+        dof_names: model.dof_names(),
+        status: "synthetic".into(),
+        iterations: 0,
+        solve_time: 0.0,
+        timing: Default::default(),
+        objective: 0.0,
+        variables: 0,
+        constraints: 0,
+        jacobian_nonzeros: 0,
+        intervals: 1,
+        enclosure: String::new(),
+        phases: vec![PhaseRecord {
+            name: name.into(),
+            start: 0.0,
+            duration: samples.last().map_or(0.0, |s| s.t),
+            intervals: 1,
+            contacts: Vec::new(),
+        }],
+        contacts: Vec::new(),
+        surfaces: Vec::new(),
+        floating: Vec::new(),
+        verifier: mcmotion::verify::VerifierReport {
+            samples_per_interval: 0,
+            families: Vec::new(),
+            drift: Vec::new(),
+            balance_residual: 0.0,
+            cost: 0.0,
+        },
+        worst_rows: Vec::new(),
+        samples,
+        x: Vec::new(),
+    }
+}

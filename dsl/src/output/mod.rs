@@ -1,12 +1,30 @@
 //! Results as files: `motion.json` (everything) and `trajectory.csv` (the sampled motion),
 //! each written atomically (temporary file in the same folder, then rename), so a reader
-//! never sees a half-written file.
+//! never sees a half-written file; and a whole results folder (those two, the plots and the
+//! viewer) written in one call and swapped in as a whole ([`OutputDir`]).
+//!
+//! ```no_run
+//! # fn run(p: &mcmotion::problem::Problem) -> Result<(), mcmotion::problem::ProblemError> {
+//! use mcmotion::output::OutputDir;
+//! use mcmotion::solve::{solve, SolveSettings};
+//! let out = OutputDir::prepare("out/my_motion")?; // fails now, not after the solve
+//! let sol = solve(p, &SolveSettings::default())?;
+//! println!("{sol}");
+//! let written = out.write(&sol)?;
+//! for w in &written.warnings { eprintln!("warning: {w}"); }
+//! # Ok(()) }
+//! ```
+
+mod atomic;
+mod folder;
+
+pub use atomic::{sweep_stale, write_atomic};
+pub use folder::{OutputDir, Results, ResultsOptions};
 
 use crate::problem::ProblemError;
 use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
 use crate::verify::{sample, VerifierReport};
 use serde::Serialize;
-use std::io::Write;
 use std::path::Path;
 
 /// A phase of the solved motion.
@@ -232,29 +250,6 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
         worst_rows: sol.worst_rows.clone(),
         samples,
         x: sol.x.clone(),
-    })
-}
-
-/// Writes `bytes` to `path` atomically (creating the folder if needed).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ProblemError> {
-    let err = |e: std::io::Error| ProblemError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    };
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(err)?;
-    }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let mut f = std::fs::File::create(&tmp).map_err(err)?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(err)?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        err(e)
     })
 }
 

@@ -1,0 +1,102 @@
+//! The result table of a solve, as text: sizes, Ipopt's outcome, where the time went, the
+//! phases, the floating components, the verifier's worst violation per family, contact drift
+//! and the worst violated rows. `println!("{sol}")` prints it under the problem's name;
+//! [`Solution::table`] puts another title on it.
+
+use crate::solve::Solution;
+use std::fmt;
+
+/// A [`Solution`]'s result table under a title (see [`Solution::table`]).
+#[derive(Clone, Copy, Debug)]
+pub struct SolutionTable<'a> {
+    sol: &'a Solution,
+    title: &'a str,
+}
+
+impl Solution {
+    /// The result table headed `== title ==` (`Display` of a solution uses the problem name).
+    pub fn table<'a>(&'a self, title: &'a str) -> SolutionTable<'a> {
+        SolutionTable { sol: self, title }
+    }
+}
+
+impl fmt::Display for Solution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.table(&self.transcription.resolved.name).fmt(f)
+    }
+}
+
+impl fmt::Display for SolutionTable<'_> {
+    fn fmt(&self, out: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let sol = self.sol;
+        let t = &sol.transcription;
+        writeln!(out, "== {} ==", self.title)?;
+        writeln!(
+            out,
+            "variables {}  constraints {}  jacobian non-zeros {}  intervals {}",
+            t.layout.n,
+            t.plan.m,
+            t.plan.nnz,
+            t.plan.intervals.len()
+        )?;
+        writeln!(
+            out,
+            "ipopt: {:?} after {} iterations, {:.1} s, objective {:.6}",
+            sol.status, sol.iterations, sol.solve_time, sol.objective
+        )?;
+        let tm = &sol.timing;
+        let (si, sa, sh, sp) = tm.shares();
+        write!(
+            out,
+            "time: interval jets {:.1} s ({si:.0}%), jacobian assembly {:.1} s ({sa:.0}%), hessian {:.1} s ({sh:.0}%), ipopt {:.1} s ({sp:.0}%); ",
+            tm.callbacks.intervals, tm.callbacks.assembly, tm.callbacks.hessian, tm.ipopt,
+        )?;
+        writeln!(
+            out,
+            "{} value, {} derivative and {} hessian evaluations",
+            tm.callbacks.value_evaluations,
+            tm.callbacks.derivative_evaluations,
+            tm.callbacks.hessian_evaluations
+        )?;
+        for (j, ph) in sol.trajectory.phases.iter().enumerate() {
+            writeln!(
+                out,
+                "phase {:10} starts {:6.3} s  lasts {:6.3} s",
+                t.resolved.phases[j].name, ph.start, ph.duration
+            )?;
+        }
+        for f in &sol.floating {
+            writeln!(
+                out,
+                "floating {} {} = {:.4} (bounds {} .. {})",
+                f.contact, f.component, f.value, f.lower, f.upper
+            )?;
+        }
+        write!(
+            out,
+            "verifier ({} samples per interval): worst violation per family (<= 0 holds):",
+            sol.report.samples_per_interval
+        )?;
+        for f in &sol.report.families {
+            let at =
+                f.at.as_ref()
+                    .map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item))
+                    .unwrap_or_default();
+            write!(out, "\n  {:24} {:>12.3e}{at}", f.family, f.worst)?;
+        }
+        for d in &sol.report.drift {
+            write!(
+                out,
+                "\n  drift {:10} in {:10} {:8.3} mm",
+                d.contact, d.phase, d.max_mm
+            )?;
+        }
+        if !sol.worst_rows.is_empty() {
+            write!(out, "\nworst violated rows at the returned point:")?;
+            for v in &sol.worst_rows {
+                write!(out, "\n  {:.3e}  {}", v.amount, v.what)?;
+            }
+        }
+        Ok(())
+    }
+}
