@@ -22,7 +22,9 @@ pub mod problem;
 pub mod report;
 pub mod solution_table;
 pub mod solve;
-pub mod solver;
+/// The Ipopt backend (the `mcmotion-ipopt` crate): the [`solver::Nlp`] trait, the solver, its
+/// options and statuses, cancellation.
+pub use mcmotion_ipopt as solver;
 pub mod summary;
 pub mod trajectory;
 pub mod verify;

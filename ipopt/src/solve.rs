@@ -1,56 +1,21 @@
-//! [`IpoptSolver`]: validates an [`Nlp`], runs Ipopt on it, collects the result.
+//! Solving: validates an [`Nlp`], runs Ipopt on it, collects the result.
 
 use std::ptr;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use super::callbacks::{self, Ctx};
-use super::cancel::CancelToken;
 use super::ffi::{self, Index};
 use super::nlp::Nlp;
-use super::options::{self, OptionValue};
+use super::options::{self, IpoptSolver, OptionValue};
+use super::progress::Progress;
 use super::status::IpoptStatus;
 use super::validate::Data;
 
-pub use super::error::SolverError;
+use super::error::SolverError;
 
 /// Ipopt with MUMPS is not thread-safe: one solve per process at a time.
 static SOLVE_LOCK: Mutex<()> = Mutex::new(());
-
-/// Ipopt solver configuration; build with [`IpoptSolver::new`] and the
-/// option methods, then call [`IpoptSolver::solve`].
-#[derive(Debug, Clone)]
-pub struct IpoptSolver {
-    pub(super) options: Vec<(String, OptionValue)>,
-    pub(super) cancel: Option<CancelToken>,
-}
-
-/// Per-iteration state handed to the progress closure.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Progress {
-    /// Iteration number (0 is the starting point).
-    pub iteration: usize,
-    /// Objective value, as in Ipopt's iteration output.
-    pub objective: f64,
-    /// Primal infeasibility.
-    pub inf_pr: f64,
-    /// Dual infeasibility.
-    pub inf_du: f64,
-    /// Barrier parameter.
-    pub mu: f64,
-    /// Infinity norm of the primal step.
-    pub d_norm: f64,
-    /// Primal step size.
-    pub alpha_pr: f64,
-    /// Dual step size.
-    pub alpha_du: f64,
-    /// Line-search trials in this iteration.
-    pub ls_trials: usize,
-    /// True while in the restoration phase.
-    pub restoration: bool,
-    /// Wall time since the solve started.
-    pub elapsed: Duration,
-}
 
 /// Outcome of a solve: Ipopt's status and its final iterate.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,9 +4,9 @@ use std::fs;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::ipopt::{IpoptSolver, SolverError};
+use super::error::SolverError;
 use super::nlp::Nlp;
-use super::options::OptionValue;
+use super::options::{IpoptSolver, OptionValue};
 
 /// Verdict of Ipopt's derivative checker.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -20,7 +20,7 @@ fn pkg_config(args: &[&str]) -> String {
 }
 
 fn fail(why: &str) -> ! {
-    eprintln!("error: mcmotion needs the Ipopt C library, found through pkg-config.");
+    eprintln!("error: mcmotion-ipopt needs the Ipopt C library, found through pkg-config.");
     eprintln!("error: {why}");
     eprintln!("error: on Debian/Ubuntu install it with: {INSTALL_HINT}");
     exit(1);
@@ -66,7 +66,9 @@ fn main() {
                 println!("cargo::rustc-link-lib={lib}");
             }
         } else if !flag.starts_with("-L") {
-            println!("cargo::rustc-link-arg={flag}");
+            // A library's link arguments reach only its own targets, not the crates that
+            // link it (Debian's ipopt.pc has none).
+            println!("cargo::warning=ipopt.pc link flag `{flag}` is not passed on");
         }
     }
 }

@@ -12,8 +12,8 @@ use std::time::Instant;
 
 use super::cancel::CancelToken;
 use super::ffi::{self, Bool, Index, Number, UserDataPtr, FALSE, TRUE};
-use super::ipopt::Progress;
 use super::nlp::{EvalError, Nlp};
+use super::progress::Progress;
 
 /// Everything the trampolines need, passed to Ipopt as user data.
 pub(super) struct Ctx<'a, P: ?Sized> {

@@ -4,8 +4,8 @@ use std::ffi::CString;
 use std::fmt;
 
 use super::cancel::CancelToken;
+use super::error::SolverError;
 use super::ffi;
-use super::ipopt::{IpoptSolver, SolverError};
 
 /// Value of an Ipopt option; the variant picks the `AddIpopt*Option` call.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +40,14 @@ impl fmt::Display for OptionValue {
             Self::Num(x) => write!(f, "{x}"),
         }
     }
+}
+
+/// Ipopt solver configuration; build with [`IpoptSolver::new`] and the
+/// option methods, then call [`IpoptSolver::solve`].
+#[derive(Debug, Clone)]
+pub struct IpoptSolver {
+    pub(super) options: Vec<(String, OptionValue)>,
+    pub(super) cancel: Option<CancelToken>,
 }
 
 impl Default for IpoptSolver {
