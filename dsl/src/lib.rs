@@ -19,7 +19,8 @@ pub mod layout;
 pub mod nlp;
 pub mod output;
 pub mod problem;
-pub mod report;
+/// Plots and the viewer (the `mcmotion-report` crate).
+pub use mcmotion_report as report;
 pub mod solution_table;
 pub mod solve;
 /// The Ipopt backend (the `mcmotion-ipopt` crate): the [`solver::Nlp`] trait, the solver, its

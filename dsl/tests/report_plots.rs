@@ -3,10 +3,11 @@
 
 mod common;
 
+use mcmotion::output::fz_bounds;
 use mcmotion::output::{record, MotionRecord};
 use mcmotion::problem::{ConstraintSpec, Duration, Phase, Quantity, Scope};
 use mcmotion::report::plots::{self, TORQUE_SERIES_COLOUR};
-use mcmotion::report::{fz_bounds, write_plots};
+use mcmotion::report::write_plots;
 use mcmotion::solve::{default_solver, solve, SolveSettings};
 use mcmotion_core::Model;
 

@@ -2,12 +2,24 @@
 //! `viewer.html`, written into a hidden sibling folder and then swapped in, so a reader sees
 //! the previous run or the new one, never a mix.
 
-use super::atomic::{io_error, sweep_stale, temp_name, TempGuard};
 use super::{write_results, MotionRecord};
-use crate::problem::ProblemError;
+use crate::problem::{ProblemError, Resolved, ResolvedQuantity};
 use crate::report::{self, mesh_search::MeshSearch};
 use crate::solve::Solution;
+use mcmotion_report::atomic::{io_error, sweep_stale, temp_name, TempGuard};
 use std::path::{Path, PathBuf};
+
+/// The bounds on the base wrench's vertical force F_z (D2 component 5) of a resolved
+/// problem, intersected over every such constraint (drawn on the F_z plot); `None` when it
+/// has none.
+pub fn fz_bounds(resolved: &Resolved) -> Option<(f64, f64)> {
+    resolved
+        .bounds
+        .iter()
+        .filter(|b| b.quantity == ResolvedQuantity::BaseWrench(5))
+        .map(|b| (b.lower, b.upper))
+        .reduce(|a, b| (a.0.max(b.0), a.1.min(b.1)))
+}
 
 /// A results folder checked writable before the solve (see [`OutputDir::prepare`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -56,7 +68,7 @@ impl OutputDir {
         let (parent, name) = split(&path)?;
         std::fs::create_dir_all(&path).map_err(|e| io_error(&path, e))?;
         if !path.is_dir() {
-            return Err(io_error(&path, "not a folder"));
+            return Err(io_error(&path, "not a folder").into());
         }
         let probe = TempGuard::new(parent.join(temp_name(&name)));
         std::fs::OpenOptions::new()
@@ -89,12 +101,7 @@ impl OutputDir {
         let (record, names, warnings) = self.replace_with(|dir| {
             let rec = write_results(dir, sol, options.dt)?;
             let mut names = vec![dir.join("motion.json"), dir.join("trajectory.csv")];
-            names.extend(report::write_plots(
-                dir,
-                &rec,
-                &r.model,
-                report::fz_bounds(r),
-            )?);
+            names.extend(report::write_plots(dir, &rec, &r.model, fz_bounds(r))?);
             let page = dir.join("viewer.html");
             let warnings = report::write_viewer(&page, &rec, &r.model, &options.meshes)?;
             names.push(page);
@@ -138,7 +145,7 @@ impl OutputDir {
                 // Put the previous run back; if even that fails, the sweep finds it later.
                 let _ = std::fs::rename(old, &self.path);
             }
-            return Err(io_error(&self.path, e));
+            return Err(io_error(&self.path, e).into());
         }
         staging.keep();
         if let Some(old) = old {

@@ -15,96 +15,22 @@
 //! # Ok(()) }
 //! ```
 
-mod atomic;
 mod folder;
 
-pub use atomic::{sweep_stale, write_atomic};
-pub use folder::{OutputDir, Results, ResultsOptions};
+pub use folder::{fz_bounds, OutputDir, Results, ResultsOptions};
+pub use mcmotion_report::atomic::{sweep_stale, write_atomic};
+pub use mcmotion_report::record::{
+    ContactRecord, ForceRecord, PhaseRecord, SampleRecord, SurfaceRecord,
+};
+
+use mcmotion_report::record::Motion;
+use mcmotion_report::ReportError;
 
 use crate::problem::ProblemError;
 use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
 use crate::verify::{sample, VerifierReport};
 use serde::Serialize;
 use std::path::Path;
-
-/// A phase of the solved motion.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PhaseRecord {
-    /// Name.
-    pub name: String,
-    /// Start time (s).
-    pub start: f64,
-    /// Duration (s).
-    pub duration: f64,
-    /// Intervals.
-    pub intervals: usize,
-    /// Active contacts.
-    pub contacts: Vec<String>,
-}
-
-/// One contact point's force at a sample.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ForceRecord {
-    /// Contact name.
-    pub contact: String,
-    /// Point index within the contact.
-    pub point: usize,
-    /// World position (m).
-    pub position: [f64; 3],
-    /// Force in the contact frame (N; z is the normal).
-    pub local: [f64; 3],
-    /// Force in world axes (N).
-    pub world: [f64; 3],
-}
-
-/// The motion at one instant.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SampleRecord {
-    /// Motion time (s).
-    pub t: f64,
-    /// Phase index.
-    pub phase: usize,
-    /// Coordinates.
-    pub q: Vec<f64>,
-    /// Velocities.
-    pub qd: Vec<f64>,
-    /// Accelerations.
-    pub qdd: Vec<f64>,
-    /// Generalised forces with contacts (joint torques; base rows are the balance residual).
-    pub tau: Vec<f64>,
-    /// Base wrench D2 `[Mx, My, Mz, Fx, Fy, Fz]` at the world origin.
-    pub d2: Option<[f64; 6]>,
-    /// Contact point forces.
-    pub forces: Vec<ForceRecord>,
-}
-
-/// A contact as declared.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ContactRecord {
-    /// Name.
-    pub name: String,
-    /// Robot frame.
-    pub frame: String,
-    /// Surface.
-    pub surface: String,
-    /// Friction coefficient.
-    pub mu: f64,
-    /// Points in the robot frame.
-    pub points: Vec<[f64; 3]>,
-}
-
-/// An environment surface.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SurfaceRecord {
-    /// Name.
-    pub name: String,
-    /// Origin in the world.
-    pub translation: [f64; 3],
-    /// Rotation, row-major.
-    pub rotation: [[f64; 3]; 3],
-    /// Display extent, if any.
-    pub extent: Option<[f64; 3]>,
-}
 
 /// Everything about a solved motion, as written to `motion.json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -153,6 +79,40 @@ pub struct MotionRecord {
     pub samples: Vec<SampleRecord>,
     /// Decision vector.
     pub x: Vec<f64>,
+}
+
+impl From<ReportError> for ProblemError {
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::Io { path, reason } => ProblemError::Io { path, reason },
+            ReportError::Model(e) => ProblemError::Model(e),
+            ReportError::Invalid(msg) => ProblemError::Invalid(msg),
+        }
+    }
+}
+
+impl Motion for MotionRecord {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn robot(&self) -> &str {
+        &self.robot
+    }
+    fn status(&self) -> &str {
+        &self.status
+    }
+    fn phases(&self) -> &[PhaseRecord] {
+        &self.phases
+    }
+    fn contacts(&self) -> &[ContactRecord] {
+        &self.contacts
+    }
+    fn surfaces(&self) -> &[SurfaceRecord] {
+        &self.surfaces
+    }
+    fn samples(&self) -> &[SampleRecord] {
+        &self.samples
+    }
 }
 
 fn arr(v: nalgebra::Vector3<f64>) -> [f64; 3] {

@@ -5,23 +5,23 @@
 //! removes it; a temporary left by a killed process is swept by the next write to that
 //! folder once its pid is no longer a live process.
 
-use crate::problem::ProblemError;
+use crate::error::ReportError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
-/// The `ProblemError::Io` for `path`.
-pub(crate) fn io_error(path: &Path, reason: impl std::fmt::Display) -> ProblemError {
-    ProblemError::Io {
+/// The [`ReportError::Io`] for `path`.
+pub fn io_error(path: &Path, reason: impl std::fmt::Display) -> ReportError {
+    ReportError::Io {
         path: path.display().to_string(),
         reason: reason.to_string(),
     }
 }
 
 /// A fresh temporary name for `name`: `.name~N.<pid>.tmp`.
-pub(crate) fn temp_name(name: &str) -> String {
+pub fn temp_name(name: &str) -> String {
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     format!(".{name}~{n}.{}.tmp", std::process::id())
 }
@@ -81,20 +81,22 @@ pub fn sweep_stale(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// A temporary removed when dropped unless kept.
-pub(crate) struct TempGuard {
+pub struct TempGuard {
     path: PathBuf,
     armed: bool,
 }
 
 impl TempGuard {
-    pub(crate) fn new(path: PathBuf) -> Self {
+    /// Guards `path` (not yet created).
+    pub fn new(path: PathBuf) -> Self {
         TempGuard { path, armed: true }
     }
-    pub(crate) fn path(&self) -> &Path {
+    /// The guarded path.
+    pub fn path(&self) -> &Path {
         &self.path
     }
     /// The temporary became the real thing (renamed away): nothing to remove.
-    pub(crate) fn keep(mut self) {
+    pub fn keep(mut self) {
         self.armed = false;
     }
 }
@@ -114,7 +116,7 @@ impl Drop for TempGuard {
 /// Writes `bytes` to `path` atomically (creating the folder if needed): a temporary in the
 /// same folder, synced, then renamed over `path`. On any error no temporary is left, and
 /// stale temporaries of dead processes in that folder are swept first.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ProblemError> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     let err = |e: std::io::Error| io_error(path, e);
     let dir = path
         .parent()

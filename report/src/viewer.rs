@@ -30,8 +30,9 @@
 pub use super::mesh_visuals::{visual_meshes, MeshShape, VisualMeshes};
 
 use super::mesh_search::MeshSearch;
-use crate::output::{write_atomic, MotionRecord};
-use crate::problem::ProblemError;
+use crate::atomic::write_atomic;
+use crate::error::ReportError;
+use crate::record::Motion;
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::model::{Geometry, ShapeRole};
 use mcmotion_core::Model;
@@ -164,14 +165,14 @@ pub(super) fn colour_of(rgba: Option<[f64; 4]>, body: usize) -> [f64; 3] {
 }
 
 fn scene(
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     model: &Model,
     shapes: Vec<Shape>,
     meshes: Vec<MeshShape>,
-) -> Result<Scene, ProblemError> {
+) -> Result<Scene, ReportError> {
     let nb = model.nbodies();
-    let mut poses = Vec::with_capacity(rec.samples.len());
-    let mut points = Vec::with_capacity(rec.samples.len());
+    let mut poses = Vec::with_capacity(rec.samples().len());
+    let mut points = Vec::with_capacity(rec.samples().len());
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let mut grow = |p: &[f64; 3]| {
         for k in 0..3 {
@@ -180,13 +181,13 @@ fn scene(
         }
     };
     let frames: Vec<usize> = rec
-        .contacts
+        .contacts()
         .iter()
         .map(|c| model.frame_id(&c.frame))
         .collect::<Result<_, _>>()?;
-    for s in &rec.samples {
+    for s in rec.samples() {
         if s.q.len() != model.nv() {
-            return Err(ProblemError::Invalid(format!(
+            return Err(ReportError::Invalid(format!(
                 "viewer: a sample has {} coordinates, the model {}",
                 s.q.len(),
                 model.nv()
@@ -203,7 +204,7 @@ fn scene(
         }
         poses.push(flat);
         let mut pts = Vec::new();
-        for (c, (contact, &fid)) in rec.contacts.iter().zip(&frames).enumerate() {
+        for (c, (contact, &fid)) in rec.contacts().iter().zip(&frames).enumerate() {
             let (r, o) = kin.frame_pose(model, fid);
             let (r, o) = (r.re(), o.re());
             for (i, p) in contact.points.iter().enumerate() {
@@ -240,14 +241,14 @@ fn scene(
         .collect();
     let weight = model.total_mass() * model.gravity.norm();
     Ok(Scene {
-        name: rec.name.clone(),
-        robot: rec.robot.clone(),
-        status: rec.status.clone(),
+        name: rec.name().to_string(),
+        robot: rec.robot().to_string(),
+        status: rec.status().to_string(),
         bodies: nb,
-        times: rec.samples.iter().map(|s| s.t).collect(),
-        phase_of_sample: rec.samples.iter().map(|s| s.phase).collect(),
+        times: rec.samples().iter().map(|s| s.t).collect(),
+        phase_of_sample: rec.samples().iter().map(|s| s.phase).collect(),
         phases: rec
-            .phases
+            .phases()
             .iter()
             .map(|p| PhaseView {
                 name: p.name.clone(),
@@ -261,7 +262,7 @@ fn scene(
         meshes,
         rods,
         surfaces: rec
-            .surfaces
+            .surfaces()
             .iter()
             .map(|s| SurfaceView {
                 name: s.name.clone(),
@@ -270,7 +271,7 @@ fn scene(
                 extent: s.extent,
             })
             .collect(),
-        contacts: rec.contacts.iter().map(|c| c.name.clone()).collect(),
+        contacts: rec.contacts().iter().map(|c| c.name.clone()).collect(),
         points,
         force_scale: if weight > 0.0 { 1.0 / weight } else { 0.01 },
         bounds: [lo, hi],
@@ -296,17 +297,17 @@ pub struct ViewerPage {
 /// The viewer page for `rec`, drawing the model's visual primitives (see [`visual_shapes`])
 /// and meshes (see [`visual_meshes`]).
 pub fn viewer_page(
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     model: &Model,
     search: &MeshSearch,
-) -> Result<ViewerPage, ProblemError> {
+) -> Result<ViewerPage, ReportError> {
     let meshes = visual_meshes(model, search);
     let scene = scene(rec, model, visual_shapes(model), meshes.meshes)?;
     let json =
-        serde_json::to_string(&scene).map_err(|e| ProblemError::Invalid(format!("viewer: {e}")))?;
+        serde_json::to_string(&scene).map_err(|e| ReportError::Invalid(format!("viewer: {e}")))?;
     // Inside <script>, "</" could close the element.
     let json = json.replace("</", "<\\/");
-    let title = escape_html(&format!("{} ({})", rec.name, rec.robot));
+    let title = escape_html(&format!("{} ({})", rec.name(), rec.robot()));
     Ok(ViewerPage {
         html: TEMPLATE
             .replace(TITLE_MARK, &title)
@@ -318,10 +319,10 @@ pub fn viewer_page(
 /// Writes `viewer.html` for `rec` to `path` (atomically); returns the mesh warnings.
 pub fn write_viewer(
     path: &Path,
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     model: &Model,
     search: &MeshSearch,
-) -> Result<Vec<String>, ProblemError> {
+) -> Result<Vec<String>, ReportError> {
     let page = viewer_page(rec, model, search)?;
     write_atomic(path, page.html.as_bytes())?;
     Ok(page.warnings)

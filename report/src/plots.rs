@@ -5,8 +5,9 @@
 //! Text is emitted as SVG `<text>` elements (`font-family="sans-serif"`), so no font is
 //! read from the system when plotting.
 
-use crate::output::{write_atomic, MotionRecord};
-use crate::problem::ProblemError;
+use crate::atomic::write_atomic;
+use crate::error::ReportError;
+use crate::record::Motion;
 use mcmotion_core::Model;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -48,8 +49,8 @@ const LIMIT: RGBColor = RGBColor(0xd6, 0x27, 0x28);
 const PHASE: RGBColor = RGBColor(0x99, 0x99, 0x99);
 const REFERENCE: RGBColor = RGBColor(0x33, 0x33, 0x33);
 
-fn plot_err(what: &str) -> impl Fn(String) -> ProblemError + '_ {
-    move |reason| ProblemError::Io {
+fn plot_err(what: &str) -> impl Fn(String) -> ReportError + '_ {
+    move |reason| ReportError::Io {
         path: what.to_string(),
         reason: format!("plotting failed: {reason}"),
     }
@@ -86,10 +87,10 @@ fn runs(points: impl IntoIterator<Item = (f64, Option<f64>)>) -> Vec<Vec<(f64, f
     out
 }
 
-fn t_range(rec: &MotionRecord) -> (f64, f64) {
-    let end = rec.samples.last().map(|s| s.t).unwrap_or(0.0);
+fn t_range(rec: &dyn Motion) -> (f64, f64) {
+    let end = rec.samples().last().map(|s| s.t).unwrap_or(0.0);
     let end = rec
-        .phases
+        .phases()
         .last()
         .map(|p| p.start + p.duration)
         .unwrap_or(end)
@@ -118,7 +119,7 @@ fn y_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
 
 /// One time plot: curves, horizontal references, phase boundaries and a legend.
 fn time_chart(
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     title: &str,
     y_desc: &str,
     series: &[Series],
@@ -210,9 +211,9 @@ type Chart<'a, 'b> = ChartContext<
 >;
 
 /// Dashed vertical lines at the phase boundaries and each phase's name at the top.
-fn draw_phases(chart: &mut Chart, rec: &MotionRecord, y0: f64, y1: f64) -> Result<(), String> {
+fn draw_phases(chart: &mut Chart, rec: &dyn Motion, y0: f64, y1: f64) -> Result<(), String> {
     let (_, t1) = t_range(rec);
-    for (j, p) in rec.phases.iter().enumerate() {
+    for (j, p) in rec.phases().iter().enumerate() {
         if j > 0 {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -234,20 +235,20 @@ fn draw_phases(chart: &mut Chart, rec: &MotionRecord, y0: f64, y1: f64) -> Resul
     Ok(())
 }
 
-fn times(rec: &MotionRecord) -> impl Iterator<Item = f64> + '_ {
-    rec.samples.iter().map(|s| s.t)
+fn times(rec: &dyn Motion) -> impl Iterator<Item = f64> + '_ {
+    rec.samples().iter().map(|s| s.t)
 }
 
 /// SVG: the normal force of each contact (sum of its points' contact-frame z) over time;
 /// zero while the contact is inactive (the paper's Fig. 4).
-pub fn contact_forces_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
+pub fn contact_forces_svg(rec: &dyn Motion) -> Result<String, ReportError> {
     let series: Vec<Series> = rec
-        .contacts
+        .contacts()
         .iter()
         .enumerate()
         .map(|(k, c)| Series {
             name: c.name.clone(),
-            runs: runs(rec.samples.iter().map(|s| {
+            runs: runs(rec.samples().iter().map(|s| {
                 let fz: f64 = s
                     .forces
                     .iter()
@@ -273,14 +274,14 @@ pub fn contact_forces_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
 /// SVG: the base wrench D2's vertical force F_z over time, with the static value m g and,
 /// when given, the bounds of a base-wrench constraint on F_z (the paper's Fig. 6).
 pub fn base_wrench_fz_svg(
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     model: &Model,
     fz_bounds: Option<(f64, f64)>,
-) -> Result<String, ProblemError> {
-    let has_d2 = rec.samples.iter().any(|s| s.d2.is_some());
+) -> Result<String, ReportError> {
+    let has_d2 = rec.samples().iter().any(|s| s.d2.is_some());
     let series = vec![Series {
         name: "Fz".into(),
-        runs: runs(rec.samples.iter().map(|s| (s.t, s.d2.map(|d| d[5])))),
+        runs: runs(rec.samples().iter().map(|s| (s.t, s.d2.map(|d| d[5])))),
         colour: PALETTE[0],
     }];
     let mg = model.total_mass() * model.gravity.norm();
@@ -319,14 +320,14 @@ pub const FRICTION_CLIP: f64 = 5.0;
 /// SVG: friction-cone usage of each contact, the largest over its points of
 /// `|F_t| / (mu F_z)` (1 is the cone's edge, values are drawn at most [`FRICTION_CLIP`]);
 /// undefined (a gap) while the contact is inactive.
-pub fn friction_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
+pub fn friction_svg(rec: &dyn Motion) -> Result<String, ReportError> {
     let series: Vec<Series> = rec
-        .contacts
+        .contacts()
         .iter()
         .enumerate()
         .map(|(k, c)| Series {
             name: format!("{} (mu = {})", c.name, c.mu),
-            runs: runs(rec.samples.iter().map(|s| {
+            runs: runs(rec.samples().iter().map(|s| {
                 let usage = s
                     .forces
                     .iter()
@@ -361,11 +362,11 @@ pub fn friction_svg(rec: &MotionRecord) -> Result<String, ProblemError> {
 /// SVG: small multiples, one panel per joint, of its torque divided by its effort limit
 /// (±1 marked). A joint without an effort limit is plotted in N·m (said in its caption).
 /// Every panel's curve is drawn in [`TORQUE_SERIES_COLOUR`].
-pub fn torques_svg(rec: &MotionRecord, model: &Model) -> Result<String, ProblemError> {
+pub fn torques_svg(rec: &dyn Motion, model: &Model) -> Result<String, ReportError> {
     torques_inner(rec, model).map_err(plot_err(TORQUES))
 }
 
-fn torques_inner(rec: &MotionRecord, model: &Model) -> Result<String, String> {
+fn torques_inner(rec: &dyn Motion, model: &Model) -> Result<String, String> {
     let n = model.joints.len();
     let cols = match n {
         0..=4 => n.max(1),
@@ -400,7 +401,7 @@ fn torques_inner(rec: &MotionRecord, model: &Model) -> Result<String, String> {
             let limit = joint.limits.effort_limit();
             let scale = limit.unwrap_or(1.0);
             let pts: Vec<(f64, f64)> = times(rec)
-                .zip(rec.samples.iter())
+                .zip(rec.samples().iter())
                 .filter_map(|(t, s)| s.tau.get(dof).map(|v| (t, v / scale)))
                 .collect();
             let peak = pts.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
@@ -439,7 +440,7 @@ fn torques_inner(rec: &MotionRecord, model: &Model) -> Result<String, String> {
                         .map_err(|e| e.to_string())?;
                 }
             }
-            for p in rec.phases.iter().skip(1) {
+            for p in rec.phases().iter().skip(1) {
                 chart
                     .draw_series(DashedLineSeries::new(
                         [(p.start, y0), (p.start, y1)],
@@ -465,10 +466,10 @@ fn torques_inner(rec: &MotionRecord, model: &Model) -> Result<String, String> {
 /// (see [`fz_bounds`](super::fz_bounds)).
 pub fn write_plots(
     dir: &Path,
-    rec: &MotionRecord,
+    rec: &dyn Motion,
     model: &Model,
     fz_bounds: Option<(f64, f64)>,
-) -> Result<Vec<PathBuf>, ProblemError> {
+) -> Result<Vec<PathBuf>, ReportError> {
     let plots = [
         (CONTACT_FORCES, contact_forces_svg(rec)?),
         (BASE_WRENCH_FZ, base_wrench_fz_svg(rec, model, fz_bounds)?),
