@@ -8,6 +8,7 @@
 //! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //! - [`tape`]: [`TVar`], a recording scalar for exact Hessians (forward-over-reverse);
+//! - [`caps`] and [`vocabulary`]: sizes, names and option rules shared with `motion!`;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
@@ -21,6 +22,7 @@ pub mod model;
 pub mod scalar;
 pub mod spatial;
 pub mod tape;
+pub mod vocabulary;
 
 pub use dual::WinDual;
 pub use jet::Jet;

@@ -4,6 +4,7 @@
 
 use crate::model::*;
 use crate::parse::nearest;
+use mcmotion_core::vocabulary::{rules, PoseComponent};
 use mcmotion_core::{caps, BaseKind, Model, ModelError};
 use proc_macro2::Span;
 use std::collections::HashMap;
@@ -161,7 +162,7 @@ pub fn load(robot: &Robot, manifest_dir: &Path) -> Result<(PathBuf, Model), syn:
     Ok((path, model))
 }
 
-/// Runs every check.
+/// Runs every check, one rule group per function, in the order of the spec's items.
 pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     let Some(robot) = &spec.robot else {
         return Err(syn::Error::new(
@@ -170,354 +171,24 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         ));
     };
     let (urdf, model) = load(robot, manifest_dir)?;
+    let names = Names::new(&model, spec, robot.base);
     let mut e = Errors::default();
-    let frames: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
-    let dof_names = model.dof_names();
-    let dofs: Vec<&str> = dof_names.iter().map(String::as_str).collect();
-    let frame_ok = |e: &mut Errors, n: &Name| {
-        if !frames.contains(&n.value.as_str()) {
-            e.0.push(unknown("frame", n, &frames));
-        }
-    };
-    let dof_idx = |e: &mut Errors, n: &Name| -> Option<usize> {
-        let i = dofs.iter().position(|d| *d == n.value);
-        if i.is_none() {
-            e.0.push(unknown("dof", n, &dofs));
-        }
-        i
-    };
-    let dof_list = |e: &mut Errors, list: &[(Name, Num)], what: &str| -> Vec<usize> {
-        unique(
-            e,
-            |n| format!("dof `{n}` is given twice in {what}"),
-            list.iter().map(|(n, _)| n),
-        );
-        list.iter().filter_map(|(n, _)| dof_idx(e, n)).collect()
-    };
-
-    // Surfaces.
-    unique(
-        &mut e,
-        duplicate("surface"),
-        spec.surfaces.iter().map(|s| &s.name),
-    );
-    for s in &spec.surfaces {
-        positive(&mut e, &s.friction, "a friction coefficient");
-        if let Some(x) = &s.extent {
-            for n in &x.items {
-                non_negative(&mut e, n, "a surface extent");
-            }
-        }
-    }
-    let surfaces: Vec<&str> = spec
-        .surfaces
-        .iter()
-        .map(|s| s.name.value.as_str())
-        .collect();
-
-    // Contacts.
-    unique(
-        &mut e,
-        duplicate("contact"),
-        spec.contacts.iter().map(|c| &c.name),
-    );
-    let mut npoints: HashMap<&str, usize> = HashMap::new();
-    for c in &spec.contacts {
-        if robot.base == Base::Fixed {
-            e.at(
-                c.name.span,
-                "contacts need a free-flyer base: write `with free_flyer` after the robot path",
-            );
-        }
-        frame_ok(&mut e, &c.frame);
-        if !surfaces.contains(&c.surface.value.as_str()) {
-            e.0.push(unknown("surface", &c.surface, &surfaces));
-        }
-        let n = match &c.points {
-            Points::Rectangle { lx, ly, .. } => {
-                positive(&mut e, lx, "a rectangle side");
-                positive(&mut e, ly, "a rectangle side");
-                4
-            }
-            Points::List(v, span) => {
-                if v.is_empty() {
-                    e.at(*span, "a contact needs at least one point");
-                }
-                v.len()
-            }
-        };
-        npoints.insert(c.name.value.as_str(), n);
-        if let Some(f) = &c.friction {
-            positive(&mut e, f, "a friction coefficient");
-        }
-        let (mut at, mut rpy) = (false, false);
-        let mut set = [false; 6];
-        for t in &c.targets {
-            match t {
-                Target::At(v) | Target::Rpy(v) => {
-                    let (flag, word) = match t {
-                        Target::At(_) => (&mut at, "at"),
-                        _ => (&mut rpy, "rpy"),
-                    };
-                    if *flag {
-                        e.at(
-                            v.span,
-                            format!("`{word}` is given twice for contact `{}`", c.name.value),
-                        );
-                    }
-                    *flag = true;
-                }
-                Target::Fixed(k, span, _) | Target::Free(k, span, _) => {
-                    if set[*k] {
-                        e.at(
-                            *span,
-                            format!(
-                                "component `{}` of contact `{}` is given twice",
-                                crate::parse::COMPONENTS[*k],
-                                c.name.value
-                            ),
-                        );
-                    }
-                    set[*k] = true;
-                    if let Target::Free(_, _, Some(r)) = t {
-                        check_range(
-                            &mut e,
-                            r,
-                            &format!(
-                                "`{}` of contact `{}`",
-                                crate::parse::COMPONENTS[*k],
-                                c.name.value
-                            ),
-                        );
-                    }
-                }
-            }
-        }
-    }
-    let contacts: Vec<&str> = spec
-        .contacts
-        .iter()
-        .map(|c| c.name.value.as_str())
-        .collect();
-
-    // Phases.
-    let mut total_intervals = 0usize;
-    for p in &spec.phases {
-        total_intervals = total_intervals.saturating_add(p.intervals.0);
-        if let Err(msg) = caps::intervals(total_intervals) {
-            e.at(p.intervals.1, msg);
-            break;
-        }
-    }
-    if spec.phases.is_empty() {
-        e.at(
-            Span::call_site(),
-            "the motion has no phase: add `phase NAME: 1.0 s, 8 intervals, contacts [..];`",
-        );
-    }
-    unique(
-        &mut e,
-        duplicate("phase"),
-        spec.phases.iter().map(|p| &p.name),
-    );
-    let mut phase_contacts: Vec<Vec<String>> = Vec::new();
-    for (j, p) in spec.phases.iter().enumerate() {
-        let pname = &p.name.value;
-        match &p.duration {
-            Duration::Fixed(t) => positive(&mut e, t, "a phase duration"),
-            Duration::Free(r) => {
-                if r.lo.is_none() || r.hi.is_none() {
-                    e.sp(r.span, "a free duration needs both bounds: `lo..hi s`");
-                }
-                if let Some(lo) = &r.lo {
-                    positive(&mut e, lo, "the lower bound of a phase duration");
-                }
-                check_range(&mut e, r, &format!("the duration of phase `{pname}`"));
-            }
-        }
-        if p.intervals.0 == 0 {
-            e.at(p.intervals.1, "a phase needs at least one interval");
-        }
-        let list: Vec<String> = match &p.contacts {
-            PhaseContacts::Unchanged(span) => match phase_contacts.last() {
-                Some(prev) => prev.clone(),
-                None => {
-                    e.at(*span, "the first phase has no previous phase to keep the contacts of: list them, `contacts [a, b]`");
-                    vec![]
-                }
-            },
-            PhaseContacts::List(names, span) => {
-                unique(
-                    &mut e,
-                    |n| format!("contact `{n}` is listed twice in phase `{pname}`"),
-                    names.iter(),
-                );
-                for n in names {
-                    if !contacts.contains(&n.value.as_str()) {
-                        e.0.push(unknown("contact", n, &contacts));
-                    }
-                }
-                let v: Vec<String> = names.iter().map(|n| n.value.clone()).collect();
-                if let (Some(prev), Some(prev_phase)) = (
-                    phase_contacts.last(),
-                    j.checked_sub(1).map(|i| &spec.phases[i]),
-                ) {
-                    let mut a = prev.clone();
-                    let mut b = v.clone();
-                    a.sort();
-                    b.sort();
-                    a.dedup();
-                    b.dedup();
-                    if a == b {
-                        e.at(*span, format!(
-                            "phase `{pname}` has the same contacts as phase `{}` before it: a new phase adds or breaks a contact; write `contacts unchanged` to keep the stance on purpose",
-                            prev_phase.name.value
-                        ));
-                    }
-                }
-                if robot.base == Base::FreeFlyer {
-                    if names.is_empty() {
-                        e.at(
-                            *span,
-                            format!(
-                                "phase `{pname}` has no contact: flight phases are not supported"
-                            ),
-                        );
-                    } else {
-                        let total: usize = names
-                            .iter()
-                            .filter_map(|n| npoints.get(n.value.as_str()))
-                            .sum();
-                        let all_known =
-                            names.iter().all(|n| npoints.contains_key(n.value.as_str()));
-                        if all_known && total < 3 {
-                            e.at(*span, format!(
-                                "phase `{pname}` has {total} contact point(s): the contacts of a phase need at least 3 non-collinear points together"
-                            ));
-                        }
-                    }
-                }
-                v
-            }
-        };
-        phase_contacts.push(list);
-    }
-    let phases: Vec<&str> = spec.phases.iter().map(|p| p.name.value.as_str()).collect();
-    let phase_ok = |e: &mut Errors, n: &Name| {
-        if !phases.contains(&n.value.as_str()) {
-            e.0.push(unknown("phase", n, &phases));
-        }
-    };
-
-    // Constraints.
-    let bound_range = |e: &mut Errors, range: &Range, during: &Option<Vec<Name>>| {
-        if range.lo.is_none() && range.hi.is_none() {
-            e.sp(range.span, "the range `..` bounds nothing");
-        }
-        check_range(e, range, "a bound");
-        if let Some(list) = during {
-            if list.is_empty() {
-                e.at(Span::call_site(), "`during []` names no phase");
-            }
-            for n in list {
-                phase_ok(e, n);
-            }
-        }
-    };
+    surfaces(&mut e, spec);
+    let npoints = contacts(&mut e, spec, &names);
+    let total_intervals = intervals(&mut e, spec);
+    let phase_contacts = phases(&mut e, spec, &names, &npoints);
     for c in &spec.constraints {
-        match c {
-            Constraint::Bound {
-                quantity,
-                quantity_span,
-                range,
-                during,
-            } => {
-                match quantity {
-                    Quantity::BaseWrench(_) if robot.base == Base::Fixed => {
-                        e.sp(
-                            *quantity_span,
-                            "a base-wrench bound needs a free-flyer base",
-                        );
-                    }
-                    Quantity::FramePosition(f, _) | Quantity::FrameOrientation(f, _) => {
-                        frame_ok(&mut e, f)
-                    }
-                    Quantity::Dof(d) => {
-                        dof_idx(&mut e, d);
-                    }
-                    _ => {}
-                }
-                bound_range(&mut e, range, during);
-            }
-            Constraint::Custom { range, during, .. } => bound_range(&mut e, range, during),
-            Constraint::Rest(at) => phase_ok(&mut e, &at.phase),
-            Constraint::Posture(at, list) => {
-                phase_ok(&mut e, &at.phase);
-                dof_list(&mut e, list, "a posture");
-            }
-            Constraint::FrameAt(at, f, _) => {
-                phase_ok(&mut e, &at.phase);
-                frame_ok(&mut e, f);
-            }
-            Constraint::DofAt(at, d, _) => {
-                phase_ok(&mut e, &at.phase);
-                dof_idx(&mut e, d);
-            }
-        }
+        constraint(&mut e, c, &names);
     }
-
-    // Cost and options.
-    if let Some(c) = &spec.cost {
-        for n in [&c.time, &c.torque, &c.jerk].into_iter().flatten() {
-            non_negative(&mut e, n, "a cost weight");
-        }
-    }
+    cost(&mut e, spec.cost.as_ref());
     if let Some(o) = &spec.options {
-        if let Some((k, s)) = o.order {
-            if !(3..=8).contains(&k) {
-                e.at(s, format!("the Taylor order must be in 3..=8, got {k}"));
-            }
-        }
-        if let Some((ne, s)) = o.ne {
-            let order = o.order.map_or(4, |o| o.0);
-            if ne > order {
-                e.at(s, format!("`ne` = {ne} exceeds the Taylor order {order}"));
-            }
-        }
-        if let Some(t) = &o.contact_tolerance {
-            non_negative(&mut e, t, "the contact tolerance");
-        }
-        if let Some(Enclosure::Grid(0, s)) = o.enclosure {
-            e.at(s, "`grid(k)` needs at least one sample");
-        }
-        if let Some(Enclosure::Grid(k, s)) = o.enclosure {
-            if let Err(msg) = caps::grid(k, total_intervals) {
-                e.at(s, msg);
-            }
-        }
-        if let Some((n, s)) = o.verifier_samples {
-            if n < 2 {
-                e.at(s, "the verifier needs at least 2 samples per interval");
-            }
-            if let Err(msg) = caps::verifier(n, total_intervals) {
-                e.at(s, msg);
-            }
-        }
-        if let Some(Beta::Free(r)) = &o.beta {
-            if r.lo.is_none() || r.hi.is_none() {
-                e.sp(r.span, "`beta: free(lo..hi)` needs both bounds");
-            }
-            if let Some(lo) = &r.lo {
-                positive(&mut e, lo, "the lower bound of beta");
-            }
-            check_range(&mut e, r, "beta");
-        }
+        options(&mut e, o, total_intervals);
     }
     if let Some(s) = &spec.solver {
         e.at(s.span, "solver options are not supported yet: `motion!` builds a `Problem`, which holds no solver settings; set them on `mcmotion::solver::IpoptSolver` (`.max_iter(..)`, `.tol(..)`, `.print_level(..)`)");
     }
     let initial = match &spec.initial {
-        Some(list) => dof_list(&mut e, list, "the initial posture"),
+        Some(list) => names.dof_list(&mut e, list, "the initial posture"),
         None => vec![],
     };
     e.finish()?;
@@ -527,4 +198,410 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         initial,
         phase_contacts,
     })
+}
+
+/// The names a spec may refer to: the model's frames and dofs, the spec's own items.
+struct Names<'a> {
+    base: Base,
+    frames: Vec<&'a str>,
+    dofs: Vec<String>,
+    surfaces: Vec<&'a str>,
+    contacts: Vec<&'a str>,
+    phases: Vec<&'a str>,
+}
+
+impl<'a> Names<'a> {
+    fn new(model: &'a Model, spec: &'a Spec, base: Base) -> Self {
+        let names = |v: Vec<&'a Name>| v.into_iter().map(|n| n.value.as_str()).collect();
+        Names {
+            base,
+            frames: model.frames.iter().map(|f| f.name.as_str()).collect(),
+            dofs: model.dof_names(),
+            surfaces: names(spec.surfaces.iter().map(|s| &s.name).collect()),
+            contacts: names(spec.contacts.iter().map(|c| &c.name).collect()),
+            phases: names(spec.phases.iter().map(|p| &p.name).collect()),
+        }
+    }
+    fn frame_ok(&self, e: &mut Errors, n: &Name) {
+        if !self.frames.contains(&n.value.as_str()) {
+            e.0.push(unknown("frame", n, &self.frames));
+        }
+    }
+    fn dof_idx(&self, e: &mut Errors, n: &Name) -> Option<usize> {
+        let i = self.dofs.iter().position(|d| *d == n.value);
+        if i.is_none() {
+            let dofs: Vec<&str> = self.dofs.iter().map(String::as_str).collect();
+            e.0.push(unknown("dof", n, &dofs));
+        }
+        i
+    }
+    fn dof_list(&self, e: &mut Errors, list: &[(Name, Num)], what: &str) -> Vec<usize> {
+        unique(
+            e,
+            |n| format!("dof `{n}` is given twice in {what}"),
+            list.iter().map(|(n, _)| n),
+        );
+        list.iter()
+            .filter_map(|(n, _)| self.dof_idx(e, n))
+            .collect()
+    }
+    fn phase_ok(&self, e: &mut Errors, n: &Name) {
+        if !self.phases.contains(&n.value.as_str()) {
+            e.0.push(unknown("phase", n, &self.phases));
+        }
+    }
+    fn contact_ok(&self, e: &mut Errors, n: &Name) {
+        if !self.contacts.contains(&n.value.as_str()) {
+            e.0.push(unknown("contact", n, &self.contacts));
+        }
+    }
+}
+
+/// Distinct names, positive frictions, non-negative extents.
+fn surfaces(e: &mut Errors, spec: &Spec) {
+    unique(
+        e,
+        duplicate("surface"),
+        spec.surfaces.iter().map(|s| &s.name),
+    );
+    for s in &spec.surfaces {
+        positive(e, &s.friction, "a friction coefficient");
+        if let Some(x) = &s.extent {
+            for n in &x.items {
+                non_negative(e, n, "a surface extent");
+            }
+        }
+    }
+}
+
+/// Distinct names, then each contact; returns each contact's number of points.
+fn contacts<'a>(e: &mut Errors, spec: &'a Spec, names: &Names) -> HashMap<&'a str, usize> {
+    unique(
+        e,
+        duplicate("contact"),
+        spec.contacts.iter().map(|c| &c.name),
+    );
+    spec.contacts
+        .iter()
+        .map(|c| (c.name.value.as_str(), contact(e, c, names)))
+        .collect()
+}
+
+/// A free-flyer base, known frame and surface, valid points and friction, targets given
+/// once; returns the number of points.
+fn contact(e: &mut Errors, c: &Contact, names: &Names) -> usize {
+    if names.base == Base::Fixed {
+        e.at(
+            c.name.span,
+            "contacts need a free-flyer base: write `with free_flyer` after the robot path",
+        );
+    }
+    names.frame_ok(e, &c.frame);
+    if !names.surfaces.contains(&c.surface.value.as_str()) {
+        e.0.push(unknown("surface", &c.surface, &names.surfaces));
+    }
+    let n = match &c.points {
+        Points::Rectangle { lx, ly, .. } => {
+            positive(e, lx, "a rectangle side");
+            positive(e, ly, "a rectangle side");
+            4
+        }
+        Points::List(v, span) => {
+            if v.is_empty() {
+                e.at(*span, "a contact needs at least one point");
+            }
+            v.len()
+        }
+    };
+    if let Some(f) = &c.friction {
+        positive(e, f, "a friction coefficient");
+    }
+    targets(e, c);
+    n
+}
+
+/// `at`, `rpy` and each pose component given at most once; ordered free ranges.
+fn targets(e: &mut Errors, c: &Contact) {
+    let (mut at, mut rpy) = (false, false);
+    let mut set = [false; 6];
+    for t in &c.targets {
+        match t {
+            Target::At(v) | Target::Rpy(v) => {
+                let (flag, word) = match t {
+                    Target::At(_) => (&mut at, "at"),
+                    _ => (&mut rpy, "rpy"),
+                };
+                if *flag {
+                    e.at(
+                        v.span,
+                        format!("`{word}` is given twice for contact `{}`", c.name.value),
+                    );
+                }
+                *flag = true;
+            }
+            Target::Fixed(k, span, _) | Target::Free(k, span, _) => {
+                let comp = PoseComponent::NAMES[*k];
+                if set[*k] {
+                    e.at(
+                        *span,
+                        format!(
+                            "component `{comp}` of contact `{}` is given twice",
+                            c.name.value
+                        ),
+                    );
+                }
+                set[*k] = true;
+                if let Target::Free(_, _, Some(r)) = t {
+                    check_range(e, r, &format!("`{comp}` of contact `{}`", c.name.value));
+                }
+            }
+        }
+    }
+}
+
+/// The interval cap, at the phase that crosses it; returns the total (saturated).
+fn intervals(e: &mut Errors, spec: &Spec) -> usize {
+    let mut total = 0usize;
+    for p in &spec.phases {
+        total = total.saturating_add(p.intervals.0);
+        if let Err(msg) = caps::intervals(total) {
+            e.at(p.intervals.1, msg);
+            break;
+        }
+    }
+    total
+}
+
+/// At least one phase, distinct names, then each phase; returns each phase's contacts with
+/// `unchanged` resolved.
+fn phases(
+    e: &mut Errors,
+    spec: &Spec,
+    names: &Names,
+    npoints: &HashMap<&str, usize>,
+) -> Vec<Vec<String>> {
+    if spec.phases.is_empty() {
+        e.at(
+            Span::call_site(),
+            "the motion has no phase: add `phase NAME: 1.0 s, 8 intervals, contacts [..];`",
+        );
+    }
+    unique(e, duplicate("phase"), spec.phases.iter().map(|p| &p.name));
+    let mut phase_contacts: Vec<Vec<String>> = Vec::new();
+    for (j, p) in spec.phases.iter().enumerate() {
+        duration(e, p);
+        if p.intervals.0 == 0 {
+            e.at(p.intervals.1, "a phase needs at least one interval");
+        }
+        let prev = j
+            .checked_sub(1)
+            .map(|i| (&spec.phases[i], &phase_contacts[i]));
+        let list = match &p.contacts {
+            PhaseContacts::Unchanged(span) => match prev {
+                Some((_, c)) => c.clone(),
+                None => {
+                    e.at(*span, "the first phase has no previous phase to keep the contacts of: list them, `contacts [a, b]`");
+                    vec![]
+                }
+            },
+            PhaseContacts::List(list, span) => {
+                phase_contact_list(e, p, list, *span, prev, names, npoints)
+            }
+        };
+        phase_contacts.push(list);
+    }
+    phase_contacts
+}
+
+/// A positive fixed duration, or a free one with both bounds, a positive lower one, ordered.
+fn duration(e: &mut Errors, p: &Phase) {
+    match &p.duration {
+        Duration::Fixed(t) => positive(e, t, "a phase duration"),
+        Duration::Free(r) => {
+            if r.lo.is_none() || r.hi.is_none() {
+                e.sp(r.span, "a free duration needs both bounds: `lo..hi s`");
+            }
+            if let Some(lo) = &r.lo {
+                positive(e, lo, "the lower bound of a phase duration");
+            }
+            check_range(e, r, &format!("the duration of phase `{}`", p.name.value));
+        }
+    }
+}
+
+/// `contacts [..]`: distinct known contacts, a change from the previous phase, and (on a
+/// free-flyer) a stance of at least three points.
+fn phase_contact_list(
+    e: &mut Errors,
+    p: &Phase,
+    list: &[Name],
+    span: Span,
+    prev: Option<(&Phase, &Vec<String>)>,
+    names: &Names,
+    npoints: &HashMap<&str, usize>,
+) -> Vec<String> {
+    let pname = &p.name.value;
+    unique(
+        e,
+        |n| format!("contact `{n}` is listed twice in phase `{pname}`"),
+        list.iter(),
+    );
+    for n in list {
+        names.contact_ok(e, n);
+    }
+    let v: Vec<String> = list.iter().map(|n| n.value.clone()).collect();
+    if let Some((prev_phase, prev)) = prev {
+        let sorted = |l: &[String]| {
+            let mut l = l.to_vec();
+            l.sort();
+            l.dedup();
+            l
+        };
+        if sorted(prev) == sorted(&v) {
+            e.at(span, format!(
+                "phase `{pname}` has the same contacts as phase `{}` before it: a new phase adds or breaks a contact; write `contacts unchanged` to keep the stance on purpose",
+                prev_phase.name.value
+            ));
+        }
+    }
+    if names.base == Base::FreeFlyer {
+        stance(e, pname, list, span, npoints);
+    }
+    v
+}
+
+/// A free-flyer phase has contacts, with at least three points together.
+fn stance(e: &mut Errors, pname: &str, list: &[Name], span: Span, npoints: &HashMap<&str, usize>) {
+    if list.is_empty() {
+        e.at(
+            span,
+            format!("phase `{pname}` has no contact: flight phases are not supported"),
+        );
+        return;
+    }
+    let total: usize = list
+        .iter()
+        .filter_map(|n| npoints.get(n.value.as_str()))
+        .sum();
+    let all_known = list.iter().all(|n| npoints.contains_key(n.value.as_str()));
+    if all_known && total < 3 {
+        e.at(span, format!(
+            "phase `{pname}` has {total} contact point(s): the contacts of a phase need at least 3 non-collinear points together"
+        ));
+    }
+}
+
+/// The range of a bound or custom constraint bounds something, is ordered, and its
+/// `during` list names known phases.
+fn bound_range(e: &mut Errors, range: &Range, during: &Option<Vec<Name>>, names: &Names) {
+    if range.lo.is_none() && range.hi.is_none() {
+        e.sp(range.span, "the range `..` bounds nothing");
+    }
+    check_range(e, range, "a bound");
+    if let Some(list) = during {
+        if list.is_empty() {
+            e.at(Span::call_site(), "`during []` names no phase");
+        }
+        for n in list {
+            names.phase_ok(e, n);
+        }
+    }
+}
+
+/// One constraint: its names known, its range valid.
+fn constraint(e: &mut Errors, c: &Constraint, names: &Names) {
+    match c {
+        Constraint::Bound {
+            quantity,
+            quantity_span,
+            range,
+            during,
+        } => {
+            match quantity {
+                Quantity::BaseWrench(_) if names.base == Base::Fixed => {
+                    e.sp(
+                        *quantity_span,
+                        "a base-wrench bound needs a free-flyer base",
+                    );
+                }
+                Quantity::FramePosition(f, _) | Quantity::FrameOrientation(f, _) => {
+                    names.frame_ok(e, f)
+                }
+                Quantity::Dof(d) => {
+                    names.dof_idx(e, d);
+                }
+                _ => {}
+            }
+            bound_range(e, range, during, names);
+        }
+        Constraint::Custom { range, during, .. } => bound_range(e, range, during, names),
+        Constraint::Rest(at) => names.phase_ok(e, &at.phase),
+        Constraint::Posture(at, list) => {
+            names.phase_ok(e, &at.phase);
+            names.dof_list(e, list, "a posture");
+        }
+        Constraint::FrameAt(at, f, _) => {
+            names.phase_ok(e, &at.phase);
+            names.frame_ok(e, f);
+        }
+        Constraint::DofAt(at, d, _) => {
+            names.phase_ok(e, &at.phase);
+            names.dof_idx(e, d);
+        }
+    }
+}
+
+/// Non-negative weights.
+fn cost(e: &mut Errors, cost: Option<&Cost>) {
+    if let Some(c) = cost {
+        for n in [&c.time, &c.torque, &c.jerk].into_iter().flatten() {
+            non_negative(e, n, "a cost weight");
+        }
+    }
+}
+
+/// Reports a rule's `Err` at `span`.
+fn rule(e: &mut Errors, span: Span, r: Result<(), String>) {
+    if let Err(msg) = r {
+        e.at(span, msg);
+    }
+}
+
+/// The shared option rules ([`rules`]) and caps, each at the option's tokens.
+fn options(e: &mut Errors, o: &Options, total_intervals: usize) {
+    if let Some((k, s)) = o.order {
+        rule(e, s, rules::taylor_order(k));
+    }
+    if let Some((ne, s)) = o.ne {
+        rule(e, s, rules::ne(ne, o.order.map_or(4, |o| o.0)));
+    }
+    if let Some(t) = &o.contact_tolerance {
+        if let Err(msg) = t.value().map_or(Ok(()), rules::contact_tolerance) {
+            e.sp(t.span(), msg);
+        }
+    }
+    if let Some(Enclosure::Grid(k, s)) = o.enclosure {
+        rule(e, s, rules::grid_samples(k));
+        rule(e, s, caps::grid(k, total_intervals));
+    }
+    if let Some((n, s)) = o.verifier_samples {
+        rule(e, s, rules::verifier_samples(n));
+        rule(e, s, caps::verifier(n, total_intervals));
+    }
+    if let Some(Beta::Free(r)) = &o.beta {
+        beta(e, r);
+    }
+}
+
+/// `beta: free(lo..hi)`: both bounds, a positive lower one, ordered.
+fn beta(e: &mut Errors, r: &Range) {
+    if r.lo.is_none() || r.hi.is_none() {
+        e.sp(r.span, "`beta: free(lo..hi)` needs both bounds");
+    }
+    if let Some(lo) = &r.lo {
+        if let Err(msg) = lo.value().map_or(Ok(()), rules::beta_lower) {
+            e.sp(lo.span(), msg);
+        }
+    }
+    check_range(e, r, "beta");
 }

@@ -4,6 +4,7 @@
 //! by text, so names such as `ground` or `stand` never clash with them.
 
 use crate::model::*;
+use mcmotion_core::vocabulary::{PoseComponent, WrenchComponent};
 use proc_macro2::Span;
 use syn::ext::IdentExt;
 use syn::parse::{Parse, ParseStream};
@@ -23,10 +24,6 @@ pub const ITEMS: &[&str] = &[
     "initial",
 ];
 
-/// Pose component names, indexed like `Contact::target`.
-pub const COMPONENTS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
-/// Base-wrench component names, indexed like `Quantity::BaseWrench`.
-pub const WRENCH: [&str; 6] = ["mx", "my", "mz", "fx", "fy", "fz"];
 /// Cost keys.
 pub const COST_KEYS: &[&str] = &["time", "torque", "jerk"];
 /// Option keys.
@@ -374,7 +371,7 @@ fn contact(input: ParseStream) -> Result<Contact> {
             "rpy" => targets.push(Target::Rpy(vec3(input)?)),
             "friction" => friction = Some(num(input)?),
             _ => {
-                let Some(k) = COMPONENTS.iter().position(|n| *n == c) else {
+                let Some(k) = PoseComponent::from_name(&c).map(PoseComponent::index) else {
                     return Err(syn::Error::new(
                         clause.span(),
                         format!("unknown contact clause `{c}`: expected `at`, `rpy`, `friction` or a pose component (`x`, `y`, `z`, `roll`, `pitch`, `yaw`)"),
@@ -537,11 +534,11 @@ fn constraint(input: ParseStream) -> Result<Constraint> {
             return Ok(Constraint::Posture(at, dof_values(input)?));
         }
         "base_wrench" => {
-            let (k, s) = axis(input, &WRENCH, "base-wrench component")?;
+            let (k, s) = axis(input, &WrenchComponent::KEYWORDS, "base-wrench component")?;
             (Quantity::BaseWrench(k), s)
         }
         "com" => {
-            let (k, s) = axis(input, &COMPONENTS[..3], "centre-of-mass axis")?;
+            let (k, s) = axis(input, &PoseComponent::NAMES[..3], "centre-of-mass axis")?;
             (Quantity::Com(k), s)
         }
         "frame" => {
@@ -573,7 +570,7 @@ fn constraint(input: ParseStream) -> Result<Constraint> {
                 })?;
                 return Ok(Constraint::FrameAt(at, f, pos));
             }
-            let (k, s) = axis(input, &COMPONENTS, "frame component")?;
+            let (k, s) = axis(input, &PoseComponent::NAMES, "frame component")?;
             if k < 3 {
                 (Quantity::FramePosition(f, k), s)
             } else {

@@ -1,6 +1,7 @@
 //! Constraint specifications beyond the built-in families (limits, friction, contacts).
 
 use crate::constraints::CustomConstraint;
+use mcmotion_core::vocabulary::{PoseComponent, WrenchComponent};
 use std::sync::Arc;
 
 /// Which phases a continuous constraint covers.
@@ -53,15 +54,15 @@ impl Quantity {
         let pick = |names: &[&str], k: usize| names.get(k).copied().unwrap_or("?").to_string();
         match self {
             Quantity::BaseWrench(k) => {
-                format!("D2[{}]", pick(&["Mx", "My", "Mz", "Fx", "Fy", "Fz"], *k))
+                format!("D2[{}]", pick(&WrenchComponent::NAMES, *k))
             }
             Quantity::FramePosition { frame, axis } => {
-                format!("{frame}.{}", pick(&["x", "y", "z"], *axis))
+                format!("{frame}.{}", pick(&PoseComponent::NAMES[..3], *axis))
             }
             Quantity::FrameOrientation { frame, axis } => {
-                format!("{frame}.{}", pick(&["roll", "pitch", "yaw"], *axis))
+                format!("{frame}.{}", pick(&PoseComponent::NAMES[3..], *axis))
             }
-            Quantity::Com(axis) => format!("com.{}", pick(&["x", "y", "z"], *axis)),
+            Quantity::Com(axis) => format!("com.{}", pick(&PoseComponent::NAMES[..3], *axis)),
             Quantity::Dof(name) => name.clone(),
         }
     }

@@ -1,5 +1,6 @@
 //! Contacts: a robot frame, its contact points, and the target pose on a surface.
 
+use mcmotion_core::vocabulary::PoseComponent;
 use nalgebra::Vector3;
 
 /// One of the six pose components of a contact target, fixed or floating.
@@ -42,8 +43,8 @@ impl Component {
     }
 }
 
-/// Names of the six components, in order.
-pub const COMPONENT_NAMES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+/// Names of the six components, in order (the shared [`PoseComponent::NAMES`]).
+pub const COMPONENT_NAMES: [&str; 6] = PoseComponent::NAMES;
 
 /// A contact between a robot frame and an environment surface.
 #[derive(Clone, Debug, PartialEq)]
