@@ -97,7 +97,7 @@ fn bench_interval(c: &mut Criterion) {
     let nb = input.betas.len();
     let n = 4 * nv + 1 + nb;
     // Natural numbering (what the code did before).
-    let dv = mcmotion::interval::eval::IntervalInput {
+    let dv = mcmotion::nlp::interval::IntervalInput {
         ctrl: input
             .ctrl
             .iter()
@@ -116,7 +116,7 @@ fn bench_interval(c: &mut Criterion) {
         first[d] = 1 + 4 * p + if p < order.base { 0 } else { nb };
     }
     let head = 1 + nb + 4 * order.head_dofs();
-    let wv = mcmotion::interval::eval::IntervalInput {
+    let wv = mcmotion::nlp::interval::IntervalInput {
         ctrl: input
             .ctrl
             .iter()

@@ -23,6 +23,7 @@ pub mod problem;
 pub use mcmotion_report as report;
 pub mod solution_table;
 pub mod solve;
+pub mod start;
 /// The Ipopt backend (the `mcmotion-ipopt` crate): the [`solver::Nlp`] trait, the solver, its
 /// options and statuses, cancellation.
 pub use mcmotion_ipopt as solver;

@@ -5,7 +5,7 @@
 use super::plan::{IntervalPlan, Plan};
 use crate::constraints::limit_rows;
 use crate::ctrl::{self, CtrlValues};
-use crate::interval::eval::{evaluate as eval_interval, IntervalInput, IntervalRows};
+use super::interval::{evaluate as eval_interval, IntervalInput, IntervalRows};
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::problem::Resolved;

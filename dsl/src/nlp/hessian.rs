@@ -18,7 +18,7 @@
 use super::plan::{IntervalPlan, Plan};
 use crate::constraints::{limit_values, RowInfo};
 use crate::ctrl::DofPoints;
-use crate::interval::eval::IntervalInput;
+use super::interval::IntervalInput;
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::nlp::interval_rows;

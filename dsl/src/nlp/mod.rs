@@ -2,13 +2,15 @@
 
 mod eval;
 mod hessian;
+pub mod interval;
 mod plan;
 
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
 
-use crate::layout::{Layout, Start};
+use crate::layout::Layout;
+use crate::start::Start;
 use crate::problem::{Hessian, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
 use std::sync::Arc;

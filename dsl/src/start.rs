@@ -1,0 +1,122 @@
+//! The start point and the variable bounds of the decision vector ([`Layout`]): control
+//! points from the initial guess (a posture, a line between two postures, keyframes by
+//! inverse kinematics, or a warm start), betas at 1, durations and floating components at
+//! their initial values; owned control points carry the joints' position limits.
+
+use crate::layout::Layout;
+use crate::problem::{Beta, Component, Duration, InitialGuess, ProblemError, Resolved};
+
+/// Initial point and variable bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    /// Initial decision vector.
+    pub x: Vec<f64>,
+    /// Lower bounds.
+    pub lower: Vec<f64>,
+    /// Upper bounds.
+    pub upper: Vec<f64>,
+}
+
+impl Layout {
+    /// The initial decision vector and the variable bounds.
+    pub fn initial(&self, r: &Resolved) -> Result<Start, ProblemError> {
+        let mut x = vec![0.0; self.n];
+        let mut lo = vec![f64::NEG_INFINITY; self.n];
+        let mut hi = vec![f64::INFINITY; self.n];
+        let base = r.model.base.ndof();
+        let durations: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
+        let total: f64 = durations.iter().sum();
+        let guess = match &r.initial {
+            InitialGuess::Keyframes(q) => Some(crate::keyframes::guess(r, q, &self.spans)),
+            _ => None,
+        };
+        let mut start = 0.0;
+        for (j, &spans) in self.spans.iter().enumerate() {
+            let spline = mcmotion_core::bspline::ClampedCubic::new(spans);
+            for d in 0..self.nv {
+                for i in 0..self.n_ctrl(j) {
+                    if let Some(v) = self.ctrl_var(j, d, i) {
+                        match &r.initial {
+                            InitialGuess::Posture(q) => x[v] = q[d],
+                            InitialGuess::Interpolate(a, b) => {
+                                // Control points at their Greville abscissae give the line.
+                                let g = spline.greville(i);
+                                let tau = (start + g * durations[j] / spans as f64) / total;
+                                x[v] = a[d] + (b[d] - a[d]) * tau;
+                            }
+                            InitialGuess::Keyframes(_) => {
+                                x[v] = guess.as_ref().expect("computed above").controls[j][i][d];
+                            }
+                            InitialGuess::Warm(_) => {}
+                        }
+                        // A clamped B-spline stays in the hull of its control points, so
+                        // bounding owned control points bounds the trajectory exactly.
+                        if r.options.position_limits && d >= base {
+                            if let Some((l, u)) = r.model.joints[d - base].limits.position() {
+                                lo[v] = l;
+                                hi[v] = u;
+                            }
+                        }
+                    }
+                }
+            }
+            start += durations[j];
+        }
+        for row in &self.beta {
+            for v in row.iter().flatten() {
+                x[*v] = 1.0;
+                if let Beta::Optimised { lower, upper } = r.options.beta {
+                    lo[*v] = lower;
+                    hi[*v] = upper;
+                }
+            }
+        }
+        for (j, v) in self.duration.iter().enumerate() {
+            if let (Some(v), Duration::Free { lower, upper, init }) = (v, r.phases[j].duration) {
+                x[*v] = init;
+                lo[*v] = lower;
+                hi[*v] = upper;
+            }
+        }
+        for (s, comps) in self.floating.iter().enumerate() {
+            let target = &r.contacts[r.stances[s].contact].target;
+            for (k, v) in comps.iter().enumerate() {
+                if let (Some(v), Component::Floating { lower, upper, init }) = (v, target[k]) {
+                    x[*v] = init;
+                    lo[*v] = lower;
+                    hi[*v] = upper;
+                }
+            }
+        }
+        if let Some(guess) = &guess {
+            // Floating components start where the keyframe opening the stance put them.
+            for (s, comps) in self.floating.iter().enumerate() {
+                if let Some(pose) = guess.stance_pose[s] {
+                    for (k, v) in comps.iter().enumerate() {
+                        if let Some(v) = v {
+                            x[*v] = pose[k];
+                        }
+                    }
+                }
+            }
+        }
+        if let InitialGuess::Warm(w) = &r.initial {
+            if w.len() != self.n {
+                return Err(ProblemError::Invalid(format!(
+                    "warm start has {} values, the problem has {} variables",
+                    w.len(),
+                    self.n
+                )));
+            }
+            x.clone_from(w);
+        }
+        for k in 0..self.n {
+            x[k] = x[k].clamp(lo[k], hi[k]);
+        }
+        Ok(Start {
+            x,
+            lower: lo,
+            upper: hi,
+        })
+    }
+}
