@@ -2,10 +2,10 @@
 //! chain rule from each interval's local parameters to the decision vector. Results are
 //! assembled in a fixed order, so they do not depend on the number of threads.
 
+use super::interval::{evaluate as eval_interval, IntervalInput, IntervalRows};
 use super::plan::{IntervalPlan, Plan};
 use crate::constraints::limit_rows;
 use crate::ctrl::{self, CtrlValues};
-use super::interval::{evaluate as eval_interval, IntervalInput, IntervalRows};
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::problem::Resolved;

@@ -15,10 +15,10 @@
 //! Blocks are computed in parallel and summed in a fixed order, so the values do not depend
 //! on the number of threads.
 
+use super::interval::IntervalInput;
 use super::plan::{IntervalPlan, Plan};
 use crate::constraints::{limit_values, RowInfo};
 use crate::ctrl::DofPoints;
-use super::interval::IntervalInput;
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::nlp::interval_rows;

@@ -2,9 +2,9 @@
 //! dual gives the exact gradient of every row with respect to the interval's local
 //! parameters (4 control points per dof, the phase duration, the phase's betas).
 
+use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Row};
 use crate::interval::cost::interval_cost;
 use crate::interval::quantities::{quantities, EvalFailure};
-use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Row};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 use mcmotion_core::bspline::{span_poly_centred, SpanMatrix};

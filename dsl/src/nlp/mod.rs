@@ -10,9 +10,9 @@ pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
 
 use crate::layout::Layout;
-use crate::start::Start;
 use crate::problem::{Hessian, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
+use crate::start::Start;
 use std::sync::Arc;
 
 /// Every interval evaluates at the start point (an impossible stance, say, is reported at
