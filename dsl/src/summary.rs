@@ -64,13 +64,21 @@ fn phase_list(names: &[String], phases: &[usize]) -> String {
 
 /// The summary of a transcription (see the module documentation).
 pub fn summary(t: &Transcription) -> String {
+    let mut s = String::new();
+    header(&mut s, t);
+    environment(&mut s, t);
+    phases(&mut s, t);
+    variables(&mut s, t);
+    constraint_rows(&mut s, t);
+    user_constraints(&mut s, t);
+    s
+}
+
+/// Problem, robot and options.
+fn header(w: &mut String, t: &Transcription) {
     let r = &t.resolved;
     let o = &r.options;
     let m = &r.model;
-    let mut s = String::new();
-    let phase_names: Vec<String> = r.phases.iter().map(|p| p.name.clone()).collect();
-    let w = &mut s;
-
     let _ = writeln!(w, "problem `{}`", r.name);
     let base = match m.base {
         BaseKind::Fixed => "fixed",
@@ -112,8 +120,12 @@ pub fn summary(t: &Transcription) -> String {
         o.cost.a, o.cost.b, o.cost.c
     );
     let _ = writeln!(w, "verifier: {} samples per interval", o.verifier_samples);
+}
 
-    // Surfaces and contacts.
+/// Surfaces and contacts.
+fn environment(w: &mut String, t: &Transcription) {
+    let r = &t.resolved;
+    let m = &r.model;
     let _ = writeln!(w, "\nsurfaces ({}):", r.surfaces.len());
     for sf in &r.surfaces {
         let _ = writeln!(w, "  `{}`: friction {}", sf.name, sf.friction);
@@ -135,8 +147,11 @@ pub fn summary(t: &Transcription) -> String {
             floating.join(", ")
         );
     }
+}
 
-    // Phases.
+/// Phases with their intervals, durations and contacts.
+fn phases(w: &mut String, t: &Transcription) {
+    let r = &t.resolved;
     let total: usize = t.layout.spans.iter().sum();
     let _ = writeln!(w, "\nphases ({}, {total} intervals):", r.phases.len());
     for (j, p) in r.phases.iter().enumerate() {
@@ -158,8 +173,10 @@ pub fn summary(t: &Transcription) -> String {
             cs.join(", ")
         );
     }
+}
 
-    // Variables.
+/// The decision vector's blocks and their bounds.
+fn variables(w: &mut String, t: &Transcription) {
     let _ = writeln!(w, "\nvariables: {}", t.layout.n);
     for b in &t.layout.blocks {
         let idx = b.start..b.start + b.len;
@@ -199,8 +216,13 @@ pub fn summary(t: &Transcription) -> String {
         }
         let _ = writeln!(w, "{line}");
     }
+}
 
-    // Constraint rows.
+/// Row counts by family and phase, and the Hessian.
+fn constraint_rows(w: &mut String, t: &Transcription) {
+    let r = &t.resolved;
+    let o = &r.options;
+    let phase_names: Vec<String> = r.phases.iter().map(|p| p.name.clone()).collect();
     let rows = t.plan.rows();
     let _ = writeln!(
         w,
@@ -262,8 +284,13 @@ pub fn summary(t: &Transcription) -> String {
             mode(*f)
         );
     }
+}
 
-    // User constraints.
+/// Bounds, custom and discrete constraints.
+fn user_constraints(w: &mut String, t: &Transcription) {
+    let r = &t.resolved;
+    let m = &r.model;
+    let phase_names: Vec<String> = r.phases.iter().map(|p| p.name.clone()).collect();
     let names = m.dof_names();
     let _ = writeln!(
         w,
@@ -323,5 +350,4 @@ pub fn summary(t: &Transcription) -> String {
         };
         let _ = writeln!(w, "  {}{what}", d.label);
     }
-    s
 }

@@ -6,7 +6,7 @@
 use crate::constraints::{continuous, Family};
 use crate::interval::quantities::{quantities, Quantities};
 use crate::nlp::Transcription;
-use crate::problem::{Component, DiscreteKind};
+use crate::problem::{Component, DiscreteKind, Resolved};
 use crate::trajectory::{State, Trajectory};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::Placement;
@@ -204,20 +204,7 @@ pub fn verify_trajectory(
                     t: time,
                     item,
                 };
-                for (d, joint) in r.model.joints.iter().enumerate() {
-                    let dof = base + d;
-                    let l = joint.limits;
-                    if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
-                        acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || {
-                            at(names[dof].clone())
-                        });
-                    }
-                    if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
-                        acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || {
-                            at(names[dof].clone())
-                        });
-                    }
-                }
+                joint_limits_at(&mut acc, r, &names, &st, &at);
                 let qty = match sample(t, x, j, &st) {
                     Ok(q) => q,
                     Err(e) => {
@@ -225,58 +212,9 @@ pub fn verify_trajectory(
                         continue;
                     }
                 };
-                for c in continuous(r, j, &qty) {
-                    let (label, scale) = match c.family {
-                        Family::Torque => (names[c.item].clone(), 1.0),
-                        Family::FrictionCone => {
-                            // Relative to the normal force's own cone radius (rows are scaled by F_ref^2).
-                            let fz = qty.forces[c.item].0[2];
-                            let slot = qty
-                                .slot_points
-                                .iter()
-                                .position(|rg| rg.contains(&c.item))
-                                .unwrap_or(0);
-                            let mu = r.contacts[r.phase_contacts[j][slot]].mu;
-                            let fref = crate::constraints::reference_force(r, j);
-                            (
-                                format!(
-                                    "{} point {}",
-                                    r.contacts[r.phase_contacts[j][slot]].name,
-                                    c.item - qty.slot_points[slot].start
-                                ),
-                                (mu * fz / fref).powi(2),
-                            )
-                        }
-                        Family::Custom => (r.customs[c.item].label.clone(), 1.0),
-                        _ => (r.bounds[c.item].label.clone(), 1.0),
-                    };
-                    // A NaN (a custom constraint asking for an unknown name) is a violation.
-                    let v = if c.value.is_nan() {
-                        f64::INFINITY
-                    } else {
-                        c.value
-                    };
-                    acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
-                }
-                if let Some(d2) = &qty.d2 {
-                    let w = crate::interval::contact_forces::total_wrench(&qty.points, &qty.forces);
-                    let res = (w.n.re() - d2.n.re())
-                        .abs()
-                        .max()
-                        .max((w.f.re() - d2.f.re()).abs().max());
-                    balance = balance.max(res);
-                }
-                for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
-                    let rc = &r.contacts[c];
-                    for (pi, pl) in rc.points.iter().enumerate() {
-                        let robot = qty.points[qty.slot_points[slot].start + pi].p.re();
-                        let target = targets[slot].rot * pl + targets[slot].trans;
-                        let dmm = (robot - target).norm() * 1000.0;
-                        if dmm > slot_drift[slot].0 {
-                            slot_drift[slot] = (dmm, time);
-                        }
-                    }
-                }
+                continuous_at(&mut acc, r, j, &qty, &names, &at);
+                balance = balance.max(balance_residual(&qty));
+                drift_at(r, j, &qty, &targets, time, &mut slot_drift);
                 let tau2: f64 = qty.tau[base..].iter().map(|v| v * v).sum();
                 let jerk2: f64 = st.jerk.iter().map(|v| v * v).sum();
                 integrand.push(cw.b * tau2 + cw.c * jerk2);
@@ -292,6 +230,122 @@ pub fn verify_trajectory(
             });
         }
     }
+    discrete_at(&mut acc, t, traj);
+    VerifierReport {
+        samples_per_interval: samples,
+        families: acc.fams,
+        drift,
+        balance_residual: balance,
+        cost,
+    }
+}
+
+/// The URDF position and velocity limits at one sample.
+fn joint_limits_at(
+    acc: &mut Acc,
+    r: &Resolved,
+    names: &[String],
+    st: &State,
+    at: &dyn Fn(String) -> Where,
+) {
+    let base = r.model.base.ndof();
+    for (d, joint) in r.model.joints.iter().enumerate() {
+        let dof = base + d;
+        let l = joint.limits;
+        if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
+            acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || {
+                at(names[dof].clone())
+            });
+        }
+        if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
+            acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || {
+                at(names[dof].clone())
+            });
+        }
+    }
+}
+
+/// Every continuous family (torque, friction, bounds, custom) at one sample of phase `j`.
+fn continuous_at(
+    acc: &mut Acc,
+    r: &Resolved,
+    j: usize,
+    qty: &Quantities<f64>,
+    names: &[String],
+    at: &dyn Fn(String) -> Where,
+) {
+    for c in continuous(r, j, qty) {
+        let (label, scale) = match c.family {
+            Family::Torque => (names[c.item].clone(), 1.0),
+            Family::FrictionCone => {
+                // Relative to the normal force's own cone radius (rows are scaled by F_ref^2).
+                let fz = qty.forces[c.item].0[2];
+                let slot = qty
+                    .slot_points
+                    .iter()
+                    .position(|rg| rg.contains(&c.item))
+                    .unwrap_or(0);
+                let mu = r.contacts[r.phase_contacts[j][slot]].mu;
+                let fref = crate::constraints::reference_force(r, j);
+                (
+                    format!(
+                        "{} point {}",
+                        r.contacts[r.phase_contacts[j][slot]].name,
+                        c.item - qty.slot_points[slot].start
+                    ),
+                    (mu * fz / fref).powi(2),
+                )
+            }
+            Family::Custom => (r.customs[c.item].label.clone(), 1.0),
+            _ => (r.bounds[c.item].label.clone(), 1.0),
+        };
+        // A NaN (a custom constraint asking for an unknown name) is a violation.
+        let v = if c.value.is_nan() {
+            f64::INFINITY
+        } else {
+            c.value
+        };
+        acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
+    }
+}
+
+/// `|sum_i G_i F_i - D2|` (largest component) at one sample; 0 without a free-flyer.
+fn balance_residual(qty: &Quantities<f64>) -> f64 {
+    let Some(d2) = &qty.d2 else {
+        return 0.0;
+    };
+    let w = crate::interval::contact_forces::total_wrench(&qty.points, &qty.forces);
+    (w.n.re() - d2.n.re())
+        .abs()
+        .max()
+        .max((w.f.re() - d2.f.re()).abs().max())
+}
+
+/// The largest distance (mm) of each active contact's points from their targets so far.
+fn drift_at(
+    r: &Resolved,
+    j: usize,
+    qty: &Quantities<f64>,
+    targets: &[Placement],
+    time: f64,
+    slot_drift: &mut [(f64, f64)],
+) {
+    for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
+        let rc = &r.contacts[c];
+        for (pi, pl) in rc.points.iter().enumerate() {
+            let robot = qty.points[qty.slot_points[slot].start + pi].p.re();
+            let target = targets[slot].rot * pl + targets[slot].trans;
+            let dmm = (robot - target).norm() * 1000.0;
+            if dmm > slot_drift[slot].0 {
+                slot_drift[slot] = (dmm, time);
+            }
+        }
+    }
+}
+
+/// The discrete constraints at their instants.
+fn discrete_at(acc: &mut Acc, t: &Transcription, traj: &Trajectory) {
+    let r = &t.resolved;
     for d in &r.discrete {
         let ph = &traj.phases[d.phase];
         let tl = if d.end { ph.duration } else { 0.0 };
@@ -327,13 +381,6 @@ pub fn verify_trajectory(
                 }
             }
         }
-    }
-    VerifierReport {
-        samples_per_interval: samples,
-        families: acc.fams,
-        drift,
-        balance_residual: balance,
-        cost,
     }
 }
 

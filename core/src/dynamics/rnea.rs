@@ -49,12 +49,56 @@ pub fn rnea<S: Scalar>(
     let mut v: Vec<Motion<S>> = Vec::with_capacity(nb);
     let mut a: Vec<Motion<S>> = Vec::with_capacity(nb);
     let mut f: Vec<Force<S>> = Vec::with_capacity(nb);
+    let (v0, a0) = root_motion(model, kin, q, qd, qdd);
+    v.push(v0);
+    a.push(a0);
+    f.push(body_force(
+        &ConstInertia::new(&model.root_inertia),
+        &v[0],
+        &a[0],
+    ));
+    for (i, j) in model.joints.iter().enumerate() {
+        let b = i + 1;
+        let (qdj, qddj) = (&qd[j.idx_v], &qdd[j.idx_v]);
+        let (vb, ab) = if dense::<S>() {
+            // f64: full 3x3 products vectorise; structure only pays for dual and jet scalars.
+            let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+            dense_step(j, rl, pl, &v[j.parent], &a[j.parent], qdj, qddj)
+        } else {
+            structured_step(j, kin, b, &v[j.parent], &a[j.parent], qdj, qddj)
+        };
+        f.push(body_force(&ConstInertia::new(&j.inertia), &vb, &ab));
+        v.push(vb);
+        a.push(ab);
+    }
+    apply_point_forces(kin, fext, &mut f);
+    let mut tau = vec![S::zero(); nv];
+    for (i, j) in model.joints.iter().enumerate().rev() {
+        let b = i + 1;
+        let fb = std::mem::replace(&mut f[b], Force::zeros());
+        tau[j.idx_v] = match j.kind {
+            JointKind::Revolute { axis, .. } => dot_const(&axis, &fb.n),
+            JointKind::Prismatic { axis } => dot_const(&axis, &fb.f),
+        };
+        let to_parent = force_to_parent(j, kin, b, fb);
+        f[j.parent].add_assign(&to_parent);
+    }
+    let base_wrench = base_wrench(model, kin, q, &f[0], &mut tau);
+    Rnea { tau, base_wrench }
+}
 
-    // Root body: its twist and spatial acceleration in its own frame, gravity as an upward
-    // acceleration of the base (the usual RNEA trick).
+/// The root body's twist and spatial acceleration in its own frame, gravity as an upward
+/// acceleration of the base (the usual RNEA trick).
+fn root_motion<S: Scalar>(
+    model: &Model,
+    kin: &Kinematics<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> (Motion<S>, Motion<S>) {
     let r0 = &kin.rot[0];
     let minus_g = Vec3::<S>::from_f64(&(-model.gravity));
-    let (v0, a0) = match model.base {
+    match model.base {
         BaseKind::Fixed => (
             Motion::zeros(),
             Motion {
@@ -78,74 +122,61 @@ pub fn rnea<S: Scalar>(
             };
             (Motion { w, v: lin }, a0)
         }
-    };
-    v.push(v0);
-    a.push(a0);
-    f.push(body_force(
-        &ConstInertia::new(&model.root_inertia),
-        &v[0],
-        &a[0],
-    ));
-    for (i, j) in model.joints.iter().enumerate() {
-        let b = i + 1;
-        if dense::<S>() {
-            // f64: full 3x3 products vectorise; structure only pays for dual and jet scalars.
-            let (vb, ab) = dense_step(
-                j,
-                &kin.local_rot[b],
-                &kin.local_trans[b],
-                &v[j.parent],
-                &a[j.parent],
-                &qd[j.idx_v],
-                &qdd[j.idx_v],
-            );
-            f.push(body_force(&ConstInertia::new(&j.inertia), &vb, &ab));
-            v.push(vb);
-            a.push(ab);
-            continue;
-        }
-        let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
-        let (vp, ap) = (&v[j.parent], &a[j.parent]);
-        // X v_parent = L^T (v_p + w_p x p), with p constant for a revolute joint.
-        let shift = |m: &Motion<S>| -> Vec3<S> {
-            match j.kind {
-                JointKind::Revolute { .. } => {
-                    let mut lin = m.v.clone();
-                    add_const_cross(&mut lin, &(-j.placement.trans), &m.w);
-                    lin
-                }
-                JointKind::Prismatic { .. } => m.v.add(&m.w.cross(&kin.local_trans[b])),
-            }
-        };
-        let mut vb = Motion {
-            w: lr.tr_mul_vec(vp.w.clone()),
-            v: lr.tr_mul_vec(shift(vp)),
-        };
-        let mut ab = Motion {
-            w: lr.tr_mul_vec(ap.w.clone()),
-            v: lr.tr_mul_vec(shift(ap)),
-        };
-        let (qdj, qddj) = (&qd[j.idx_v], &qdd[j.idx_v]);
-        match j.kind {
-            JointKind::Revolute { axis, .. } => {
-                add_axis_scaled(&mut vb.w, &axis, qdj);
-                add_axis_scaled(&mut ab.w, &axis, qddj);
-                // v x (S qd) with S = [axis; 0].
-                add_cross_const_scaled(&mut ab.w, &vb.w, &axis, qdj);
-                add_cross_const_scaled(&mut ab.v, &vb.v, &axis, qdj);
-            }
-            JointKind::Prismatic { axis } => {
-                add_axis_scaled(&mut vb.v, &axis, qdj);
-                add_axis_scaled(&mut ab.v, &axis, qddj);
-                add_cross_const_scaled(&mut ab.v, &vb.w, &axis, qdj);
-            }
-        }
-        f.push(body_force(&ConstInertia::new(&j.inertia), &vb, &ab));
-        v.push(vb);
-        a.push(ab);
     }
+}
+
+/// One forward step exploiting the joint's structure (axis-aligned rotation, constant
+/// offset), for dual and jet scalars: body `b`'s twist and acceleration from its parent's.
+fn structured_step<S: Scalar>(
+    j: &crate::Joint,
+    kin: &Kinematics<S>,
+    b: usize,
+    vp: &Motion<S>,
+    ap: &Motion<S>,
+    qdj: &S,
+    qddj: &S,
+) -> (Motion<S>, Motion<S>) {
+    let lr = LocalRot::new(&j.kind, &j.placement.rot, &kin.local_rot[b]);
+    // X v_parent = L^T (v_p + w_p x p), with p constant for a revolute joint.
+    let shift = |m: &Motion<S>| -> Vec3<S> {
+        match j.kind {
+            JointKind::Revolute { .. } => {
+                let mut lin = m.v.clone();
+                add_const_cross(&mut lin, &(-j.placement.trans), &m.w);
+                lin
+            }
+            JointKind::Prismatic { .. } => m.v.add(&m.w.cross(&kin.local_trans[b])),
+        }
+    };
+    let mut vb = Motion {
+        w: lr.tr_mul_vec(vp.w.clone()),
+        v: lr.tr_mul_vec(shift(vp)),
+    };
+    let mut ab = Motion {
+        w: lr.tr_mul_vec(ap.w.clone()),
+        v: lr.tr_mul_vec(shift(ap)),
+    };
+    match j.kind {
+        JointKind::Revolute { axis, .. } => {
+            add_axis_scaled(&mut vb.w, &axis, qdj);
+            add_axis_scaled(&mut ab.w, &axis, qddj);
+            // v x (S qd) with S = [axis; 0].
+            add_cross_const_scaled(&mut ab.w, &vb.w, &axis, qdj);
+            add_cross_const_scaled(&mut ab.v, &vb.v, &axis, qdj);
+        }
+        JointKind::Prismatic { axis } => {
+            add_axis_scaled(&mut vb.v, &axis, qdj);
+            add_axis_scaled(&mut ab.v, &axis, qddj);
+            add_cross_const_scaled(&mut ab.v, &vb.w, &axis, qdj);
+        }
+    }
+    (vb, ab)
+}
+
+/// Subtracts each point force (expressed in its body's frame at the body origin) from that
+/// body's force: it relieves the joints.
+fn apply_point_forces<S: Scalar>(kin: &Kinematics<S>, fext: &[PointForce<S>], f: &mut [Force<S>]) {
     for pf in fext {
-        // The force expressed in the body frame at its origin; it relieves the joints.
         let rb = &kin.rot[pf.body];
         let fl = rb.tr_mul_vec(&pf.force);
         let xl = rb.tr_mul_vec(&pf.point.sub(&kin.trans[pf.body]));
@@ -153,36 +184,48 @@ pub fn rnea<S: Scalar>(
         fb.n = fb.n.sub(&xl.cross(&fl));
         fb.f = fb.f.sub(&fl);
     }
-    let mut tau = vec![S::zero(); nv];
-    for (i, j) in model.joints.iter().enumerate().rev() {
-        let b = i + 1;
-        let fb = std::mem::replace(&mut f[b], Force::zeros());
-        tau[j.idx_v] = match j.kind {
-            JointKind::Revolute { axis, .. } => dot_const(&axis, &fb.n),
-            JointKind::Prismatic { axis } => dot_const(&axis, &fb.f),
-        };
-        let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
-        let (ff, nn) = if dense::<S>() {
-            let ff = rl.mul_vec(&fb.f);
-            let nn = rl.mul_vec(&fb.n).add(&pl.cross(&ff));
-            (ff, nn)
-        } else {
-            let lr = LocalRot::new(&j.kind, &j.placement.rot, rl);
-            let ff = lr.mul_vec(fb.f);
-            let mut nn = lr.mul_vec(fb.n);
-            match j.kind {
-                JointKind::Revolute { .. } => add_const_cross(&mut nn, &j.placement.trans, &ff),
-                JointKind::Prismatic { .. } => nn.add_assign(&pl.cross(&ff)),
-            }
-            (ff, nn)
-        };
-        f[j.parent].add_assign(&Force { n: nn, f: ff });
-    }
-    let base_wrench = match model.base {
+}
+
+/// Body `b`'s force `fb` expressed in its parent's frame.
+fn force_to_parent<S: Scalar>(
+    j: &crate::Joint,
+    kin: &Kinematics<S>,
+    b: usize,
+    fb: Force<S>,
+) -> Force<S> {
+    let (rl, pl) = (&kin.local_rot[b], &kin.local_trans[b]);
+    let (ff, nn) = if dense::<S>() {
+        let ff = rl.mul_vec(&fb.f);
+        let nn = rl.mul_vec(&fb.n).add(&pl.cross(&ff));
+        (ff, nn)
+    } else {
+        let lr = LocalRot::new(&j.kind, &j.placement.rot, rl);
+        let ff = lr.mul_vec(fb.f);
+        let mut nn = lr.mul_vec(fb.n);
+        match j.kind {
+            JointKind::Revolute { .. } => add_const_cross(&mut nn, &j.placement.trans, &ff),
+            JointKind::Prismatic { .. } => nn.add_assign(&pl.cross(&ff)),
+        }
+        (ff, nn)
+    };
+    Force { n: nn, f: ff }
+}
+
+/// With a free-flyer: the base rows of `tau` (the generalised forces of the base
+/// coordinates) and the base wrench D2 at the world origin from the root body's force `f0`.
+fn base_wrench<S: Scalar>(
+    model: &Model,
+    kin: &Kinematics<S>,
+    q: &[S],
+    f0: &Force<S>,
+    tau: &mut [S],
+) -> Option<Force<S>> {
+    match model.base {
         BaseKind::Fixed => None,
         BaseKind::FreeFlyer => {
-            let fw = r0.mul_vec(&f[0].f);
-            let nw = r0.mul_vec(&f[0].n);
+            let r0 = &kin.rot[0];
+            let fw = r0.mul_vec(&f0.f);
+            let nw = r0.mul_vec(&f0.n);
             let e = euler_rate_matrix(&q[3..6]);
             let tr = e.tr_mul_vec(&nw);
             tau[..3].clone_from_slice(&fw.0);
@@ -192,8 +235,7 @@ pub fn rnea<S: Scalar>(
                 f: fw,
             })
         }
-    };
-    Rnea { tau, base_wrench }
+    }
 }
 
 /// One forward step of the original dense recursion (used for `f64`).
