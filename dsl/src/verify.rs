@@ -3,7 +3,7 @@
 //! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
 //! recomputed, and the worst violation of each family is reported with where it happens.
 
-use crate::constraints::{continuous, Family};
+use crate::constraints::{continuous, Continuous, Family};
 use crate::interval::quantities::{quantities, Quantities};
 use crate::nlp::Transcription;
 use crate::problem::{Component, DiscreteKind, Resolved};
@@ -274,7 +274,7 @@ fn continuous_at(
     names: &[String],
     at: &dyn Fn(String) -> Where,
 ) {
-    for c in continuous(r, j, qty) {
+    for Continuous { spec: c, value } in continuous(r, j, qty) {
         let (label, scale) = match c.family {
             Family::Torque => (names[c.item].clone(), 1.0),
             Family::FrictionCone => {
@@ -300,11 +300,7 @@ fn continuous_at(
             _ => (r.bounds[c.item].label.clone(), 1.0),
         };
         // A NaN (a custom constraint asking for an unknown name) is a violation.
-        let v = if c.value.is_nan() {
-            f64::INFINITY
-        } else {
-            c.value
-        };
+        let v = if value.is_nan() { f64::INFINITY } else { value };
         acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
     }
 }

@@ -42,11 +42,13 @@ static SIGINT: OnceLock<CancelToken> = OnceLock::new();
 /// written); a second one, while the token is still set, exits the process at once with
 /// status 130 (the shell's code for an interrupt).
 pub fn sigint_token() -> Result<CancelToken, SolverError> {
-    if let Some(t) = SIGINT.get() {
-        return Ok(t.clone());
-    }
     let token = SIGINT.get_or_init(CancelToken::new).clone();
-    install()?;
+    // Installed once; a failure is reported to every caller, not only the first.
+    static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
+    INSTALLED
+        .get_or_init(install)
+        .clone()
+        .map_err(SolverError::Signal)?;
     Ok(token)
 }
 
@@ -66,7 +68,7 @@ extern "C" fn on_sigint(_: libc::c_int) {
 }
 
 #[cfg(unix)]
-fn install() -> Result<(), SolverError> {
+fn install() -> Result<(), String> {
     // SAFETY: a zeroed sigaction is a valid "no flags, empty mask" value; the handler only
     // does async-signal-safe work and `SIGINT` is initialised before it is installed.
     let ok = unsafe {
@@ -79,15 +81,11 @@ fn install() -> Result<(), SolverError> {
     if ok {
         Ok(())
     } else {
-        Err(SolverError::Signal(
-            std::io::Error::last_os_error().to_string(),
-        ))
+        Err(std::io::Error::last_os_error().to_string())
     }
 }
 
 #[cfg(not(unix))]
-fn install() -> Result<(), SolverError> {
-    Err(SolverError::Signal(
-        "SIGINT handling is implemented for Unix only; use CancelToken::cancel".into(),
-    ))
+fn install() -> Result<(), String> {
+    Err("SIGINT handling is implemented for Unix only; use CancelToken::cancel".into())
 }

@@ -78,14 +78,8 @@ pub fn enclosed<S: Scalar, const K: usize>(
     (j, k): (usize, usize),
     out: &mut Vec<Row<S>>,
 ) {
-    let (lo, hi) = (c.lower, c.upper);
-    let spec = ContinuousSpec {
-        family: c.family,
-        item: c.item,
-        lower: lo,
-        upper: hi,
-    };
-    let infos = enclosure_rows(mode, K, &spec, (j, k));
+    let (lo, hi) = (c.spec.lower, c.spec.upper);
+    let infos = enclosure_rows(mode, K, &c.spec, (j, k));
     if infos.is_empty() {
         return;
     }

@@ -29,34 +29,38 @@ pub struct LimitRow {
 /// computed position control points (item the dof, index the control point), then the
 /// velocity control points `c` (between points `c` and `c + 1`).
 pub fn limit_specs(r: &Resolved, layout: &Layout) -> Vec<RowInfo> {
+    (0..r.model.joints.len())
+        .flat_map(|i| joint_limit_specs(r, layout, i))
+        .collect()
+}
+
+/// The rows of [`limit_specs`] that belong to joint `i`, in the same order.
+fn joint_limit_specs(r: &Resolved, layout: &Layout, i: usize) -> Vec<RowInfo> {
     let mut rows = Vec::new();
-    let base = r.model.base.ndof();
-    for (i, joint) in r.model.joints.iter().enumerate() {
-        let d = base + i;
-        let lim = joint.limits;
-        let row = |family, j, index, lower, upper| RowInfo {
-            family,
-            phase: j,
-            interval: None,
-            item: d,
-            index,
-            lower,
-            upper,
-            subtract: None,
-        };
-        for j in 0..layout.spans.len() {
-            if let (true, Some((lower, upper))) = (r.options.position_limits, lim.position()) {
-                for c in 0..layout.n_ctrl(j) {
-                    // An owned control point is a variable, bounded as such.
-                    if layout.ctrl_var(j, d, c).is_none() {
-                        rows.push(row(Family::PositionLimit, j, c, lower, upper));
-                    }
+    let d = r.model.base.ndof() + i;
+    let lim = r.model.joints[i].limits;
+    let row = |family, j, index, lower, upper| RowInfo {
+        family,
+        phase: j,
+        interval: None,
+        item: d,
+        index,
+        lower,
+        upper,
+        subtract: None,
+    };
+    for j in 0..layout.spans.len() {
+        if let (true, Some((lower, upper))) = (r.options.position_limits, lim.position()) {
+            for c in 0..layout.n_ctrl(j) {
+                // An owned control point is a variable, bounded as such.
+                if layout.ctrl_var(j, d, c).is_none() {
+                    rows.push(row(Family::PositionLimit, j, c, lower, upper));
                 }
             }
-            if let (true, Some(vmax)) = (r.options.velocity_limits, lim.velocity_limit()) {
-                for c in 0..layout.n_ctrl(j) - 1 {
-                    rows.push(row(Family::VelocityLimit, j, c, -vmax, vmax));
-                }
+        }
+        if let (true, Some(vmax)) = (r.options.velocity_limits, lim.velocity_limit()) {
+            for c in 0..layout.n_ctrl(j) - 1 {
+                rows.push(row(Family::VelocityLimit, j, c, -vmax, vmax));
             }
         }
     }
@@ -156,8 +160,7 @@ pub fn limit_values<S: Scalar, F: Fn(usize) -> S>(
     pts: &mut DofPoints<'_, S, F>,
     out: &mut Vec<S>,
 ) {
-    let d = r.model.base.ndof() + i;
-    for info in limit_specs(r, layout).into_iter().filter(|s| s.item == d) {
+    for info in joint_limit_specs(r, layout, i) {
         let (j, c) = (info.phase, info.index);
         if info.family == Family::PositionLimit {
             out.push(pts.point(j, c));

@@ -117,29 +117,17 @@ pub struct ContinuousSpec {
 impl ContinuousSpec {
     /// The quantity with this spec.
     pub fn with<T>(self, value: T) -> Continuous<T> {
-        Continuous {
-            family: self.family,
-            item: self.item,
-            value,
-            lower: self.lower,
-            upper: self.upper,
-        }
+        Continuous { spec: self, value }
     }
 }
 
 /// A continuous quantity with its bounds, before enclosure.
 #[derive(Clone, Debug)]
 pub struct Continuous<T> {
-    /// Family.
-    pub family: Family,
-    /// Item (see [`Family`]).
-    pub item: usize,
+    /// Family, item and bounds.
+    pub spec: ContinuousSpec,
     /// The quantity.
     pub value: T,
-    /// Lower bound (may be `-inf`).
-    pub lower: f64,
-    /// Upper bound (may be `inf`).
-    pub upper: f64,
 }
 
 /// Every continuous inequality of phase `j` at the given quantities, in the order of

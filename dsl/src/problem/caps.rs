@@ -128,28 +128,38 @@ fn coordinates(p: &Problem) -> Result<(), ProblemError> {
     Ok(())
 }
 
+/// A bound or custom constraint as `(name, lower, upper, scope)`; `None` for the others.
+fn ranged(c: &ConstraintSpec) -> Option<(String, f64, f64, &Scope)> {
+    match c {
+        ConstraintSpec::Bound {
+            quantity,
+            lower,
+            upper,
+            scope,
+        } => Some((
+            format!("bound on {}", quantity.label()),
+            *lower,
+            *upper,
+            scope,
+        )),
+        ConstraintSpec::Custom {
+            constraint,
+            lower,
+            upper,
+            scope,
+        } => Some((
+            format!("custom constraint `{}`", constraint.name()),
+            *lower,
+            *upper,
+            scope,
+        )),
+        _ => None,
+    }
+}
+
 /// Bounds and custom-constraint ranges that constrain something and admit a finite value.
 fn bounds(p: &Problem) -> Result<(), ProblemError> {
-    for c in &p.constraints {
-        let (what, lower, upper) = match c {
-            ConstraintSpec::Bound {
-                quantity,
-                lower,
-                upper,
-                ..
-            } => (format!("bound on {}", quantity.label()), *lower, *upper),
-            ConstraintSpec::Custom {
-                constraint,
-                lower,
-                upper,
-                ..
-            } => (
-                format!("custom constraint `{}`", constraint.name()),
-                *lower,
-                *upper,
-            ),
-            _ => continue,
-        };
+    for (what, lower, upper, _) in p.constraints.iter().filter_map(ranged) {
         if lower.is_nan() || upper.is_nan() {
             continue; // reported as not finite by `resolve`
         }
@@ -160,16 +170,7 @@ fn bounds(p: &Problem) -> Result<(), ProblemError> {
 
 /// `during [..]` lists that name at least one phase.
 fn scopes(p: &Problem) -> Result<(), ProblemError> {
-    for c in &p.constraints {
-        let (what, scope) = match c {
-            ConstraintSpec::Bound {
-                quantity, scope, ..
-            } => (format!("bound on {}", quantity.label()), scope),
-            ConstraintSpec::Custom {
-                constraint, scope, ..
-            } => (format!("custom constraint `{}`", constraint.name()), scope),
-            _ => continue,
-        };
+    for (what, _, _, scope) in p.constraints.iter().filter_map(ranged) {
         if matches!(scope, Scope::Phases(v) if v.is_empty()) {
             return Err(invalid(format!(
                 "{what}: its phase list is empty, so it would constrain nothing (name phases, \
