@@ -12,6 +12,7 @@ extern crate self as mcmotion;
 
 pub mod constraints;
 pub mod ctrl;
+pub mod custom;
 pub mod enclosure;
 pub mod interval;
 pub mod keyframes;

@@ -144,16 +144,16 @@ pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 /// Registers a generic function over the scalar as a custom constraint type, usable with
 /// bounds over phases like the built-in quantities.
 ///
-/// The function takes the interval context, `&mcmotion::constraints::Context<S>`, and returns
+/// The function takes the interval context, `&mcmotion::custom::Context<S>`, and returns
 /// the quantity to bound, `S`, for any `S: mcmotion::core::Scalar`. The attribute keeps the
 /// function as it is and adds, under the same name, a registration type (an empty braced
-/// struct: `knee_angle {}`) implementing `mcmotion::constraints::custom::ConstraintFn`, hence
-/// `mcmotion::constraints::CustomConstraint`, with the function monomorphised for every scalar
+/// struct: `knee_angle {}`) implementing `mcmotion::custom::ConstraintFn`, hence
+/// `mcmotion::custom::CustomConstraint`, with the function monomorphised for every scalar
 /// the library evaluates on (`f64` in the verifier, `Jet<_, K>` of values and of dual
 /// gradients in the optimiser). Its report name is the function's name.
 ///
 /// ```
-/// use mcmotion::constraints::Context;
+/// use mcmotion::custom::Context;
 /// use mcmotion::core::Scalar;
 /// use mcmotion::problem::{ConstraintSpec, Scope};
 ///
@@ -192,7 +192,7 @@ pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 /// ```
 ///
 /// Names used through the context are checked when the problem is resolved (with the nearest
-/// valid names on a typo); see `mcmotion::constraints::custom` for every accessor.
+/// valid names on a typo); see `mcmotion::custom::Context` for every accessor.
 ///
 /// The function must be a free function generic over exactly one type (the scalar), taking
 /// one argument (the context) and returning a value.

@@ -25,6 +25,16 @@ pub fn rpy_rotation<S: Scalar>(rpy: &[S]) -> Mat3<S> {
     ])
 }
 
+/// ZYX Euler angles `[roll, pitch, yaw]` of a rotation matrix, the inverse of
+/// [`rpy_rotation`] (pitch in `[-pi/2, pi/2]`, through `atan2` so that it has derivatives).
+pub fn rpy_of<S: Scalar>(r: &Mat3<S>) -> [S; 3] {
+    let m = &r.0;
+    let roll = m[2][1].atan2(&m[2][2]);
+    let pitch = (-m[2][0].clone()).atan2(&(m[2][1].sq() + m[2][2].sq()).sqrt());
+    let yaw = m[1][0].atan2(&m[0][0]);
+    [roll, pitch, yaw]
+}
+
 /// `E(rpy)` with `omega_world = E * [roll', pitch', yaw']`.
 pub fn euler_rate_matrix<S: Scalar>(rpy: &[S]) -> Mat3<S> {
     let (sp, cp) = rpy[1].sin_cos();

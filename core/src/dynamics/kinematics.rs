@@ -1,11 +1,11 @@
 //! Forward kinematics: the pose of every body, frame and body point.
 
-use super::base::rpy_rotation;
+use super::base::{rpy_of, rpy_rotation};
 use super::joint_frame::{
     aligned_axis, dense, is_identity, lin3, mat_mul_axis, mat_mul_const, plane_of,
 };
 use crate::spatial::{Mat3, Vec3};
-use crate::{BaseKind, JointKind, Model, Scalar};
+use crate::{BaseKind, JointKind, Model, Placement, Scalar};
 use nalgebra::Vector3;
 
 /// Poses of every body for one configuration (Pinocchio's `Data` for kinematics).
@@ -133,5 +133,17 @@ impl<S: Scalar> Kinematics<S> {
         let f = &model.frames[frame_id];
         let rot = self.rot[f.body].postmul_f64(&f.placement.rot);
         (rot, self.point(f.body, &f.placement.trans))
+    }
+    /// Pose of frame `frame_id` in the fixed frame `reference` (given in the world): x, y, z
+    /// and ZYX Euler angles (a contact's robot frame in its surface frame).
+    pub fn frame_pose_in(&self, model: &Model, frame_id: usize, reference: &Placement) -> [S; 6] {
+        let rst = reference.rot.transpose();
+        let (rot, pos) = self.frame_pose(model, frame_id);
+        let p_rel = pos
+            .sub(&Vec3::from_f64(&reference.trans))
+            .rotated_by_f64(&rst);
+        let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
+        let [x, y, z] = p_rel.0;
+        [x, y, z, roll, pitch, yaw]
     }
 }

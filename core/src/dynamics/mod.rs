@@ -16,7 +16,7 @@ pub mod pinocchio;
 mod point_forces;
 mod rnea;
 
-pub use base::{euler_rate_matrix, euler_rate_matrix_dot_times, rpy_rotation};
+pub use base::{euler_rate_matrix, euler_rate_matrix_dot_times, rpy_of, rpy_rotation};
 pub use com::center_of_mass;
 pub use crba::crba;
 pub use inertia::SpatialInertia;

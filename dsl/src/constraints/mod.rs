@@ -17,7 +17,7 @@ pub mod structure;
 mod torque_limits;
 
 pub use contact_geometry::{contact_rows, contact_specs};
-pub use custom::{custom_constraints, Context, CustomConstraint};
+pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
 pub use enclosed::{enclosed, enclosure_bounds, enclosure_rows, margin};
 pub use friction_cone::{friction_cone, friction_cones, friction_specs, reference_force};
@@ -146,6 +146,6 @@ pub fn continuous_specs(r: &Resolved, j: usize) -> Vec<ContinuousSpec> {
     let mut out = torque_specs(r);
     out.extend(friction_specs(r, j));
     out.extend(bound_specs(r, j));
-    out.extend(custom::custom_specs(r, j));
+    out.extend(custom_specs(r, j));
     out
 }

@@ -7,7 +7,7 @@ use crate::problem::{Resolved, ResolvedQuantity};
 use mcmotion_core::dynamics::{
     center_of_mass, forward_kinematics, point_force_torques, rnea, Kinematics, PointForce,
 };
-use mcmotion_core::spatial::{Force, Mat3, Vec3};
+use mcmotion_core::spatial::{Force, Vec3};
 use mcmotion_core::Scalar;
 use std::ops::Range;
 
@@ -44,29 +44,15 @@ pub struct Quantities<T> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct EvalFailure(pub String);
 
-/// ZYX Euler angles `[roll, pitch, yaw]` of a rotation matrix.
-pub fn rpy_of<T: Scalar>(r: &Mat3<T>) -> [T; 3] {
-    let m = &r.0;
-    let roll = m[2][1].atan2(&m[2][2]);
-    let pitch = (-m[2][0].clone()).atan2(&(m[2][1].sq() + m[2][2].sq()).sqrt());
-    let yaw = m[1][0].atan2(&m[0][0]);
-    [roll, pitch, yaw]
-}
+pub use mcmotion_core::dynamics::rpy_of;
 
 /// Pose of contact `rc`'s robot frame in its surface frame: x, y, z and ZYX Euler angles.
 pub fn contact_pose_of<T: Scalar>(
     model: &mcmotion_core::Model,
-    kin: &mcmotion_core::dynamics::Kinematics<T>,
+    kin: &Kinematics<T>,
     rc: &crate::problem::ResolvedContact,
 ) -> [T; 6] {
-    let rst = rc.surface_pose.rot.transpose();
-    let (rot, pos) = kin.frame_pose(model, rc.frame);
-    let p_rel = pos
-        .sub(&Vec3::from_f64(&rc.surface_pose.trans))
-        .rotated_by_f64(&rst);
-    let [roll, pitch, yaw] = rpy_of(&rot.premul_f64(&rst));
-    let [x, y, z] = p_rel.0;
-    [x, y, z, roll, pitch, yaw]
+    kin.frame_pose_in(model, rc.frame, &rc.surface_pose)
 }
 
 /// Bounds of `r` active in phase `j`, as indices into `r.bounds`.

@@ -1,6 +1,6 @@
 //! Constraint specifications beyond the built-in families (limits, friction, contacts).
 
-use crate::constraints::CustomConstraint;
+use crate::custom::CustomConstraint;
 use mcmotion_core::vocabulary::{PoseComponent, WrenchComponent};
 use std::sync::Arc;
 
@@ -104,7 +104,7 @@ pub enum ConstraintSpec {
         position: [Option<f64>; 3],
     },
     /// `lower <= c(t) <= upper` for every t of the scoped phases, for a user-defined
-    /// constraint type `c` (see [`crate::constraints::custom`]).
+    /// constraint type `c` (see [`crate::custom`]).
     Custom {
         /// The constraint (e.g. `Arc::new(knee_angle {})` for a function registered with
         /// `#[mcmotion::constraint]`).

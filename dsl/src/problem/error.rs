@@ -1,5 +1,6 @@
 //! Errors of building, validating and solving a motion problem.
 
+use crate::custom::{nearest_list, NameError};
 use thiserror::Error;
 
 /// Why a motion problem is not valid, or could not be solved.
@@ -9,7 +10,7 @@ pub enum ProblemError {
     #[error(transparent)]
     Model(#[from] mcmotion_core::ModelError),
     /// A name (surface, contact, phase, dof) the problem does not know.
-    #[error("unknown {what} `{name}`; nearest: {}", if near.is_empty() { "(none)".to_string() } else { near.join(", ") })]
+    #[error("unknown {what} `{name}`; nearest: {}", nearest_list(near))]
     Unknown {
         /// "surface", "contact", "phase" or "dof".
         what: &'static str,
@@ -64,6 +65,17 @@ pub enum ProblemError {
         /// OS error.
         reason: String,
     },
+}
+
+/// An unknown name of a custom constraint is an unknown name of the problem.
+impl From<NameError> for ProblemError {
+    fn from(e: NameError) -> Self {
+        ProblemError::Unknown {
+            what: e.what,
+            name: e.name,
+            near: e.near,
+        }
+    }
 }
 
 /// Checks that `v` is finite, naming it otherwise.

@@ -4,8 +4,7 @@ use super::{
     check_range, invalid, unknown, DiscreteKind, ResolvedBound, ResolvedCustom, ResolvedDiscrete,
     ResolvedQuantity,
 };
-use crate::constraints::custom::prepare;
-use crate::constraints::CustomConstraint;
+use crate::custom::{prepare, CustomConstraint};
 use crate::problem::{finite, At, ConstraintSpec, Problem, ProblemError, Quantity, Scope};
 use mcmotion_core::BaseKind;
 use std::sync::Arc;
@@ -188,7 +187,12 @@ fn custom(
     let scoped = phases.scope(scope)?;
     let first = scoped.first().map_or("", |&j| phases.0[j]);
     let contacts: Vec<&str> = p.contacts.iter().map(|c| c.name.as_str()).collect();
-    let names = prepare(&**constraint, &p.model, &contacts, first)?;
+    let names = prepare(&**constraint, &p.model, &contacts, first).map_err(|e| {
+        ProblemError::InConstraint {
+            constraint: name.clone(),
+            error: Box::new(e.into()),
+        }
+    })?;
     Ok(ResolvedCustom {
         constraint: constraint.clone(),
         lower,

@@ -6,8 +6,7 @@ mod contacts;
 use super::{
     finite, Beta, Component, InitialGuess, Options, Phase, Problem, ProblemError, Surface,
 };
-use crate::constraints::custom::Names;
-use crate::constraints::CustomConstraint;
+use crate::custom::{CustomConstraint, Names};
 use crate::enclosure::Enclosure;
 use mcmotion_core::model::nearest;
 use mcmotion_core::vocabulary::rules;
