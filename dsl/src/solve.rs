@@ -174,7 +174,10 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         Family::PositionLimit | Family::VelocityLimit | Family::Torque => {
             names.get(row.item).cloned().unwrap_or_default()
         }
-        Family::FrictionCone => format!("contact point {}", row.item),
+        Family::FrictionCone => match crate::constraints::friction_point(r, row.item) {
+            (p, None) => format!("contact point {p}"),
+            (p, Some(f)) => format!("contact point {p} {}", crate::constraints::facet_name(f)),
+        },
         Family::ContactGeometry | Family::FloatingContact => {
             let c = &r.contacts[r.phase_contacts[row.phase][row.item / 6]];
             format!(

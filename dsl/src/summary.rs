@@ -19,7 +19,8 @@ use crate::constraints::Family;
 use crate::enclosure::{count, Enclosure};
 use crate::nlp::Transcription;
 use crate::problem::{
-    Beta, DiscreteKind, Duration, Problem, ProblemError, ResolvedQuantity, COMPONENT_NAMES,
+    Beta, DiscreteKind, Duration, Friction, Problem, ProblemError, ResolvedQuantity,
+    COMPONENT_NAMES,
 };
 use mcmotion_core::BaseKind;
 use std::collections::BTreeMap;
@@ -264,9 +265,14 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
                 )
             }
             Family::Discrete => "at an instant".to_string(),
-            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom => {
-                enclosure_name(o.enclosure, o.order)
+            Family::FrictionCone => {
+                let model = match o.friction {
+                    Friction::Cone => "quadratic cone",
+                    Friction::Pyramid => "pyramid, 4 facets per point",
+                };
+                format!("{model}; {}", enclosure_name(o.enclosure, o.order))
             }
+            Family::Torque | Family::Bound | Family::Custom => enclosure_name(o.enclosure, o.order),
         }
     };
     for ((f, j), (n, ks, items)) in &by {

@@ -278,23 +278,26 @@ fn continuous_at(
         let (label, scale) = match c.family {
             Family::Torque => (names[c.item].clone(), 1.0),
             Family::FrictionCone => {
-                // Relative to the normal force's own cone radius (rows are scaled by F_ref^2).
-                let fz = qty.forces[c.item].0[2];
+                // Relative to the normal force's own cone radius (cone rows are scaled by
+                // F_ref^2, pyramid rows by F_ref).
+                let (point, facet) = crate::constraints::friction_point(r, c.item);
+                let fz = qty.forces[point].0[2];
                 let slot = qty
                     .slot_points
                     .iter()
-                    .position(|rg| rg.contains(&c.item))
+                    .position(|rg| rg.contains(&point))
                     .unwrap_or(0);
                 let mu = r.contacts[r.phase_contacts[j][slot]].mu;
-                let fref = crate::constraints::reference_force(r, j);
-                (
-                    format!(
-                        "{} point {}",
-                        r.contacts[r.phase_contacts[j][slot]].name,
-                        c.item - qty.slot_points[slot].start
+                let radius = mu * fz / crate::constraints::reference_force(r, j);
+                let name = &r.contacts[r.phase_contacts[j][slot]].name;
+                let p = point - qty.slot_points[slot].start;
+                match facet {
+                    None => (format!("{name} point {p}"), radius.powi(2)),
+                    Some(f) => (
+                        format!("{name} point {p} {}", crate::constraints::facet_name(f)),
+                        radius,
                     ),
-                    (mu * fz / fref).powi(2),
-                )
+                }
             }
             Family::Custom => (r.customs[c.item].label.clone(), 1.0),
             _ => (r.bounds[c.item].label.clone(), 1.0),

@@ -9,7 +9,7 @@ use mcmotion::constraints::{Context, Family};
 use mcmotion::core::Scalar;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::{MotionNlp, Transcription};
-use mcmotion::problem::{ConstraintSpec, Hessian, Problem, Scope};
+use mcmotion::problem::{ConstraintSpec, Friction, Hessian, Problem, Scope};
 use mcmotion::solver::IpoptSolver;
 use std::collections::BTreeMap;
 
@@ -131,6 +131,13 @@ fn every_family_in_every_mode_matches_differences_of_the_gradient() {
         p.options.enclosure = mode;
         assert_all(&format!("{mode:?}"), &per_family(&p), &common::ALL_FAMILIES);
     }
+}
+
+#[test]
+fn the_quadratic_friction_cone_matches_differences_of_the_gradient() {
+    let mut p = common::biped_all_families(1);
+    p.options.friction = Friction::Cone;
+    assert_all("cone", &per_family(&p), &[Family::FrictionCone]);
 }
 
 #[test]

@@ -283,6 +283,14 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             };
             fields.push(quote!(hessian: #v));
         }
+        if let Some(f) = o.friction {
+            let fs = quote!(::mcmotion::problem::Friction);
+            let v = match f {
+                Friction::Cone => quote!(#fs::Cone),
+                Friction::Pyramid => quote!(#fs::Pyramid),
+            };
+            fields.push(quote!(friction: #v));
+        }
         if let Some(b) = &o.beta {
             let v = match b {
                 Beta::Fixed => quote!(::mcmotion::problem::Beta::Fixed),

@@ -291,6 +291,15 @@ pub enum Hessian {
     LimitedMemory,
 }
 
+/// `friction: cone | pyramid`.
+#[derive(Clone, Copy, Debug)]
+pub enum Friction {
+    /// The quadratic cone.
+    Cone,
+    /// The four-sided pyramid.
+    Pyramid,
+}
+
 /// `beta: fixed | free(lo..hi)`.
 #[derive(Clone, Debug)]
 pub enum Beta {
@@ -323,6 +332,8 @@ pub struct Options {
     pub verifier_samples: Option<(usize, Span)>,
     /// Exact or limited-memory Hessian.
     pub hessian: Option<Hessian>,
+    /// Friction model.
+    pub friction: Option<Friction>,
 }
 
 /// A solver option value.

@@ -38,6 +38,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "beta",
     "verifier_samples",
     "hessian",
+    "friction",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -700,6 +701,14 @@ fn options(input: ParseStream) -> Result<Options> {
                             "expected `exact` or `limited_memory`",
                         ))
                     }
+                });
+            }
+            "friction" => {
+                let i = v.call(Ident::parse_any)?;
+                o.friction = Some(match i.to_string().as_str() {
+                    "cone" => Friction::Cone,
+                    "pyramid" => Friction::Pyramid,
+                    _ => return Err(syn::Error::new(i.span(), "expected `cone` or `pyramid`")),
                 });
             }
             "beta" => {

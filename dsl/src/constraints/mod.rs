@@ -20,7 +20,10 @@ pub use contact_geometry::{contact_rows, contact_specs};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
 pub use enclosed::{enclosed, enclosure_bounds, enclosure_rows, margin};
-pub use friction_cone::{friction_cone, friction_cones, friction_specs, reference_force};
+pub use friction_cone::{
+    facet_name, friction_cone, friction_cones, friction_facet, friction_point, friction_specs,
+    reference_force, FACETS,
+};
 pub use joint_limits::{limit_rows, limit_structure, limit_values, LimitRow};
 pub use quantity_bounds::{bound_specs, quantity_bounds};
 pub use torque_limits::{torque_limits, torque_specs};

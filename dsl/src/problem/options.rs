@@ -49,6 +49,20 @@ pub enum Hessian {
     LimitedMemory,
 }
 
+/// The friction model of the contact points (`F` in the contact frame, `z` the normal).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Friction {
+    /// The paper's quadratic cone (Eq. 13), `F_x^2 + F_y^2 <= mu^2 F_z^2` with `F_z >= 0`:
+    /// one row per point, but a curved one whose Hessian `diag(2, 2, -2 mu^2)` in the forces
+    /// makes the Hessian of the Lagrangian strongly indefinite where forces change fast.
+    Cone,
+    /// The inscribed four-sided pyramid `|F_x| + |F_y| <= mu F_z` (four rows per point): the
+    /// cone itself along the contact frame's axes, `mu / sqrt(2)` on its diagonals, so a
+    /// motion that meets it meets the cone. Its rows are linear in the forces.
+    #[default]
+    Pyramid,
+}
+
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -75,6 +89,8 @@ pub struct Options {
     pub verifier_samples: usize,
     /// Exact or limited-memory Hessian (default exact).
     pub hessian: Hessian,
+    /// Friction model (default the pyramid).
+    pub friction: Friction,
 }
 
 impl Default for Options {
@@ -94,6 +110,7 @@ impl Default for Options {
             },
             verifier_samples: 200,
             hessian: Hessian::Exact,
+            friction: Friction::Pyramid,
         }
     }
 }
