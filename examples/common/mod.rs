@@ -64,6 +64,9 @@ pub struct Args {
     /// `--lbfgs`: Ipopt's limited-memory Hessian instead of the exact one, writing to
     /// `out/<name>_lbfgs/` (with `--grid`, `out/<name>_grid_lbfgs/`).
     pub lbfgs: bool,
+    /// `--cone`: the paper's quadratic friction cone instead of the default pyramid, writing
+    /// to `out/<name>_cone/`.
+    pub cone: bool,
     /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
     /// `mcmotion::solve::with_stall_stop`).
     pub stall_stop: bool,
@@ -86,6 +89,7 @@ pub fn args() -> Args {
             "--quiet" => a.quiet = true,
             "--grid" => a.grid = true,
             "--lbfgs" => a.lbfgs = true,
+            "--cone" => a.cone = true,
             "--stall-stop" => a.stall_stop = true,
             "--lbfgs-first" => match it.next().and_then(|v| v.parse().ok()) {
                 Some(n) => a.lbfgs_first = Some(n),
@@ -107,7 +111,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
     );
     std::process::exit(2)
 }
@@ -123,6 +127,10 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.lbfgs {
         p.options.hessian = mcmotion::problem::Hessian::LimitedMemory;
         name.push_str("_lbfgs");
+    }
+    if args.cone {
+        p.options.friction = mcmotion::problem::Friction::Cone;
+        name.push_str("_cone");
     }
     (p, name)
 }
