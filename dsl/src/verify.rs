@@ -278,7 +278,8 @@ fn continuous_at(
         let (label, scale) = match c.family {
             Family::Torque => (names[c.item].clone(), 1.0),
             Family::FrictionCone => {
-                // Relative to the normal force's own cone radius (cone rows are scaled by
+                // Relative to the normal force's own cone radius where it exceeds the point's
+                // weight share (`record` divides by at least 1; cone rows are scaled by
                 // F_ref^2, pyramid rows by F_ref).
                 let (point, facet) = crate::constraints::friction_point(r, c.item);
                 let fz = qty.forces[point].0[2];
