@@ -215,14 +215,7 @@ fn draw_phases(chart: &mut Chart, rec: &dyn Motion, y0: f64, y1: f64) -> Result<
     let (_, t1) = t_range(rec);
     for (j, p) in rec.phases().iter().enumerate() {
         if j > 0 {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(p.start, y0), (p.start, y1)],
-                    4,
-                    4,
-                    PHASE.stroke_width(1),
-                ))
-                .map_err(|e| e.to_string())?;
+            phase_line(chart, p.start, (y0, y1), 4)?;
         }
         chart
             .draw_series(std::iter::once(Text::new(
@@ -232,6 +225,19 @@ fn draw_phases(chart: &mut Chart, rec: &dyn Motion, y0: f64, y1: f64) -> Result<
             )))
             .map_err(|e| e.to_string())?;
     }
+    Ok(())
+}
+
+/// One dashed vertical line at a phase boundary `t`, dashes and gaps `dash` pixels long.
+fn phase_line(chart: &mut Chart, t: f64, (y0, y1): (f64, f64), dash: u32) -> Result<(), String> {
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(t, y0), (t, y1)],
+            dash,
+            dash,
+            PHASE.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
     Ok(())
 }
 
@@ -441,14 +447,7 @@ fn torques_inner(rec: &dyn Motion, model: &Model) -> Result<String, String> {
                 }
             }
             for p in rec.phases().iter().skip(1) {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        [(p.start, y0), (p.start, y1)],
-                        3,
-                        3,
-                        PHASE.stroke_width(1),
-                    ))
-                    .map_err(|e| e.to_string())?;
+                phase_line(&mut chart, p.start, (y0, y1), 3)?;
             }
             chart
                 .draw_series(LineSeries::new(pts, TORQUE_SERIES_COLOUR.stroke_width(2)))
