@@ -151,7 +151,15 @@ pub mod rules {
         Ok(())
     }
 
-    /// The band of the contact coefficient rows is not negative.
+    /// The band of the knot-mode contact rows is positive and finite.
+    pub fn contact_band(b: f64) -> Result<(), String> {
+        if !(b.is_finite() && b > 0.0) {
+            return Err(format!("the contact band must be positive, got {b:?}"));
+        }
+        Ok(())
+    }
+
+    /// The contact coefficient tolerance is not negative.
     pub fn contact_tolerance(t: f64) -> Result<(), String> {
         if t.is_nan() || t < 0.0 {
             return Err(format!(

@@ -2,9 +2,9 @@
 //! returns Ipopt's status and the verifier's report; a failed solve also names the worst
 //! violated constraints at the last iterate.
 
-use crate::constraints::{Family, RowInfo};
+use crate::constraints::{Family, KnotRow, RowInfo};
 use crate::nlp::{CallbackTime, MotionNlp, Transcription};
-use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
+use crate::problem::{ContactRows, Problem, ProblemError, COMPONENT_NAMES};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
 use crate::verify::{verify_trajectory, VerifierReport};
@@ -180,12 +180,15 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         },
         Family::ContactGeometry | Family::FloatingContact => {
             let c = &r.contacts[r.phase_contacts[row.phase][row.item / 6]];
-            format!(
-                "{} {} coefficient {}",
-                c.name,
-                COMPONENT_NAMES[row.item % 6],
-                row.index
-            )
+            let comp = COMPONENT_NAMES[row.item % 6];
+            match r.options.contact_rows {
+                ContactRows::Coefficients => {
+                    format!("{} {comp} coefficient {}", c.name, row.index)
+                }
+                ContactRows::Knots { .. } => {
+                    format!("{} {comp} {}", c.name, KnotRow::of(row.index).name())
+                }
+            }
         }
         Family::Bound => r.bounds[row.item].label.clone(),
         Family::Discrete => r.discrete[row.item].label.clone(),

@@ -19,7 +19,7 @@ use crate::constraints::Family;
 use crate::enclosure::{count, Enclosure};
 use crate::nlp::Transcription;
 use crate::problem::{
-    Beta, DiscreteKind, Duration, Friction, Problem, ProblemError, ResolvedQuantity,
+    Beta, ContactRows, DiscreteKind, Duration, Friction, Problem, ProblemError, ResolvedQuantity,
     COMPONENT_NAMES,
 };
 use mcmotion_core::BaseKind;
@@ -93,11 +93,18 @@ fn header(w: &mut String, t: &Transcription) {
         m.joints.len(),
         m.total_mass()
     );
-    let _ = writeln!(
-        w,
-        "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
-        o.order, o.ne, o.ne, o.contact_tolerance
-    );
+    let _ = match o.contact_rows {
+        ContactRows::Coefficients => writeln!(
+            w,
+            "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
+            o.order, o.ne, o.ne, o.contact_tolerance
+        ),
+        ContactRows::Knots { band } => writeln!(
+            w,
+            "Taylor order {}, contact rows at the knots (exact equalities), band {band}",
+            o.order
+        ),
+    };
     let _ = writeln!(w, "enclosure: {}", enclosure_name(o.enclosure, o.order));
     let on = |b: bool| if b { "on" } else { "off" };
     let _ = writeln!(
@@ -258,12 +265,16 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
             Family::PositionLimit | Family::VelocityLimit => {
                 "control points (B-spline hull)".to_string()
             }
-            Family::ContactGeometry | Family::FloatingContact => {
-                format!(
+            Family::ContactGeometry | Family::FloatingContact => match o.contact_rows {
+                ContactRows::Coefficients => format!(
                     "Taylor coefficients 0..={}, band +-{}",
                     o.ne, o.contact_tolerance
-                )
-            }
+                ),
+                ContactRows::Knots { band } => format!(
+                    "equalities at the stance's knots and ends, band +-{band}: {}",
+                    enclosure_name(o.enclosure, o.order)
+                ),
+            },
             Family::Discrete => "at an instant".to_string(),
             Family::FrictionCone => {
                 let model = match o.friction {

@@ -141,6 +141,20 @@ fn the_quadratic_friction_cone_matches_differences_of_the_gradient() {
 }
 
 #[test]
+fn knot_contact_rows_match_differences_of_the_gradient() {
+    for mode in [Enclosure::Bernstein, Enclosure::Grid(3)] {
+        let mut p = common::biped_all_families(1);
+        p.options.enclosure = mode;
+        p.options.contact_rows = mcmotion::problem::ContactRows::KNOTS;
+        assert_all(
+            &format!("knots {mode:?}"),
+            &per_family(&p),
+            &[Family::ContactGeometry, Family::FloatingContact],
+        );
+    }
+}
+
+#[test]
 fn custom_constraints_match_differences_of_the_gradient() {
     let mut p = common::biped_weight_shift(1);
     p.constrain(ConstraintSpec::custom(mixed {}, -5.0, 5.0, Scope::All));

@@ -67,6 +67,9 @@ pub struct Args {
     /// `--cone`: the paper's quadratic friction cone instead of the default pyramid, writing
     /// to `out/<name>_cone/`.
     pub cone: bool,
+    /// `--knots`: contact rows at the knots with a guaranteed band (`ContactRows::KNOTS`)
+    /// instead of the paper's Taylor coefficients, writing to `out/<name>_knots/`.
+    pub knots: bool,
     /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
     /// `mcmotion::solve::with_stall_stop`).
     pub stall_stop: bool,
@@ -90,6 +93,7 @@ pub fn args() -> Args {
             "--grid" => a.grid = true,
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
+            "--knots" => a.knots = true,
             "--stall-stop" => a.stall_stop = true,
             "--lbfgs-first" => match it.next().and_then(|v| v.parse().ok()) {
                 Some(n) => a.lbfgs_first = Some(n),
@@ -111,7 +115,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
     );
     std::process::exit(2)
 }
@@ -131,6 +135,10 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.cone {
         p.options.friction = mcmotion::problem::Friction::Cone;
         name.push_str("_cone");
+    }
+    if args.knots {
+        p.options.contact_rows = mcmotion::problem::ContactRows::KNOTS;
+        name.push_str("_knots");
     }
     (p, name)
 }

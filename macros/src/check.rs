@@ -575,6 +575,11 @@ fn options(e: &mut Errors, o: &Options, total_intervals: usize) {
     if let Some((ne, s)) = o.ne {
         rule(e, s, rules::ne(ne, o.order.map_or(4, |o| o.0)));
     }
+    if let Some(ContactRows::Knots(Some(b))) = &o.contact_rows {
+        if let Err(msg) = b.value().map_or(Ok(()), rules::contact_band) {
+            e.sp(b.span(), msg);
+        }
+    }
     if let Some(t) = &o.contact_tolerance {
         if let Err(msg) = t.value().map_or(Ok(()), rules::contact_tolerance) {
             e.sp(t.span(), msg);

@@ -291,6 +291,18 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             };
             fields.push(quote!(friction: #v));
         }
+        if let Some(c) = &o.contact_rows {
+            let cs = quote!(::mcmotion::problem::ContactRows);
+            let v = match c {
+                ContactRows::Knots(None) => quote!(#cs::KNOTS),
+                ContactRows::Knots(Some(b)) => {
+                    let b = num(b);
+                    quote!(#cs::Knots { band: #b })
+                }
+                ContactRows::Coefficients => quote!(#cs::Coefficients),
+            };
+            fields.push(quote!(contact_rows: #v));
+        }
         if let Some(b) = &o.beta {
             let v = match b {
                 Beta::Fixed => quote!(::mcmotion::problem::Beta::Fixed),

@@ -300,6 +300,15 @@ pub enum Friction {
     Pyramid,
 }
 
+/// `contact_rows: knots [(band)] | coefficients`.
+#[derive(Clone, Debug)]
+pub enum ContactRows {
+    /// Equalities at the knots plus a band over every interval (default band if absent).
+    Knots(Option<Num>),
+    /// The paper's Taylor-coefficient rows.
+    Coefficients,
+}
+
 /// `beta: fixed | free(lo..hi)`.
 #[derive(Clone, Debug)]
 pub enum Beta {
@@ -334,6 +343,8 @@ pub struct Options {
     pub hessian: Option<Hessian>,
     /// Friction model.
     pub friction: Option<Friction>,
+    /// How contact equalities become rows.
+    pub contact_rows: Option<ContactRows>,
 }
 
 /// A solver option value.

@@ -39,6 +39,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "verifier_samples",
     "hessian",
     "friction",
+    "contact_rows",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -709,6 +710,24 @@ fn options(input: ParseStream) -> Result<Options> {
                     "cone" => Friction::Cone,
                     "pyramid" => Friction::Pyramid,
                     _ => return Err(syn::Error::new(i.span(), "expected `cone` or `pyramid`")),
+                });
+            }
+            "contact_rows" => {
+                let i = v.call(Ident::parse_any)?;
+                o.contact_rows = Some(match i.to_string().as_str() {
+                    "knots" if v.peek(syn::token::Paren) => {
+                        let content;
+                        parenthesized!(content in v);
+                        ContactRows::Knots(Some(num(&content)?))
+                    }
+                    "knots" => ContactRows::Knots(None),
+                    "coefficients" => ContactRows::Coefficients,
+                    _ => {
+                        return Err(syn::Error::new(
+                            i.span(),
+                            "expected `knots`, `knots(band)` or `coefficients`",
+                        ))
+                    }
                 });
             }
             "beta" => {

@@ -1,58 +1,187 @@
 //! Contact geometry (paper Eq. 3-5): the pose of the contact frame in the surface frame, as
-//! x, y, z and ZYX Euler angles. A fixed component has Taylor coefficients `0..=Ne` of
-//! `X_k(t) - X^e_k` equal to zero on every interval of the phase; a floating component has
-//! coefficient 0 equal to the stance's shared variable (so the contact does not drift between
-//! intervals) and coefficients `1..=Ne` zero.
+//! x, y, z and ZYX Euler angles, held at its target (a fixed component) or at the stance's
+//! shared variable (a floating component, so the contact does not drift between intervals).
 //!
-//! Rows are `a_i w^i` (the coefficient's contribution over the half-width `w`, in metres or
-//! radians) within `+-Options::contact_tolerance`. Exact equalities (tolerance 0) are the
-//! paper's form, but the equalities of consecutive intervals are linearly dependent (each
-//! pose component is locally a spline with `n + 3` coefficients, constrained at `(Ne + 1) n`
-//! points) and for multi-contact stances they outnumber the variables, which Ipopt rejects
-//! as having too few degrees of freedom; a small band keeps the problem regular, and the
-//! verifier reports the resulting drift.
+//! Two ways to make rows of "X_k(t) = X^e_k for every t of the stance"
+//! ([`ContactRows`](crate::problem::ContactRows)):
+//!
+//! - **Knots** (default): per stance and component, `X` at every knot of the stance and
+//!   `w X'` at the stance's first and last instant, exact equalities. A cubic spline over
+//!   `n` spans has `n + 3` coefficients and these are its `n + 3` complete-interpolation
+//!   conditions, so the rows are independent by construction (a contact limb's joints,
+//!   through its Jacobian, carry them). Knot values come from the interval to the right of
+//!   the knot (the stance's last knot from the interval to its left), so no knot is
+//!   constrained twice across intervals or phases. A velocity row is left out where a `rest`
+//!   constraint holds at that instant: zero joint velocities already give `X' = 0`, and the
+//!   row would duplicate them.
+//! - **Coefficients** (the paper's): Taylor coefficients `0..=Ne` of `X_k(t) - X^e_k` on
+//!   every interval, each row `a_i w^i` (in metres or radians) within
+//!   `+-Options::contact_tolerance`. Exact equalities (tolerance 0) are the paper's form, but
+//!   the equalities of consecutive intervals are linearly dependent (each pose component is
+//!   locally a spline with `n + 3` coefficients, constrained at `(Ne + 1) n` points) and for
+//!   multi-contact stances they outnumber the variables, which Ipopt rejects as having too
+//!   few degrees of freedom; the band keeps the problem regular, but at a solution many
+//!   bands are active on nearly dependent rows (measured on `sit`: smallest normalised
+//!   singular value 1.5e-8), which is what slowed Ipopt's convergence.
+//!
+//! Either way the rows pin `X` at finitely many points; the verifier reports the drift in
+//! between.
 
-use super::{Family, Row, RowInfo};
+use super::{enclosed_at_scale, enclosure_bounds, ContinuousSpec, Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
 use crate::layout::Layout;
-use crate::problem::{Component, Resolved};
+use crate::problem::{Component, ContactRows, DiscreteKind, Resolved};
 use mcmotion_core::{Jet, Scalar};
 
+/// What a knot-mode contact row pins ([`RowInfo::index`] of its rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KnotRow {
+    /// `X` at the interval's start.
+    StartPose,
+    /// `X` at the interval's end (the stance's last knot).
+    EndPose,
+    /// `w X'` at the interval's start (the stance's first instant).
+    StartVelocity,
+    /// `w X'` at the interval's end (the stance's last instant).
+    EndVelocity,
+    /// Enclosure row `e` of the band `|X(t) - X^e| <= band` over the interval.
+    Band(usize),
+}
+
+/// The band's truncation margin is smoothed over `1e-3 * BAND_MARGIN_SCALE * tol` (a tenth
+/// of the band): its curvature, `1 / (0.1 tol)`, would be 1e7 for a 1e-4 band smoothed at
+/// the other families' relative width, and it enters the Hessian of the Lagrangian.
+const BAND_MARGIN_SCALE: f64 = 100.0;
+
+/// Row index of the first band row (the four knot rows come first).
+const BAND: usize = 4;
+
+impl KnotRow {
+    /// The row kind of a knot-mode row index.
+    pub fn of(index: usize) -> KnotRow {
+        match index {
+            0 => KnotRow::StartPose,
+            1 => KnotRow::EndPose,
+            2 => KnotRow::StartVelocity,
+            3 => KnotRow::EndVelocity,
+            e => KnotRow::Band(e - BAND),
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            KnotRow::StartPose => 0,
+            KnotRow::EndPose => 1,
+            KnotRow::StartVelocity => 2,
+            KnotRow::EndVelocity => 3,
+            KnotRow::Band(e) => BAND + e,
+        }
+    }
+
+    /// For reports.
+    pub fn name(self) -> String {
+        match self {
+            KnotRow::StartPose => "pose at the interval's start".to_string(),
+            KnotRow::EndPose => "pose at the interval's end".to_string(),
+            KnotRow::StartVelocity => "velocity at the stance's start".to_string(),
+            KnotRow::EndVelocity => "velocity at the stance's end".to_string(),
+            KnotRow::Band(e) => format!("band, enclosure row {e}"),
+        }
+    }
+}
+
+/// Whether a `rest` constraint holds at the start (`end == false`) or end of phase `j`.
+fn rest_at(r: &Resolved, j: usize, end: bool) -> bool {
+    r.discrete.iter().any(|d| {
+        matches!(d.kind, DiscreteKind::Rest)
+            && ((d.phase == j && d.end == end)
+                || (!end && j > 0 && d.phase == j - 1 && d.end)
+                || (end && d.phase == j + 1 && !d.end))
+    })
+}
+
 /// The declared rows of phase `j`'s contacts on interval `k`, in evaluation order: per slot,
-/// per pose component, coefficients `0..=Ne`; item `slot * 6 + component`, index the
-/// coefficient; coefficient 0 of a floating component subtracts the stance's variable.
+/// per pose component, the rows of the chosen [`ContactRows`]; item `slot * 6 + component`,
+/// index the coefficient (or the [`KnotRow`]); pose rows of a floating component subtract
+/// the stance's variable.
 pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
-    let tol = r.options.contact_tolerance;
+    let (knots, tol) = match r.options.contact_rows {
+        ContactRows::Knots { band } => (true, band),
+        ContactRows::Coefficients => (false, r.options.contact_tolerance),
+    };
+    let band_rows = enclosure_bounds(r.options.enclosure, r.options.order, -tol, tol);
+    let last = k + 1 == layout.spans[j];
     let mut out = Vec::new();
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let stance = r.stance_of[j][slot];
+        let st = &r.stances[stance];
+        let knot_rows: Vec<KnotRow> = if knots {
+            let mut v: Vec<KnotRow> = [
+                (KnotRow::StartPose, true),
+                (KnotRow::EndPose, last && j == st.last),
+                (
+                    KnotRow::StartVelocity,
+                    k == 0 && j == st.first && !rest_at(r, j, false),
+                ),
+                (
+                    KnotRow::EndVelocity,
+                    last && j == st.last && !rest_at(r, j, true),
+                ),
+            ]
+            .into_iter()
+            .filter_map(|(kind, on)| on.then_some(kind))
+            .collect();
+            v.extend((0..band_rows.len()).map(KnotRow::Band));
+            v
+        } else {
+            Vec::new()
+        };
         for (comp, target) in r.contacts[c].target.iter().enumerate() {
-            for index in 0..=r.options.ne {
-                let (family, subtract) = match target {
-                    Component::Fixed(_) => (Family::ContactGeometry, None),
-                    Component::Floating { .. } => (
-                        Family::FloatingContact,
-                        layout.floating[stance][comp].filter(|_| index == 0),
-                    ),
-                };
+            let floating = match target {
+                Component::Fixed(_) => None,
+                Component::Floating { .. } => Some(layout.floating[stance][comp]),
+            };
+            let family = match floating {
+                None => Family::ContactGeometry,
+                Some(_) => Family::FloatingContact,
+            };
+            let mut push = |index: usize, lower: f64, upper: f64, pose: bool| {
                 out.push(RowInfo {
                     family,
                     phase: j,
                     interval: Some(k),
                     item: slot * 6 + comp,
                     index,
-                    lower: -tol,
-                    upper: tol,
-                    subtract,
-                });
+                    lower,
+                    upper,
+                    subtract: floating.flatten().filter(|_| pose),
+                })
+            };
+            if knots {
+                for kind in &knot_rows {
+                    match kind {
+                        KnotRow::Band(e) => {
+                            let (lo, hi) = band_rows[*e];
+                            push(kind.index(), lo, hi, true);
+                        }
+                        KnotRow::StartPose | KnotRow::EndPose => push(kind.index(), 0.0, 0.0, true),
+                        _ => push(kind.index(), 0.0, 0.0, false),
+                    }
+                }
+            } else {
+                for index in 0..=r.options.ne {
+                    push(index, -tol, tol, index == 0);
+                }
             }
         }
     }
     out
 }
 
-/// Appends the contact rows of interval `k` of phase `j` ([`contact_specs`]): `a_i w^i`, minus
-/// the fixed target for coefficient 0 of a fixed component.
+/// Appends the contact rows of interval `k` of phase `j` ([`contact_specs`]), minus the
+/// fixed target for pose rows of a fixed component: with coefficients `a_i w^i`; at the
+/// knots `X(-+w) = sum a_i (-+w)^i` and `w X'(-+w) = sum i a_i w^i (-+1)^(i-1)`; the band's
+/// rows are the enclosure of `X(t)` on the interval.
 pub fn contact_rows<S: Scalar, const K: usize>(
     r: &Resolved,
     layout: &Layout,
@@ -61,17 +190,77 @@ pub fn contact_rows<S: Scalar, const K: usize>(
     w: &S,
     out: &mut Vec<Row<S>>,
 ) {
-    let mut wi = Vec::with_capacity(r.options.ne + 1);
+    let mut wi = Vec::with_capacity(K + 1);
     wi.push(S::one());
-    for i in 1..=r.options.ne {
+    for i in 1..=K {
         wi.push(wi[i - 1].mul_ref(w));
     }
+    let (knots, tol) = match r.options.contact_rows {
+        ContactRows::Knots { band } => (true, band),
+        ContactRows::Coefficients => (false, 0.0),
+    };
+    // The band's rows of the current item, computed at its first band row.
+    let mut band: Option<(usize, Vec<Row<S>>)> = None;
     for info in contact_specs(r, layout, j, k) {
         let (slot, comp, i) = (info.item / 6, info.item % 6, info.index);
-        let mut value = q.contact_pose[slot][comp].coeff(i).mul_ref(&wi[i]);
-        if let (Component::Fixed(v), 0) = (r.contacts[r.phase_contacts[j][slot]].target[comp], i) {
-            value -= v;
-        }
+        let x = &q.contact_pose[slot][comp];
+        let target = match r.contacts[r.phase_contacts[j][slot]].target[comp] {
+            Component::Fixed(v) => v,
+            Component::Floating { .. } => 0.0,
+        };
+        // a_i w^i, signed for the interval's start (s = -w).
+        let term = |i: usize, start: bool| {
+            let t = x.coeff(i).mul_ref(&wi[i]);
+            if start && i % 2 == 1 {
+                -t
+            } else {
+                t
+            }
+        };
+        let value = match (knots, KnotRow::of(i)) {
+            (false, _) if i == 0 => term(0, false) - target,
+            (false, _) => term(i, false),
+            (true, kind @ (KnotRow::StartPose | KnotRow::EndPose)) => {
+                let start = kind == KnotRow::StartPose;
+                let mut v = S::zero();
+                for i in 0..=K {
+                    v += term(i, start);
+                }
+                v - target
+            }
+            (true, kind @ (KnotRow::StartVelocity | KnotRow::EndVelocity)) => {
+                // d/ds of a_i s^i at s = -+w, times w: i a_i w^i (-+1)^(i-1).
+                let start = kind == KnotRow::StartVelocity;
+                let mut v = S::zero();
+                for i in 1..=K {
+                    let t = term(i, false) * S::from_f64(i as f64);
+                    v += if start && i % 2 == 0 { -t } else { t };
+                }
+                v
+            }
+            (true, KnotRow::Band(e)) => {
+                if band.as_ref().is_none_or(|(item, _)| *item != info.item) {
+                    let spec = ContinuousSpec {
+                        family: info.family,
+                        item: info.item,
+                        lower: -tol,
+                        upper: tol,
+                    };
+                    let mut rows = Vec::new();
+                    let shifted = x.clone() - Jet::constant(S::from_f64(target));
+                    enclosed_at_scale(
+                        r.options.enclosure,
+                        &spec.with(shifted),
+                        w,
+                        (j, k),
+                        BAND_MARGIN_SCALE * tol,
+                        &mut rows,
+                    );
+                    band = Some((info.item, rows));
+                }
+                band.as_ref().expect("just set").1[e].value.clone()
+            }
+        };
         out.push(Row { info, value });
     }
 }

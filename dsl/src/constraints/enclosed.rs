@@ -78,6 +78,23 @@ pub fn enclosed<S: Scalar, const K: usize>(
     (j, k): (usize, usize),
     out: &mut Vec<Row<S>>,
 ) {
+    let scale = [c.spec.lower, c.spec.upper]
+        .iter()
+        .filter(|b| b.is_finite())
+        .fold(1.0f64, |m, b| m.max(b.abs()));
+    enclosed_at_scale(mode, c, w, (j, k), scale, out)
+}
+
+/// [`enclosed`] with the margin's smoothing relative to `scale` rather than to the bounds'
+/// magnitude (at least 1): for quantities whose bounds are far below 1, as contact bands.
+pub fn enclosed_at_scale<S: Scalar, const K: usize>(
+    mode: Enclosure,
+    c: &Continuous<Jet<S, K>>,
+    w: &S,
+    (j, k): (usize, usize),
+    scale: f64,
+    out: &mut Vec<Row<S>>,
+) {
     let (lo, hi) = (c.spec.lower, c.spec.upper);
     let infos = enclosure_rows(mode, K, &c.spec, (j, k));
     if infos.is_empty() {
@@ -88,10 +105,6 @@ pub fn enclosed<S: Scalar, const K: usize>(
     enclosure_values(mode, &coeffs, w, &mut vals);
     let values: Vec<S> = match mode {
         Enclosure::Bernstein => {
-            let scale = [lo, hi]
-                .iter()
-                .filter(|b| b.is_finite())
-                .fold(1.0f64, |m, b| m.max(b.abs()));
             let mu = margin(&c.value, w, scale);
             let mut values = Vec::with_capacity(infos.len());
             if hi.is_finite() {

@@ -63,15 +63,44 @@ pub enum Friction {
     Pyramid,
 }
 
+/// How the contact equalities (paper Eq. 3-5) become rows.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum ContactRows {
+    /// The paper's form: Taylor coefficients `0..=ne` of every interval within
+    /// `+-contact_tolerance` (those of neighbouring intervals are nearly dependent, and the
+    /// pose between them is not bounded: the verifier reports the drift).
+    #[default]
+    Coefficients,
+    /// Per stance and pose component, exact equalities on the pose at every knot of the
+    /// stance and on its velocity at the stance's first and last instant (left out where a
+    /// `rest` constraint already pins every velocity), as many as a cubic spline has
+    /// coefficients, so independent by construction; and on every interval the enclosure of
+    /// `|X(t) - X^e| <= band` (m or rad), so the drift is bounded over the whole stance.
+    Knots {
+        /// Half-width of the band (m or rad, > 0).
+        band: f64,
+    },
+}
+
+impl ContactRows {
+    /// Knot rows with the default band, 1e-3 (measured on `table_lean`: 53 iterations,
+    /// against 105 with 1e-4; README).
+    pub const KNOTS: ContactRows = ContactRows::Knots { band: 1e-3 };
+}
+
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Order of the per-interval Taylor series (default 4; 3 to 8).
     pub order: usize,
-    /// Contact equalities hold on Taylor coefficients `0..=ne` (default 2).
+    /// How the contact equalities become rows (default the paper's coefficients).
+    pub contact_rows: ContactRows,
+    /// With [`ContactRows::Coefficients`]: contact equalities hold on Taylor coefficients
+    /// `0..=ne` (default 2).
     pub ne: usize,
-    /// Band (m or rad) within which each contact coefficient row `a_i w^i` must lie
-    /// (default 1e-4; 0 gives the paper's exact equalities, see `constraints::contact_rows`).
+    /// With [`ContactRows::Coefficients`]: band (m or rad) within which each contact
+    /// coefficient row `a_i w^i` must lie (default 1e-4; 0 gives the paper's exact
+    /// equalities, see `constraints::contact_rows`).
     pub contact_tolerance: f64,
     /// How "for all t" becomes finite constraints (default Bernstein).
     pub enclosure: Enclosure,
@@ -97,6 +126,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             order: 4,
+            contact_rows: ContactRows::Coefficients,
             ne: 2,
             contact_tolerance: 1e-4,
             enclosure: Enclosure::Bernstein,

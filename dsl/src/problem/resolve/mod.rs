@@ -4,7 +4,8 @@ mod constraints;
 mod contacts;
 
 use super::{
-    finite, Beta, Component, InitialGuess, Options, Phase, Problem, ProblemError, Surface,
+    finite, Beta, Component, ContactRows, InitialGuess, Options, Phase, Problem, ProblemError,
+    Surface,
 };
 use crate::custom::{CustomConstraint, Names};
 use crate::enclosure::Enclosure;
@@ -243,6 +244,9 @@ fn options(o: &Options) -> Result<(), ProblemError> {
     rules::ne(o.ne, o.order).map_err(invalid)?;
     finite(|| "contact tolerance".to_string(), o.contact_tolerance)?;
     rules::contact_tolerance(o.contact_tolerance).map_err(invalid)?;
+    if let ContactRows::Knots { band } = o.contact_rows {
+        rules::contact_band(band).map_err(invalid)?;
+    }
     if let Enclosure::Grid(k) = o.enclosure {
         rules::grid_samples(k).map_err(invalid)?;
     }

@@ -1,0 +1,103 @@
+//! Contact rows: at the knots they are independent by construction (one row per cubic-spline
+//! coefficient of each pose component, velocity rows left out where `rest` pins them); the
+//! paper's coefficient rows outnumber what the splines can carry, so their Jacobian is rank
+//! deficient. Checked on the two-phase biped (one stance per foot across both phases, a
+//! floating component, rest at both ends).
+
+mod common;
+
+use mcmotion::constraints::{Family, KnotRow};
+use mcmotion::nlp::Transcription;
+use mcmotion::problem::{ContactRows, Problem};
+use nalgebra::DMatrix;
+use std::collections::HashMap;
+
+const INTERVALS: usize = 3;
+
+/// The Jacobian of the contact rows selected by `keep` at a perturbed start point, and
+/// its numerical rank (singular values above 1e-9 of the largest).
+fn contact_jacobian(p: &Problem, keep: impl Fn(usize) -> bool) -> (usize, usize) {
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let x = common::perturbed(&t.start.x, 5);
+    let rows: Vec<usize> = t
+        .plan
+        .rows()
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| {
+            matches!(r.family, Family::ContactGeometry | Family::FloatingContact) && keep(r.index)
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let at: HashMap<usize, usize> = rows.iter().enumerate().map(|(a, &r)| (r, a)).collect();
+    let jac = t.evaluate(&x, true).unwrap().jac.unwrap();
+    let mut m = DMatrix::<f64>::zeros(rows.len(), t.layout.n);
+    for (v, &(r, c)) in jac.iter().zip(&t.plan.jacobian_structure()) {
+        if let Some(&a) = at.get(&r) {
+            m[(a, c)] += v;
+        }
+    }
+    let s = m.singular_values();
+    let top = s.max();
+    let rank = s.iter().filter(|&&v| v > 1e-9 * top).count();
+    (rows.len(), rank)
+}
+
+#[test]
+fn knot_equalities_are_independent_and_counted_per_stance() {
+    let mut p = common::biped_all_families(INTERVALS);
+    p.options.contact_rows = ContactRows::KNOTS;
+    let (rows, rank) =
+        contact_jacobian(&p, |index| !matches!(KnotRow::of(index), KnotRow::Band(_)));
+    // Two stances (a foot each) over both phases: per component the pose at the 2 * 3 + 1
+    // knots; both velocity rows are left out, `rest` holds at the start and at the end.
+    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 1));
+    assert_eq!(rank, rows, "knot rows must be independent");
+}
+
+#[test]
+fn the_papers_coefficient_equalities_are_rank_deficient() {
+    let mut p = common::biped_all_families(INTERVALS);
+    assert_eq!(p.options.contact_rows, ContactRows::Coefficients);
+    p.options.contact_tolerance = 0.0;
+    let (rows, rank) = contact_jacobian(&p, |_| true);
+    assert_eq!(rows, 2 * 6 * 3 * (2 * INTERVALS));
+    assert!(rank < rows, "rank {rank} of {rows} rows");
+}
+
+#[test]
+fn a_velocity_row_is_kept_where_no_rest_pins_it() {
+    // Without the rest at the end, each component gains its velocity row at the stance's
+    // last instant, still independent of the rest.
+    let mut p = common::biped_all_families(INTERVALS);
+    p.options.contact_rows = ContactRows::KNOTS;
+    p.constraints
+        .retain(|c| !matches!(c, mcmotion::problem::ConstraintSpec::Rest { at } if matches!(at, mcmotion::problem::At::End(_))));
+    let (rows, rank) =
+        contact_jacobian(&p, |index| !matches!(KnotRow::of(index), KnotRow::Band(_)));
+    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 2));
+    assert_eq!(rank, rows);
+}
+
+#[test]
+fn the_band_bounds_the_drift_of_a_solved_motion() {
+    // The floating-foot weight shift with a 0.1 mm (0.1 mrad) band: the verifier's
+    // densely sampled drift of every contact point stays within what the band allows, the
+    // position band plus the foot's rotation band times the corners' lever (<= 0.09 m), on
+    // each of three axes.
+    let band = 1e-4;
+    let mut p = common::biped_weight_shift(3);
+    p.contacts[1].target[0] = mcmotion::problem::Component::Floating {
+        lower: -0.08,
+        upper: 0.08,
+        init: 0.06,
+    };
+    p.options.contact_rows = ContactRows::Knots { band };
+    let sol = mcmotion::solve::solve(&p, &mcmotion::solve::SolveSettings::default()).unwrap();
+    assert!(sol.succeeded(), "{:?}: {:?}", sol.status, sol.worst_rows);
+    let allowed_mm = 3f64.sqrt() * (1.0 + 0.09) * band * 1e3;
+    for d in &sol.report.drift {
+        assert!(d.max_mm <= allowed_mm, "{d:?} beyond {allowed_mm} mm");
+    }
+    assert!(sol.report.max_drift_mm() > 0.0);
+}
