@@ -363,3 +363,105 @@ fn a_solve_that_waits_for_the_lock_reports_the_wait_apart() {
     );
     assert!(a.lock_wait < Duration::from_millis(100));
 }
+
+/// Hs071 from a given point, with optional starting multipliers.
+struct Warm {
+    inner: Hs071,
+    x0: Vec<f64>,
+    mult: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+impl Nlp for Warm {
+    fn n(&self) -> usize {
+        4
+    }
+    fn m(&self) -> usize {
+        2
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        self.inner.bounds(x_l, x_u, g_l, g_u)
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.x0);
+    }
+    fn initial_multipliers(&self, g: &mut [f64], l: &mut [f64], u: &mut [f64]) -> bool {
+        let Some((mg, ml, mu)) = &self.mult else {
+            return false;
+        };
+        g.copy_from_slice(mg);
+        l.copy_from_slice(ml);
+        u.copy_from_slice(mu);
+        true
+    }
+    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError> {
+        self.inner.objective(x, new_x)
+    }
+    fn gradient(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.gradient(x, new_x, g)
+    }
+    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.constraints(x, new_x, g)
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.inner.jacobian_structure()
+    }
+    fn jacobian_values(&mut self, x: &[f64], new_x: bool, v: &mut [f64]) -> Result<(), EvalError> {
+        self.inner.jacobian_values(x, new_x, v)
+    }
+}
+
+#[test]
+fn a_warm_start_with_the_multipliers_resumes_at_the_optimum() {
+    let solved = quiet()
+        .tol(1e-9)
+        .solve(&mut Hs071::new(Fault::None))
+        .unwrap();
+    assert_optimal(&solved);
+    let warm_solver = quiet()
+        .tol(1e-9)
+        .option_num("mu_init", 1e-9)
+        .option_num("warm_start_bound_push", 1e-9)
+        .option_num("warm_start_mult_bound_push", 1e-9)
+        .option_num("warm_start_slack_bound_push", 1e-9)
+        .option_num("warm_start_bound_frac", 1e-9)
+        .option_num("warm_start_slack_bound_frac", 1e-9);
+    let problem = |mult| Warm {
+        inner: Hs071::new(Fault::None),
+        x0: solved.x.clone(),
+        mult,
+    };
+    // The same small barrier parameter from the optimum without its multipliers: Ipopt
+    // must first find them.
+    let cold = warm_solver.solve(&mut problem(None)).unwrap();
+    let warm = warm_solver
+        .solve(&mut problem(Some((
+            solved.mult_g.clone(),
+            solved.mult_x_l.clone(),
+            solved.mult_x_u.clone(),
+        ))))
+        .unwrap();
+    assert_optimal(&warm);
+    assert!(
+        warm.iterations < cold.iterations,
+        "warm {} vs cold {} iterations",
+        warm.iterations,
+        cold.iterations
+    );
+    for (a, b) in warm.mult_g.iter().zip(&solved.mult_g) {
+        assert!((a - b).abs() < 1e-6 * b.abs().max(1.0), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn a_non_finite_starting_multiplier_is_an_error() {
+    let mut p = Warm {
+        inner: Hs071::new(Fault::None),
+        x0: vec![1.0, 5.0, 5.0, 1.0],
+        mult: Some((vec![0.0, f64::NAN], vec![0.0; 4], vec![0.0; 4])),
+    };
+    let e = quiet().solve(&mut p).unwrap_err();
+    assert!(
+        e.to_string().contains("initial constraint multipliers[1]"),
+        "{e}"
+    );
+}

@@ -48,6 +48,20 @@ pub trait Nlp {
         vals: &mut [f64],
     ) -> Result<(), EvalError>;
 
+    /// Starting multipliers for a warm start: fills the constraint multipliers (length `m`,
+    /// Ipopt's sign convention, as in [`SolveResult::mult_g`](super::SolveResult::mult_g))
+    /// and the bound multipliers (length `n` each, `>= 0`) and returns `true`, or returns
+    /// `false` (the default) to let Ipopt initialise them. With `true` the solve sets
+    /// `warm_start_init_point yes` (the solver's own options may override it).
+    fn initial_multipliers(
+        &self,
+        _mult_g: &mut [f64],
+        _mult_x_l: &mut [f64],
+        _mult_x_u: &mut [f64],
+    ) -> bool {
+        false
+    }
+
     /// Lower triangle (`row >= col`) of the sparsity of the Hessian of the Lagrangian, or
     /// `None` when the program provides no second derivatives (the default): Ipopt then uses
     /// its limited-memory approximation. Called once per solve; its order defines the order

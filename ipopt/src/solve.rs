@@ -132,6 +132,13 @@ impl IpoptSolver {
                 )];
                 options::apply(problem.0, &lm)?;
             }
+            if d.multipliers.is_some() {
+                let warm = [(
+                    "warm_start_init_point".to_string(),
+                    OptionValue::Str("yes".to_string()),
+                )];
+                options::apply(problem.0, &warm)?;
+            }
             options::apply(problem.0, &self.options)?;
             options::apply(problem.0, extra)?;
             ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate::<P>));
@@ -153,8 +160,12 @@ impl IpoptSolver {
             error: None,
         };
         let mut x = d.x0;
-        let (mut g, mut mult_g) = (vec![0.0; m], vec![0.0; m]);
-        let (mut mult_x_l, mut mult_x_u) = (vec![0.0; n], vec![0.0; n]);
+        // With a warm start Ipopt reads its starting multipliers from the output arrays.
+        let (mut mult_g, mut mult_x_l, mut mult_x_u) = d
+            .multipliers
+            .take()
+            .unwrap_or_else(|| (vec![0.0; m], vec![0.0; n], vec![0.0; n]));
+        let mut g = vec![0.0; m];
         let mut objective = f64::NAN;
         // SAFETY: output arrays have lengths n / m; `ctx` outlives the call
         // and is only accessed through the user-data pointer meanwhile.

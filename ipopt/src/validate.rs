@@ -18,6 +18,15 @@ pub(super) struct Data {
     pub cols: Vec<Index>,
     /// Lower-triangle Hessian pattern, when the problem has one.
     pub hessian: Option<(Vec<Index>, Vec<Index>)>,
+    /// Warm-start multipliers `(mult_g, mult_x_l, mult_x_u)`, when the problem gives them.
+    pub multipliers: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+fn check_finite(what: &'static str, v: &[f64]) -> Result<(), SolverError> {
+    match v.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, &value)) => Err(SolverError::NonFinite { what, index, value }),
+        None => Ok(()),
+    }
 }
 
 fn index(what: &'static str, len: usize) -> Result<Index, SolverError> {
@@ -72,6 +81,15 @@ impl Data {
                 value,
             });
         }
+        let (mut mg, mut ml, mut mu) = (vec![f64::NAN; m], vec![f64::NAN; n], vec![f64::NAN; n]);
+        let multipliers = if nlp.initial_multipliers(&mut mg, &mut ml, &mut mu) {
+            check_finite("initial constraint multipliers", &mg)?;
+            check_finite("initial lower-bound multipliers", &ml)?;
+            check_finite("initial upper-bound multipliers", &mu)?;
+            Some((mg, ml, mu))
+        } else {
+            None
+        };
         let structure = nlp.jacobian_structure();
         index("Jacobian non-zeros", structure.len())?;
         let (mut rows, mut cols) = (Vec::new(), Vec::new());
@@ -116,6 +134,7 @@ impl Data {
             rows,
             cols,
             hessian,
+            multipliers,
         })
     }
 }
