@@ -291,6 +291,14 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             };
             fields.push(quote!(friction: #v));
         }
+        if let Some(w) = o.working_set {
+            let ws = quote!(::mcmotion::problem::WorkingSet);
+            let v = match w {
+                WorkingSet::Off => quote!(#ws::Off),
+                WorkingSet::On => quote!(#ws::On),
+            };
+            fields.push(quote!(working_set: #v));
+        }
         if let Some(b) = &o.beta {
             let v = match b {
                 Beta::Fixed => quote!(::mcmotion::problem::Beta::Fixed),

@@ -106,7 +106,8 @@ fn manifest_dir() -> PathBuf {
 /// options     { order: N, ne: N, contact_tolerance: NUM, enclosure: bernstein | extrema | grid(N),
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
 ///               torque_limits: BOOL, verifier_samples: N,
-///               hessian: exact | limited_memory, friction: cone | pyramid }  (any subset)
+///               hessian: exact | limited_memory, friction: cone | pyramid,
+///               working_set: off | on }                                  (any subset)
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)
 /// initial     keyframes { DOF: NUM, ... }    (static postures at the phase boundaries by
 ///                                          inverse kinematics near that posture)

@@ -300,6 +300,15 @@ pub enum Friction {
     Pyramid,
 }
 
+/// `working_set: off | on`.
+#[derive(Clone, Copy, Debug)]
+pub enum WorkingSet {
+    /// Every row goes to Ipopt.
+    Off,
+    /// Exchange method: only the rows that can bind.
+    On,
+}
+
 /// `beta: fixed | free(lo..hi)`.
 #[derive(Clone, Debug)]
 pub enum Beta {
@@ -334,6 +343,8 @@ pub struct Options {
     pub hessian: Option<Hessian>,
     /// Friction model.
     pub friction: Option<Friction>,
+    /// Working-set solve.
+    pub working_set: Option<WorkingSet>,
 }
 
 /// A solver option value.

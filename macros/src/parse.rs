@@ -39,6 +39,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "verifier_samples",
     "hessian",
     "friction",
+    "working_set",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -709,6 +710,14 @@ fn options(input: ParseStream) -> Result<Options> {
                     "cone" => Friction::Cone,
                     "pyramid" => Friction::Pyramid,
                     _ => return Err(syn::Error::new(i.span(), "expected `cone` or `pyramid`")),
+                });
+            }
+            "working_set" => {
+                let i = v.call(Ident::parse_any)?;
+                o.working_set = Some(match i.to_string().as_str() {
+                    "off" => WorkingSet::Off,
+                    "on" => WorkingSet::On,
+                    _ => return Err(syn::Error::new(i.span(), "expected `off` or `on`")),
                 });
             }
             "beta" => {

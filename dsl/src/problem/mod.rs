@@ -22,7 +22,7 @@ pub use contact::{Component, Contact, COMPONENT_NAMES};
 pub use environment::Surface;
 pub(crate) use error::finite;
 pub use error::ProblemError;
-pub use options::{Beta, CostWeights, Friction, Hessian, Options};
+pub use options::{Beta, CostWeights, Friction, Hessian, Options, WorkingSet};
 pub use phase::{Duration, Phase};
 pub use resolve::{
     DiscreteKind, Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete,

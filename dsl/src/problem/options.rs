@@ -63,6 +63,20 @@ pub enum Friction {
     Pyramid,
 }
 
+/// What Ipopt sees of the enclosure rows (`solve::working_set`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WorkingSet {
+    /// Every row, in one solve.
+    #[default]
+    Off,
+    /// An exchange method: Ipopt sees the equality, contact, discrete and control-point rows
+    /// and the enclosure rows within a margin of their bound; after each solve every
+    /// left-out row is evaluated at the returned point, those violated or within the margin
+    /// join, and Ipopt re-solves warm (primal and dual). The returned point satisfies every
+    /// row of the full problem, or the report says which do not.
+    On,
+}
+
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -91,6 +105,8 @@ pub struct Options {
     pub hessian: Hessian,
     /// Friction model (default the pyramid).
     pub friction: Friction,
+    /// Every row to Ipopt, or a working set of them (default off).
+    pub working_set: WorkingSet,
 }
 
 impl Default for Options {
@@ -111,6 +127,7 @@ impl Default for Options {
             verifier_samples: 200,
             hessian: Hessian::Exact,
             friction: Friction::Pyramid,
+            working_set: WorkingSet::Off,
         }
     }
 }
