@@ -31,5 +31,6 @@ pub use mcmotion_ipopt as solver;
 pub mod summary;
 pub mod trajectory;
 pub mod verify;
+pub mod working_set;
 
 pub use mcmotion_macros::{constraint, motion};

@@ -99,6 +99,23 @@ impl fmt::Display for SolutionTable<'_> {
                     .unwrap_or_default();
             write!(out, "\n  {:24} {:>12.3e}{at}", f.family, f.worst)?;
         }
+        if let Some(ws) = &sol.report.working_set {
+            let tight = ws
+                .tightest_outside
+                .as_ref()
+                .map(|r| format!(", tightest {:.3e} ({})", r.relative_slack, r.what))
+                .unwrap_or_default();
+            write!(
+                out,
+                "\n  working set: {} of {} rows sent to Ipopt after {} rounds{}; {} rows checked outside it, {} violated{tight}",
+                ws.working_rows,
+                ws.full_rows,
+                ws.rounds.len(),
+                if ws.full_fallback { " (the last with every row)" } else { "" },
+                ws.checked_outside,
+                ws.violated_outside,
+            )?;
+        }
         for d in &sol.report.drift {
             write!(
                 out,

@@ -236,28 +236,42 @@ pub fn solve_transcription(
 ) -> Result<Solution, ProblemError> {
     let mut nlp = MotionNlp::new(t);
     let print = settings.progress;
-    let result = settings
-        .solver
-        .solve_with_progress(&mut nlp, |p: &Progress| {
-            if print {
-                println!(
-                    "iter {:4}  objective {:12.6e}  inf_pr {:9.2e}  inf_du {:9.2e}  {:7.2}s",
-                    p.iteration,
-                    p.objective,
-                    p.inf_pr,
-                    p.inf_du,
-                    p.elapsed.as_secs_f64()
-                );
-            }
-            true
-        })
-        .map_err(|e| ProblemError::Solver(e.to_string()))?;
-    let solve_time = result.elapsed.as_secs_f64();
+    let mut progress = |p: &Progress| {
+        if print {
+            println!(
+                "iter {:4}  objective {:12.6e}  inf_pr {:9.2e}  inf_du {:9.2e}  {:7.2}s",
+                p.iteration,
+                p.objective,
+                p.inf_pr,
+                p.inf_du,
+                p.elapsed.as_secs_f64()
+            );
+        }
+        true
+    };
+    let (result, iterations, solve_time, lock_wait, exchange) =
+        if nlp.t.resolved.options.working_set == crate::problem::WorkingSet::On {
+            let o = crate::working_set::solve(&mut nlp, &settings.solver, &mut progress)?;
+            (
+                o.result,
+                o.iterations,
+                o.elapsed,
+                o.lock_wait,
+                Some(o.report),
+            )
+        } else {
+            let r = settings
+                .solver
+                .solve_with_progress(&mut nlp, progress)
+                .map_err(|e| ProblemError::Solver(e.to_string()))?;
+            let (it, el, lw) = (r.iterations, r.elapsed.as_secs_f64(), r.lock_wait);
+            (r, it, el, lw.as_secs_f64(), None)
+        };
     let timing = SolveTiming {
         total: solve_time,
         callbacks: nlp.time,
         ipopt: (solve_time - nlp.time.total()).max(0.0),
-        lock_wait: result.lock_wait.as_secs_f64(),
+        lock_wait,
     };
     let t = nlp.t;
     let x = result.x.clone();
@@ -290,11 +304,12 @@ pub fn solve_transcription(
         }
     }
     let trajectory = Trajectory::from_x(&t, &x);
-    let report = verify_trajectory(&t, &x, &trajectory, r.options.verifier_samples);
+    let mut report = verify_trajectory(&t, &x, &trajectory, r.options.verifier_samples);
+    report.working_set = exchange;
     Ok(Solution {
         status: result.status,
         interrupted: result.interrupted,
-        iterations: result.iterations,
+        iterations,
         solve_time,
         timing,
         objective: result.objective,

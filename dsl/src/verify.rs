@@ -67,6 +67,10 @@ pub struct VerifierReport {
     pub balance_residual: f64,
     /// The cost recomputed by Simpson quadrature of the sampled torques and jerks.
     pub cost: f64,
+    /// With a working-set solve (`Options::working_set`): the rows Ipopt saw and the exact
+    /// check of the others at the returned point (`None` when every row was sent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub working_set: Option<crate::working_set::WorkingSetReport>,
 }
 
 impl VerifierReport {
@@ -237,6 +241,7 @@ pub fn verify_trajectory(
         drift,
         balance_residual: balance,
         cost,
+        working_set: None,
     }
 }
 

@@ -158,6 +158,11 @@ impl MotionNlp {
         Ok(&self.cache.as_ref().expect("just filled").1)
     }
 
+    /// Every row's value at `x` (through the cache, timed like a callback).
+    pub fn values(&mut self, x: &[f64]) -> Result<Vec<f64>, EvalError> {
+        self.timed(|s| Ok(s.eval(x, false)?.g.clone()))
+    }
+
     /// Runs a callback body, charging its time beyond the interval jets to assembly.
     fn timed<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
         let start = std::time::Instant::now();

@@ -307,6 +307,7 @@ pub fn synthetic_record(
             drift: Vec::new(),
             balance_residual: 0.0,
             cost: 0.0,
+            working_set: None,
         },
         worst_rows: Vec::new(),
         samples,

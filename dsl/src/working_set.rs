@@ -1,0 +1,508 @@
+//! The working-set solve (`Options::working_set`): an exchange method for the
+//! semi-infinite program. Most enclosure rows (every Bernstein coefficient of every torque,
+//! friction facet and bound, each side) never bind; Ipopt is given only the rows that can,
+//! and the others are checked exactly (the same enclosure rows, at the returned point) after
+//! every solve.
+//!
+//! - The first working set holds every row that is not an enclosure row (contact, discrete,
+//!   control-point limits), every equality, and the enclosure rows whose value at the start
+//!   point is within [`INITIAL_MARGIN`] of their bound, relative to the row's scale
+//!   ([`row_scale`]).
+//! - After a solve, every left-out row is evaluated at the returned point. None violated: the
+//!   point satisfies every row of the full problem, and since the left-out rows are inactive
+//!   it is a KKT point of the full problem as well (their multipliers are zero); the solve
+//!   ends. Otherwise the violated rows and those within [`ADD_MARGIN`] join, and Ipopt
+//!   re-solves from the returned point and multipliers.
+//! - At most [`MAX_ROUNDS`] rounds; if left-out rows are still violated after them, one last
+//!   round sends every row (the plain solve, warm-started), so the guarantee never depends
+//!   on the exchange converging.
+//!
+//! Ipopt's iteration limit is a budget over all rounds.
+
+use crate::constraints::{Family, RowInfo};
+use crate::nlp::MotionNlp;
+use crate::problem::ProblemError;
+use crate::solve::describe;
+use crate::solver::{EvalError, IpoptSolver, Nlp, Progress, SolveResult};
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// An enclosure row whose start-point slack is below this fraction of its scale joins the
+/// first working set.
+pub const INITIAL_MARGIN: f64 = 0.2;
+/// After a round with violated left-out rows, every left-out row whose slack is below this
+/// fraction of its scale joins (not only the violated ones), to spare rounds.
+pub const ADD_MARGIN: f64 = 0.1;
+/// Exchange rounds before the fallback round with every row.
+pub const MAX_ROUNDS: usize = 5;
+
+/// Options set on the warm-started rounds unless the solver already sets them: a small
+/// barrier parameter and small pushes keep Ipopt near the point and multipliers it starts
+/// from (its defaults, `mu_init 0.1` and pushes of 1e-3, would move it back to the centre).
+const WARM_OPTIONS: [(&str, f64); 6] = [
+    ("mu_init", 1e-5),
+    ("warm_start_bound_push", 1e-6),
+    ("warm_start_bound_frac", 1e-6),
+    ("warm_start_slack_bound_push", 1e-6),
+    ("warm_start_slack_bound_frac", 1e-6),
+    ("warm_start_mult_bound_push", 1e-6),
+];
+
+/// Whether a row may be left out of the working set: an inequality enclosure row of a
+/// continuous family (torque, friction, bound, custom) on an interval.
+pub fn can_leave_out(row: &RowInfo) -> bool {
+    row.interval.is_some()
+        && row.subtract.is_none()
+        && row.lower < row.upper
+        && matches!(
+            row.family,
+            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom
+        )
+}
+
+/// The scale margins are relative to: the largest finite bound magnitude, at least 1
+/// (friction rows are in units of a point's weight share, so 1 is their natural scale).
+pub fn row_scale(row: &RowInfo) -> f64 {
+    [row.lower, row.upper]
+        .iter()
+        .filter(|b| b.is_finite())
+        .fold(1.0f64, |m, b| m.max(b.abs()))
+}
+
+/// Room left to the nearer bound relative to [`row_scale`] (negative: violated; NaN
+/// counts as violated, `-inf`).
+pub fn relative_slack(row: &RowInfo, value: f64) -> f64 {
+    if value.is_nan() {
+        return f64::NEG_INFINITY;
+    }
+    (row.upper - value).min(value - row.lower) / row_scale(row)
+}
+
+/// One Ipopt solve of the exchange.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Round {
+    /// Rows sent to Ipopt.
+    pub rows: usize,
+    /// Jacobian non-zeros sent to Ipopt.
+    pub jacobian_nonzeros: usize,
+    /// Ipopt iterations.
+    pub iterations: usize,
+    /// Ipopt's status.
+    pub status: String,
+    /// Wall time of the solve (s).
+    pub seconds: f64,
+    /// Left-out rows violated at the returned point.
+    pub violated: usize,
+    /// Rows that joined the working set after it.
+    pub added: usize,
+}
+
+/// The tightest row outside the final working set.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TightestRow {
+    /// The row (as in the worst-row report).
+    pub what: String,
+    /// Room left to its bound relative to its scale (< 0: violated).
+    pub relative_slack: f64,
+    /// Room left in the row's units.
+    pub slack: f64,
+}
+
+/// What the working-set solve did and the check of the rows Ipopt did not see.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WorkingSetReport {
+    /// Rows of the full problem.
+    pub full_rows: usize,
+    /// Jacobian non-zeros of the full problem.
+    pub full_jacobian_nonzeros: usize,
+    /// Rows in the final working set.
+    pub working_rows: usize,
+    /// Rows outside it, each evaluated at the returned point.
+    pub checked_outside: usize,
+    /// Of those, violated at the returned point (0: every row of the full problem holds
+    /// outside the working set).
+    pub violated_outside: usize,
+    /// The tightest row outside the working set (none when every row was sent).
+    pub tightest_outside: Option<TightestRow>,
+    /// The Ipopt solves, in order.
+    pub rounds: Vec<Round>,
+    /// Whether the last round sent every row because [`MAX_ROUNDS`] did not settle it.
+    pub full_fallback: bool,
+}
+
+/// The Ipopt-facing program: the rows `rows` of a [`MotionNlp`] (full-row indices, sorted),
+/// from a given point and optional multipliers. Jacobian values are slices of the full
+/// Jacobian; the Hessian is the full one with zero multipliers outside the set.
+struct Subset<'a> {
+    nlp: &'a mut MotionNlp,
+    rows: &'a [usize],
+    /// Start of each full row's entries in the full Jacobian (length `m + 1`).
+    offsets: &'a [usize],
+    bounds: Vec<(f64, f64)>,
+    x0: Vec<f64>,
+    warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    full_g: Vec<f64>,
+    full_jac: Vec<f64>,
+    lambda: Vec<f64>,
+}
+
+impl Nlp for Subset<'_> {
+    fn n(&self) -> usize {
+        self.nlp.n()
+    }
+    fn m(&self) -> usize {
+        self.rows.len()
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        x_l.copy_from_slice(&self.nlp.t.start.lower);
+        x_u.copy_from_slice(&self.nlp.t.start.upper);
+        for (i, &(l, u)) in self.bounds.iter().enumerate() {
+            g_l[i] = l;
+            g_u[i] = u;
+        }
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.x0);
+    }
+    fn initial_multipliers(&self, g: &mut [f64], l: &mut [f64], u: &mut [f64]) -> bool {
+        match &self.warm {
+            Some((mg, ml, mu)) => {
+                g.copy_from_slice(mg);
+                l.copy_from_slice(ml);
+                u.copy_from_slice(mu);
+                true
+            }
+            None => false,
+        }
+    }
+    fn objective(&mut self, x: &[f64], new_x: bool) -> Result<f64, EvalError> {
+        self.nlp.objective(x, new_x)
+    }
+    fn gradient(&mut self, x: &[f64], new_x: bool, grad: &mut [f64]) -> Result<(), EvalError> {
+        self.nlp.gradient(x, new_x, grad)
+    }
+    fn constraints(&mut self, x: &[f64], new_x: bool, g: &mut [f64]) -> Result<(), EvalError> {
+        self.nlp.constraints(x, new_x, &mut self.full_g)?;
+        for (v, &r) in g.iter_mut().zip(self.rows) {
+            *v = self.full_g[r];
+        }
+        Ok(())
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        let full = self.nlp.jacobian_structure();
+        let mut s = Vec::new();
+        for (i, &r) in self.rows.iter().enumerate() {
+            let entries = &full[self.offsets[r]..self.offsets[r + 1]];
+            debug_assert!(entries.iter().all(|&(row, _)| row == r), "row {r}");
+            s.extend(entries.iter().map(|&(_, c)| (i, c)));
+        }
+        s
+    }
+    fn jacobian_values(
+        &mut self,
+        x: &[f64],
+        new_x: bool,
+        vals: &mut [f64],
+    ) -> Result<(), EvalError> {
+        self.nlp.jacobian_values(x, new_x, &mut self.full_jac)?;
+        let mut at = 0;
+        for &r in self.rows {
+            let src = &self.full_jac[self.offsets[r]..self.offsets[r + 1]];
+            vals[at..at + src.len()].copy_from_slice(src);
+            at += src.len();
+        }
+        Ok(())
+    }
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        self.nlp.hessian_structure()
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        new_x: bool,
+        obj_factor: f64,
+        lambda: &[f64],
+        vals: &mut [f64],
+    ) -> Result<(), EvalError> {
+        for (&l, &r) in lambda.iter().zip(self.rows) {
+            self.lambda[r] = l;
+        }
+        self.nlp
+            .hessian_values(x, new_x, obj_factor, &self.lambda, vals)
+    }
+}
+
+/// Start of each row's entries in the full Jacobian (`Plan::jacobian_structure` writes every
+/// row's entries together, rows in order), length `m + 1`.
+fn row_offsets(nlp: &MotionNlp) -> Vec<usize> {
+    let plan = &nlp.t.plan;
+    let mut offsets = Vec::with_capacity(plan.m + 1);
+    let mut at = 0;
+    for ip in &plan.intervals {
+        for _ in &ip.info {
+            offsets.push(at);
+            at += ip.deps.len();
+        }
+    }
+    for (_, deps) in &plan.limits {
+        offsets.push(at);
+        at += deps.len();
+    }
+    offsets.push(at);
+    offsets
+}
+
+/// The outcome of a working-set solve: the last round's result (multipliers over the full
+/// rows, zero outside the set; `g` the full rows), summed iterations and times.
+pub(crate) struct Outcome {
+    pub result: SolveResult,
+    pub iterations: usize,
+    /// Summed Ipopt wall time of the rounds plus the checks between them (s).
+    pub elapsed: f64,
+    pub lock_wait: f64,
+    pub report: WorkingSetReport,
+}
+
+/// The rows whose relative slack at `g` is below `margin` among `candidates`.
+fn tight(rows: &[RowInfo], g: &[f64], candidates: &[usize], margin: f64) -> Vec<usize> {
+    candidates
+        .iter()
+        .copied()
+        .filter(|&r| relative_slack(&rows[r], g[r]) < margin)
+        .collect()
+}
+
+/// Runs the exchange on `nlp` with `solver`; `progress` as in a plain solve.
+pub(crate) fn solve(
+    nlp: &mut MotionNlp,
+    solver: &IpoptSolver,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Outcome, ProblemError> {
+    let started = Instant::now();
+    let rows = nlp.t.plan.rows();
+    let m = rows.len();
+    let offsets = row_offsets(nlp);
+    let full_nnz = offsets[m];
+    let x_start = nlp.t.start.x.clone();
+    let g0 = nlp
+        .values(&x_start)
+        .map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
+    let (mut working, mut outside): (Vec<usize>, Vec<usize>) = (0..m).partition(|&r| {
+        !can_leave_out(&rows[r]) || relative_slack(&rows[r], g0[r]) < INITIAL_MARGIN
+    });
+    let budget = solver
+        .options()
+        .iter()
+        .find(|(n, _)| n == "max_iter")
+        .and_then(|(_, v)| match v {
+            crate::solver::OptionValue::Int(i) => usize::try_from(*i).ok(),
+            _ => None,
+        })
+        .unwrap_or(3000);
+    let mut warm_solver = solver.clone();
+    for (name, v) in WARM_OPTIONS {
+        if !solver.options().iter().any(|(n, _)| n == name) {
+            warm_solver = warm_solver.option_num(name, v);
+        }
+    }
+    let mut x = x_start;
+    // Multipliers over the full rows (zero outside the set), bound multipliers.
+    let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+    let mut rounds = Vec::new();
+    let mut iterations = 0;
+    let mut lock_wait = Duration::ZERO;
+    let mut full_fallback = false;
+    let n = nlp.n();
+    loop {
+        let mut sub = Subset {
+            rows: &working,
+            offsets: &offsets,
+            bounds: working
+                .iter()
+                .map(|&r| (rows[r].lower, rows[r].upper))
+                .collect(),
+            x0: x.clone(),
+            warm: warm.as_ref().map(|(g, l, u)| {
+                (
+                    working.iter().map(|&r| g[r]).collect(),
+                    l.clone(),
+                    u.clone(),
+                )
+            }),
+            full_g: vec![0.0; m],
+            full_jac: vec![0.0; full_nnz],
+            lambda: vec![0.0; m],
+            nlp: &mut *nlp,
+        };
+        let remaining = budget.saturating_sub(iterations);
+        let s = if warm.is_some() { &warm_solver } else { solver };
+        let s = s
+            .clone()
+            .max_iter(i32::try_from(remaining.max(1)).unwrap_or(i32::MAX));
+        let result = s
+            .solve_with_progress(&mut sub, &mut *progress)
+            .map_err(|e| ProblemError::Solver(e.to_string()))?;
+        let sent_nnz: usize = working.iter().map(|&r| offsets[r + 1] - offsets[r]).sum();
+        drop(sub);
+        iterations += result.iterations;
+        lock_wait += result.lock_wait;
+        x.clone_from(&result.x);
+        let g = match nlp.values(&x) {
+            Ok(g) => g,
+            // The point cannot be evaluated (Ipopt stopped on an invalid number): nothing
+            // can be checked, the caller reports the failure.
+            Err(_) => vec![f64::NAN; m],
+        };
+        let violated = tight(&rows, &g, &outside, 0.0);
+        let mut round = Round {
+            rows: working.len(),
+            jacobian_nonzeros: sent_nnz,
+            iterations: result.iterations,
+            status: format!("{:?}", result.status),
+            seconds: result.elapsed.as_secs_f64(),
+            violated: violated.len(),
+            added: 0,
+        };
+        let mut mult_g = vec![0.0; m];
+        for (&r, &l) in working.iter().zip(&result.mult_g) {
+            mult_g[r] = l;
+        }
+        let stop = violated.is_empty()
+            || !result.status.is_success()
+            || result.interrupted
+            || result.callback_error.is_some()
+            || full_fallback
+            || iterations >= budget;
+        if stop {
+            rounds.push(round);
+            return Ok(finish(
+                nlp,
+                &rows,
+                &working,
+                &outside,
+                result,
+                mult_g,
+                g,
+                (iterations, started, lock_wait),
+                (rounds, full_fallback, full_nnz),
+            ));
+        }
+        let add = if rounds.len() + 1 >= MAX_ROUNDS {
+            full_fallback = true;
+            std::mem::take(&mut outside)
+        } else {
+            tight(&rows, &g, &outside, ADD_MARGIN)
+        };
+        round.added = add.len();
+        rounds.push(round);
+        outside.retain(|r| add.binary_search(r).is_err());
+        working.extend(add);
+        working.sort_unstable();
+        debug_assert_eq!(working.len() + outside.len(), m);
+        warm = Some((mult_g, result.mult_x_l, result.mult_x_u));
+        debug_assert_eq!(warm.as_ref().map(|w| w.1.len()), Some(n));
+    }
+}
+
+/// Assembles the outcome of the last round: the check of every left-out row at its point.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    nlp: &MotionNlp,
+    rows: &[RowInfo],
+    working: &[usize],
+    outside: &[usize],
+    mut result: SolveResult,
+    mult_g: Vec<f64>,
+    g: Vec<f64>,
+    (iterations, started, lock_wait): (usize, Instant, Duration),
+    (rounds, full_fallback, full_nnz): (Vec<Round>, bool, usize),
+) -> Outcome {
+    let tightest = outside
+        .iter()
+        .map(|&r| (relative_slack(&rows[r], g[r]), r))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(rel, r)| TightestRow {
+            what: describe(&nlp.t, &rows[r]),
+            relative_slack: rel,
+            slack: rel * row_scale(&rows[r]),
+        });
+    let report = WorkingSetReport {
+        full_rows: rows.len(),
+        full_jacobian_nonzeros: full_nnz,
+        working_rows: working.len(),
+        checked_outside: outside.len(),
+        violated_outside: tight(rows, &g, outside, 0.0).len(),
+        tightest_outside: tightest,
+        rounds,
+        full_fallback,
+    };
+    result.mult_g = mult_g;
+    result.g = g;
+    let elapsed = (started.elapsed() - lock_wait).as_secs_f64();
+    Outcome {
+        result,
+        iterations,
+        elapsed,
+        lock_wait: lock_wait.as_secs_f64(),
+        report,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(family: Family, interval: Option<usize>, lower: f64, upper: f64) -> RowInfo {
+        RowInfo {
+            family,
+            phase: 0,
+            interval,
+            item: 0,
+            index: 0,
+            lower,
+            upper,
+            subtract: None,
+        }
+    }
+
+    #[test]
+    fn only_inequality_enclosure_rows_may_be_left_out() {
+        let inf = f64::INFINITY;
+        assert!(can_leave_out(&row(Family::Torque, Some(0), -inf, 50.0)));
+        assert!(can_leave_out(&row(
+            Family::FrictionCone,
+            Some(3),
+            -inf,
+            0.0
+        )));
+        assert!(can_leave_out(&row(Family::Bound, Some(1), 0.5, 0.7)));
+        // Control-point limits, contact rows, discrete rows and equalities stay.
+        assert!(!can_leave_out(&row(Family::PositionLimit, None, -1.0, 1.0)));
+        assert!(!can_leave_out(&row(
+            Family::ContactGeometry,
+            Some(0),
+            -1e-4,
+            1e-4
+        )));
+        assert!(!can_leave_out(&row(Family::Discrete, Some(0), 0.0, 1.0)));
+        assert!(!can_leave_out(&row(Family::Bound, Some(0), 0.6, 0.6)));
+        let mut floating = row(Family::Bound, Some(0), 0.0, 1.0);
+        floating.subtract = Some(7);
+        assert!(!can_leave_out(&floating));
+    }
+
+    #[test]
+    fn slack_is_relative_to_the_larger_bound_and_nan_is_violated() {
+        let inf = f64::INFINITY;
+        let torque = row(Family::Torque, Some(0), -inf, 150.0);
+        assert_eq!(row_scale(&torque), 150.0);
+        assert!((relative_slack(&torque, 120.0) - 0.2).abs() < 1e-12);
+        assert!(relative_slack(&torque, 151.5) < 0.0);
+        // A friction facet (bound 0) is relative to 1, a point's weight share.
+        let facet = row(Family::FrictionCone, Some(0), -inf, 0.0);
+        assert_eq!(relative_slack(&facet, -0.25), 0.25);
+        let band = row(Family::Bound, Some(0), 0.5, 0.7);
+        assert!((relative_slack(&band, 0.55) - 0.05).abs() < 1e-12);
+        assert_eq!(relative_slack(&torque, f64::NAN), f64::NEG_INFINITY);
+    }
+}

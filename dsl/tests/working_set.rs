@@ -1,0 +1,154 @@
+//! The working-set solve (`Options::working_set`): Ipopt sees a subset of the rows, every
+//! left-out row is checked exactly at the returned point, and the result satisfies every row
+//! of the full problem, like the plain solve.
+
+mod common;
+
+use mcmotion::constraints::Family;
+use mcmotion::enclosure::Enclosure;
+use mcmotion::nlp::Transcription;
+use mcmotion::problem::{Problem, WorkingSet};
+use mcmotion::solve::{solve, Solution, SolveSettings};
+use mcmotion::working_set::{can_leave_out, relative_slack, WorkingSetReport, MAX_ROUNDS};
+
+fn on(mut p: Problem) -> Problem {
+    p.options.working_set = WorkingSet::On;
+    p
+}
+
+fn exchange(sol: &Solution) -> &WorkingSetReport {
+    sol.report
+        .working_set
+        .as_ref()
+        .expect("a working-set solve reports its working set")
+}
+
+/// Every row of the full problem at the returned point, recomputed independently of the
+/// solve: the worst excess over the bounds (<= 0 holds).
+fn full_worst(sol: &Solution) -> f64 {
+    let t = &sol.transcription;
+    let g = t.evaluate(&sol.x, false).unwrap().g;
+    t.plan
+        .rows()
+        .iter()
+        .zip(&g)
+        .map(|(r, &v)| (v - r.upper).max(r.lower - v))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The report's counts against the full rows: the set and its complement cover the rows,
+/// the tightest outside row is the recomputed one, the rounds are bounded.
+fn check_report(sol: &Solution) {
+    let ws = exchange(sol);
+    let t = &sol.transcription;
+    assert_eq!(ws.full_rows, t.plan.m);
+    assert_eq!(ws.full_jacobian_nonzeros, t.plan.nnz);
+    assert_eq!(ws.working_rows + ws.checked_outside, t.plan.m);
+    assert!(!ws.rounds.is_empty() && ws.rounds.len() <= MAX_ROUNDS + 1);
+    assert_eq!(
+        ws.rounds.iter().map(|r| r.iterations).sum::<usize>(),
+        sol.iterations
+    );
+    assert_eq!(ws.rounds.last().unwrap().rows, ws.working_rows);
+    for pair in ws.rounds.windows(2) {
+        assert_eq!(pair[0].rows + pair[0].added, pair[1].rows);
+    }
+    // The rows that may be left out, at the returned point: the tightest of those outside
+    // the set is at least as tight as the report says, and none is looser than all of them.
+    let g = t.evaluate(&sol.x, false).unwrap().g;
+    let rows = t.plan.rows();
+    let outside_min = rows
+        .iter()
+        .zip(&g)
+        .filter(|(r, _)| can_leave_out(r))
+        .map(|(r, &v)| relative_slack(r, v))
+        .fold(f64::INFINITY, f64::min);
+    if let Some(tight) = &ws.tightest_outside {
+        assert!(tight.relative_slack >= outside_min - 1e-12);
+    }
+}
+
+#[test]
+fn the_arm_with_a_working_set_holds_every_row_and_matches_the_plain_solve() {
+    let settings = SolveSettings::default();
+    let plain = solve(&common::arm(Enclosure::Bernstein), &settings).unwrap();
+    let ws = solve(&on(common::arm(Enclosure::Bernstein)), &settings).unwrap();
+    assert!(ws.succeeded(), "{:?} {:?}", ws.status, ws.worst_rows);
+    assert!(plain.report.working_set.is_none());
+    check_report(&ws);
+    let rep = exchange(&ws);
+    eprintln!("arm: {rep:#?}");
+    assert_eq!(rep.violated_outside, 0);
+    assert!(ws.worst_rows.is_empty(), "{:?}", ws.worst_rows);
+    assert!(full_worst(&ws) <= 1e-6, "{}", full_worst(&ws));
+    // Verified torques within their limits, and active as in the plain solve.
+    let torque = |s: &Solution| s.report.family(Family::Torque).unwrap().worst;
+    assert!(torque(&ws) <= 0.0 && torque(&ws) > -0.05, "{}", torque(&ws));
+    assert!(
+        (ws.objective - plain.objective).abs() <= 1e-3 * plain.objective.abs(),
+        "objective {} vs {}",
+        ws.objective,
+        plain.objective
+    );
+}
+
+#[test]
+fn the_biped_with_a_working_set_holds_every_row() {
+    let p = on(common::biped_weight_shift(4));
+    let sol = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(sol.succeeded(), "{:?}: {:?}", sol.status, sol.worst_rows);
+    check_report(&sol);
+    let rep = exchange(&sol);
+    eprintln!("biped: {rep:#?}");
+    assert_eq!(rep.violated_outside, 0);
+    assert!(rep.working_rows < rep.full_rows);
+    assert!(full_worst(&sol) <= 1e-6, "{}", full_worst(&sol));
+    for f in [Family::FrictionCone, Family::Torque] {
+        let r = sol.report.family(f).unwrap();
+        assert!(r.worst <= 0.0, "{}: {:?}", f.name(), r);
+    }
+    assert!(sol.report.max_drift_mm() < 1.0);
+}
+
+/// The constructed case of the exchange: the arm starts at rest, where every torque row is
+/// far below its limit and left out, and the time cost drives the torques to their limits,
+/// so the first solve violates left-out torque rows; they join and the second solve holds
+/// them (the rounds before the last violated something, the last nothing).
+#[test]
+fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
+    let p = on(common::arm(Enclosure::Bernstein));
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let rows = t.plan.rows();
+    let torque_rows = rows.iter().filter(|r| r.family == Family::Torque).count();
+    let sol = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(sol.succeeded(), "{:?}", sol.status);
+    let rep = exchange(&sol);
+    let first = &rep.rounds[0];
+    // At rest every torque row is out: the first set is the limit rows alone.
+    assert_eq!(first.rows, t.plan.m - torque_rows, "{rep:#?}");
+    assert!(rep.rounds.len() >= 2, "{rep:#?}");
+    assert!(
+        first.violated > 0 && first.added >= first.violated,
+        "{rep:#?}"
+    );
+    let (last, before) = rep.rounds.split_last().unwrap();
+    assert!(before.iter().all(|r| r.violated > 0 && r.added > 0));
+    assert_eq!(last.violated, 0);
+    assert_eq!(rep.violated_outside, 0);
+    assert!(!rep.full_fallback);
+    // Some torque row binds at the end, and it is in the working set.
+    let g = t.evaluate(&sol.x, false).unwrap().g;
+    let binding = rows
+        .iter()
+        .zip(&g)
+        .filter(|(r, &v)| r.family == Family::Torque && r.upper - v < 1e-3 * r.upper)
+        .count();
+    assert!(binding > 0);
+    assert!(rep.working_rows > first.rows);
+    // The solution table reports the check.
+    let table = sol.to_string();
+    assert!(
+        table.contains("working set:") && table.contains("0 violated"),
+        "{table}"
+    );
+}
