@@ -4,7 +4,9 @@
 //! (KKT factorisations and solves, line search, L-BFGS).
 //!
 //! `cargo run --release --example solve_times` (default 50 iterations per example, so the
-//! per-iteration costs compare; `-- --max-iter N` changes it). Writes no files.
+//! per-iteration costs compare; `-- --max-iter N` changes it, `--only NAME` picks examples,
+//! `--working-set` solves with the working set, though the table's rows and non-zeros stay
+//! the full problem's: `examples/working_set.rs` compares the two). Writes no files.
 
 mod common;
 
@@ -30,6 +32,9 @@ fn main() {
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (name, p) in specs {
+        if !args.only.is_empty() && !args.only.iter().any(|o| o == name) {
+            continue;
+        }
         let (p, name) = common::mode(p, name, &args);
         let sol = match solve(&p, &common::settings(&args)) {
             Ok(s) => s,

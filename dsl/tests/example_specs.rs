@@ -97,3 +97,64 @@ fn kick_specs_build_and_start_to_converge() {
 fn sit_spec_builds_and_starts_to_converge() {
     check_spec(examples::sit(), "sit", 5);
 }
+
+/// Three iterations of each spec with the working set: Ipopt sees at least three times
+/// fewer rows and Jacobian non-zeros than the full problem has, the report covers every row,
+/// and its count of violated rows outside the set is the recomputed one at the returned
+/// point (the full solves, which end with none, are `examples/working_set.rs`).
+#[test]
+fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
+    use mcmotion::working_set::{can_leave_out, relative_slack};
+    let specs = [
+        ("table_lean", examples::table_lean()),
+        ("platform_walk", examples::platform_walk(None)),
+        (
+            "platform_walk_band",
+            examples::platform_walk(Some((560.0, 580.0))),
+        ),
+        ("kick", examples::kick(false)),
+        ("kick_hand", examples::kick(true)),
+        ("sit", examples::sit()),
+    ];
+    for (name, mut p) in specs {
+        p.options.working_set = mcmotion::problem::WorkingSet::On;
+        let settings = SolveSettings {
+            solver: default_solver().max_iter(3),
+            progress: false,
+        };
+        let sol = mcmotion::solve::solve(&p, &settings).unwrap();
+        let t = &sol.transcription;
+        let ws = sol.report.working_set.as_ref().unwrap();
+        let first = &ws.rounds[0];
+        eprintln!(
+            "{name}: {} of {} rows, {} of {} non-zeros to Ipopt, {} rounds",
+            first.rows,
+            t.plan.m,
+            first.jacobian_nonzeros,
+            t.plan.nnz,
+            ws.rounds.len()
+        );
+        assert_eq!(sol.iterations, 3, "{name}");
+        assert_eq!(ws.working_rows + ws.checked_outside, t.plan.m, "{name}");
+        assert!(3 * first.rows <= t.plan.m, "{name}: {} rows", first.rows);
+        assert!(3 * first.jacobian_nonzeros <= t.plan.nnz, "{name}");
+        // Rows outside the set are enclosure rows only, and the report's count of violated
+        // ones is the count at the returned point.
+        let g = t.evaluate(&sol.x, false).unwrap().g;
+        let rows = t.plan.rows();
+        let leavable: Vec<usize> = (0..t.plan.m).filter(|&r| can_leave_out(&rows[r])).collect();
+        assert!(ws.checked_outside <= leavable.len(), "{name}");
+        let violated_leavable = leavable
+            .iter()
+            .filter(|&&r| relative_slack(&rows[r], g[r]) < 0.0)
+            .count();
+        assert!(ws.violated_outside <= violated_leavable, "{name}");
+        if let Some(tight) = &ws.tightest_outside {
+            assert_eq!(
+                tight.relative_slack < 0.0,
+                ws.violated_outside > 0,
+                "{name}"
+            );
+        }
+    }
+}

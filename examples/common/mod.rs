@@ -78,6 +78,11 @@ pub struct Args {
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
     /// (with `.` or `e`) or a string.
     pub ipopt: Vec<(String, String)>,
+    /// `--working-set`: the working-set solve (`Options::working_set`), writing to
+    /// `out/<name>_ws/`.
+    pub working_set: bool,
+    /// `--only NAME` (repeatable): the examples a multi-example run solves (all by default).
+    pub only: Vec<String>,
 }
 
 /// Parses the flags of [`Args`]; exits with a message on anything else.
@@ -90,6 +95,7 @@ pub fn args() -> Args {
             "--grid" => a.grid = true,
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
+            "--working-set" => a.working_set = true,
             "--stall-stop" => a.stall_stop = true,
             "--lbfgs-first" => match it.next().and_then(|v| v.parse().ok()) {
                 Some(n) => a.lbfgs_first = Some(n),
@@ -103,6 +109,10 @@ pub fn args() -> Args {
                 Some((k, v)) => a.ipopt.push((k.to_string(), v.to_string())),
                 None => usage("--ipopt takes name=value"),
             },
+            "--only" => match it.next() {
+                Some(n) => a.only.push(n),
+                None => usage("--only takes an example name"),
+            },
             other => usage(&format!("unknown flag `{other}`")),
         }
     }
@@ -111,7 +121,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
     );
     std::process::exit(2)
 }
@@ -131,6 +141,10 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.cone {
         p.options.friction = mcmotion::problem::Friction::Cone;
         name.push_str("_cone");
+    }
+    if args.working_set {
+        p.options.working_set = mcmotion::problem::WorkingSet::On;
+        name.push_str("_ws");
     }
     (p, name)
 }
