@@ -309,6 +309,15 @@ pub enum ContactRows {
     Coefficients,
 }
 
+/// `working_set: off | on`.
+#[derive(Clone, Copy, Debug)]
+pub enum WorkingSet {
+    /// Every row goes to Ipopt.
+    Off,
+    /// Exchange method: only the rows that can bind.
+    On,
+}
+
 /// `beta: fixed | free(lo..hi)`.
 #[derive(Clone, Debug)]
 pub enum Beta {
@@ -345,6 +354,8 @@ pub struct Options {
     pub friction: Option<Friction>,
     /// How contact equalities become rows.
     pub contact_rows: Option<ContactRows>,
+    /// Working-set solve.
+    pub working_set: Option<WorkingSet>,
 }
 
 /// A solver option value.

@@ -40,6 +40,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "hessian",
     "friction",
     "contact_rows",
+    "working_set",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -728,6 +729,14 @@ fn options(input: ParseStream) -> Result<Options> {
                             "expected `knots`, `knots(band)` or `coefficients`",
                         ))
                     }
+                });
+            }
+            "working_set" => {
+                let i = v.call(Ident::parse_any)?;
+                o.working_set = Some(match i.to_string().as_str() {
+                    "off" => WorkingSet::Off,
+                    "on" => WorkingSet::On,
+                    _ => return Err(syn::Error::new(i.span(), "expected `off` or `on`")),
                 });
             }
             "beta" => {
