@@ -2,9 +2,10 @@
 //! returns Ipopt's status and the verifier's report; a failed solve also names the worst
 //! violated constraints at the last iterate.
 
-use crate::constraints::{Family, KnotRow, RowInfo};
+use crate::constraints::RowInfo;
+pub use crate::nlp::describe;
 use crate::nlp::{CallbackTime, MotionNlp, Transcription};
-use crate::problem::{ContactRows, Problem, ProblemError, COMPONENT_NAMES};
+use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
 use crate::verify::{verify_trajectory, VerifierReport};
@@ -159,42 +160,6 @@ impl Solution {
     pub fn succeeded(&self) -> bool {
         self.status.is_success()
     }
-}
-
-/// Human-readable description of a row.
-pub fn describe(t: &Transcription, row: &RowInfo) -> String {
-    let r = &t.resolved;
-    let names = r.model.dof_names();
-    let phase = &r.phases[row.phase].name;
-    let at = match row.interval {
-        Some(k) => format!("phase `{phase}` interval {k}"),
-        None => format!("phase `{phase}` control point {}", row.index),
-    };
-    let item = match row.family {
-        Family::PositionLimit | Family::VelocityLimit | Family::Torque => {
-            names.get(row.item).cloned().unwrap_or_default()
-        }
-        Family::FrictionCone => match crate::constraints::friction_point(r, row.item) {
-            (p, None) => format!("contact point {p}"),
-            (p, Some(f)) => format!("contact point {p} {}", crate::constraints::facet_name(f)),
-        },
-        Family::ContactGeometry | Family::FloatingContact => {
-            let c = &r.contacts[r.phase_contacts[row.phase][row.item / 6]];
-            let comp = COMPONENT_NAMES[row.item % 6];
-            match r.options.contact_rows {
-                ContactRows::Coefficients => {
-                    format!("{} {comp} coefficient {}", c.name, row.index)
-                }
-                ContactRows::Knots { .. } => {
-                    format!("{} {comp} {}", c.name, KnotRow::of(row.index).name())
-                }
-            }
-        }
-        Family::Bound => r.bounds[row.item].label.clone(),
-        Family::Discrete => r.discrete[row.item].label.clone(),
-        Family::Custom => r.customs[row.item].label.clone(),
-    };
-    format!("{}: {at}, {item}", row.family.name())
 }
 
 /// The `count` most violated rows of `g` (amount > `tol`), worst first; rows whose value is

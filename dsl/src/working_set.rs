@@ -20,9 +20,8 @@
 //! Ipopt's iteration limit is a budget over all rounds.
 
 use crate::constraints::{Family, RowInfo};
-use crate::nlp::MotionNlp;
+use crate::nlp::{describe, MotionNlp};
 use crate::problem::ProblemError;
-use crate::solve::describe;
 use crate::solver::{EvalError, IpoptSolver, Nlp, Progress, SolveResult};
 use serde::Serialize;
 use std::time::{Duration, Instant};

@@ -1,10 +1,12 @@
 //! The motion problem as a nonlinear program for the solver backend ([`crate::solver::Nlp`]).
 
+mod describe;
 mod eval;
 mod hessian;
 pub mod interval;
 mod plan;
 
+pub use describe::describe;
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
