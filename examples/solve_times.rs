@@ -16,25 +16,11 @@ fn main() {
     let mut args = common::args();
     args.quiet = true;
     args.max_iter.get_or_insert(50);
-    let specs = [
-        ("table_lean", common::table_lean()),
-        ("platform_walk", common::platform_walk(None)),
-        (
-            "platform_walk_band",
-            common::platform_walk(Some((560.0, 580.0))),
-        ),
-        ("kick", common::kick(false)),
-        ("kick_hand", common::kick(true)),
-        ("sit", common::sit()),
-    ];
     println!(
         "| example | variables | rows | Jacobian non-zeros | intervals | iterations | solve (s) | per iteration (s) | interval jets | Jacobian assembly | Hessian | Ipopt |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    for (name, p) in specs {
-        if !args.only.is_empty() && !args.only.iter().any(|o| o == name) {
-            continue;
-        }
+    for (name, p) in common::paper_examples(&args) {
         let (p, name) = common::mode(p, name, &args);
         let sol = match solve(&p, &common::settings(&args)) {
             Ok(s) => s,

@@ -59,25 +59,11 @@ fn row(name: &str, mode: &str, sol: &Solution) {
 fn main() {
     let mut args = common::args();
     args.quiet = true;
-    let specs = [
-        ("table_lean", common::table_lean()),
-        ("platform_walk", common::platform_walk(None)),
-        (
-            "platform_walk_band",
-            common::platform_walk(Some((560.0, 580.0))),
-        ),
-        ("kick", common::kick(false)),
-        ("kick_hand", common::kick(true)),
-        ("sit", common::sit()),
-    ];
     println!(
         "| example | working set | rows to Ipopt | Jacobian non-zeros to Ipopt | iterations | Ipopt per iteration (s) | rounds | solve (s) | status | verified worst per family | rows outside the set |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    for (name, p) in specs {
-        if !args.only.is_empty() && !args.only.iter().any(|o| o == name) {
-            continue;
-        }
+    for (name, p) in common::paper_examples(&args) {
         let (p, name) = common::mode(p, name, &args);
         for (mode, ws) in [("off", WorkingSet::Off), ("on", WorkingSet::On)] {
             let mut p = p.clone();

@@ -231,26 +231,6 @@ impl Nlp for Subset<'_> {
     }
 }
 
-/// Start of each row's entries in the full Jacobian (`Plan::jacobian_structure` writes every
-/// row's entries together, rows in order), length `m + 1`.
-fn row_offsets(nlp: &MotionNlp) -> Vec<usize> {
-    let plan = &nlp.t.plan;
-    let mut offsets = Vec::with_capacity(plan.m + 1);
-    let mut at = 0;
-    for ip in &plan.intervals {
-        for _ in &ip.info {
-            offsets.push(at);
-            at += ip.deps.len();
-        }
-    }
-    for (_, deps) in &plan.limits {
-        offsets.push(at);
-        at += deps.len();
-    }
-    offsets.push(at);
-    offsets
-}
-
 /// The outcome of a working-set solve: the last round's result (multipliers over the full
 /// rows, zero outside the set; `g` the full rows), summed iterations and times.
 pub(crate) struct Outcome {
@@ -280,7 +260,7 @@ pub(crate) fn solve(
     let started = Instant::now();
     let rows = nlp.t.plan.rows();
     let m = rows.len();
-    let offsets = row_offsets(nlp);
+    let offsets = nlp.t.plan.row_offsets();
     let full_nnz = offsets[m];
     let x_start = nlp.t.start.x.clone();
     let g0 = nlp

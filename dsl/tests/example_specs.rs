@@ -105,18 +105,7 @@ fn sit_spec_builds_and_starts_to_converge() {
 #[test]
 fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
     use mcmotion::working_set::{can_leave_out, relative_slack};
-    let specs = [
-        ("table_lean", examples::table_lean()),
-        ("platform_walk", examples::platform_walk(None)),
-        (
-            "platform_walk_band",
-            examples::platform_walk(Some((560.0, 580.0))),
-        ),
-        ("kick", examples::kick(false)),
-        ("kick_hand", examples::kick(true)),
-        ("sit", examples::sit()),
-    ];
-    for (name, mut p) in specs {
+    for (name, mut p) in examples::paper_examples(&examples::Args::default()) {
         p.options.working_set = mcmotion::problem::WorkingSet::On;
         let settings = SolveSettings {
             solver: default_solver().max_iter(3),

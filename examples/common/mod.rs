@@ -88,6 +88,22 @@ pub struct Args {
     pub only: Vec<String>,
 }
 
+/// Every paper example with its output name, in the order the tables list them; those
+/// named by `--only` when any is.
+pub fn paper_examples(args: &Args) -> Vec<(&'static str, Problem)> {
+    let all = [
+        ("table_lean", table_lean()),
+        ("platform_walk", platform_walk(None)),
+        ("platform_walk_band", platform_walk(Some((560.0, 580.0)))),
+        ("kick", kick(false)),
+        ("kick_hand", kick(true)),
+        ("sit", sit()),
+    ];
+    all.into_iter()
+        .filter(|(name, _)| args.only.is_empty() || args.only.iter().any(|o| o == name))
+        .collect()
+}
+
 /// Parses the flags of [`Args`]; exits with a message on anything else.
 pub fn args() -> Args {
     let mut a = Args::default();

@@ -74,13 +74,7 @@ impl Data {
         check_bounds("constraint", &g_l, &g_u)?;
         let mut x0 = vec![f64::NAN; n];
         nlp.initial_point(&mut x0);
-        if let Some((index, &value)) = x0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SolverError::NonFinite {
-                what: "initial point x",
-                index,
-                value,
-            });
-        }
+        check_finite("initial point x", &x0)?;
         let (mut mg, mut ml, mut mu) = (vec![f64::NAN; m], vec![f64::NAN; n], vec![f64::NAN; n]);
         let multipliers = if nlp.initial_multipliers(&mut mg, &mut ml, &mut mu) {
             check_finite("initial constraint multipliers", &mg)?;

@@ -30,7 +30,7 @@
 use super::{enclosed_at_scale, enclosure_bounds, ContinuousSpec, Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
 use crate::layout::Layout;
-use crate::problem::{Component, ContactRows, DiscreteKind, Resolved};
+use crate::problem::{Component, DiscreteKind, Resolved};
 use mcmotion_core::{Jet, Scalar};
 
 /// What a knot-mode contact row pins ([`RowInfo::index`] of its rows).
@@ -101,14 +101,12 @@ fn rest_at(r: &Resolved, j: usize, end: bool) -> bool {
 }
 
 /// The declared rows of phase `j`'s contacts on interval `k`, in evaluation order: per slot,
-/// per pose component, the rows of the chosen [`ContactRows`]; item `slot * 6 + component`,
+/// per pose component, the rows of the chosen [`ContactRows`](crate::problem::ContactRows); item `slot * 6 + component`,
 /// index the coefficient (or the [`KnotRow`]); pose rows of a floating component subtract
 /// the stance's variable.
 pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
-    let (knots, tol) = match r.options.contact_rows {
-        ContactRows::Knots { band } => (true, band),
-        ContactRows::Coefficients => (false, r.options.contact_tolerance),
-    };
+    let band = r.options.contact_rows.band();
+    let (knots, tol) = (band.is_some(), band.unwrap_or(r.options.contact_tolerance));
     let band_rows = enclosure_bounds(r.options.enclosure, r.options.order, -tol, tol);
     let last = k + 1 == layout.spans[j];
     let mut out = Vec::new();
@@ -180,8 +178,8 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
 
 /// Appends the contact rows of interval `k` of phase `j` ([`contact_specs`]), minus the
 /// fixed target for pose rows of a fixed component: with coefficients `a_i w^i`; at the
-/// knots `X(-+w) = sum a_i (-+w)^i` and `w X'(-+w) = sum i a_i w^i (-+1)^(i-1)`; the band's
-/// rows are the enclosure of `X(t)` on the interval.
+/// knots `X(-+w)` and `w X'(-+w)`; the band's rows are the enclosure of `X(t)` on the
+/// interval.
 pub fn contact_rows<S: Scalar, const K: usize>(
     r: &Resolved,
     layout: &Layout,
@@ -190,17 +188,16 @@ pub fn contact_rows<S: Scalar, const K: usize>(
     w: &S,
     out: &mut Vec<Row<S>>,
 ) {
-    let mut wi = Vec::with_capacity(K + 1);
+    let ne = r.options.ne;
+    let mut wi = Vec::with_capacity(ne + 1);
     wi.push(S::one());
-    for i in 1..=K {
+    for i in 1..=ne {
         wi.push(wi[i - 1].mul_ref(w));
     }
-    let (knots, tol) = match r.options.contact_rows {
-        ContactRows::Knots { band } => (true, band),
-        ContactRows::Coefficients => (false, 0.0),
-    };
+    let start = -w.clone();
+    let band = r.options.contact_rows.band();
     // The band's rows of the current item, computed at its first band row.
-    let mut band: Option<(usize, Vec<Row<S>>)> = None;
+    let mut cached: Option<(usize, Vec<Row<S>>)> = None;
     for info in contact_specs(r, layout, j, k) {
         let (slot, comp, i) = (info.item / 6, info.item % 6, info.index);
         let x = &q.contact_pose[slot][comp];
@@ -208,38 +205,21 @@ pub fn contact_rows<S: Scalar, const K: usize>(
             Component::Fixed(v) => v,
             Component::Floating { .. } => 0.0,
         };
-        // a_i w^i, signed for the interval's start (s = -w).
-        let term = |i: usize, start: bool| {
+        let Some(tol) = band else {
             let t = x.coeff(i).mul_ref(&wi[i]);
-            if start && i % 2 == 1 {
-                -t
-            } else {
-                t
-            }
+            out.push(Row {
+                info,
+                value: if i == 0 { t - target } else { t },
+            });
+            continue;
         };
-        let value = match (knots, KnotRow::of(i)) {
-            (false, _) if i == 0 => term(0, false) - target,
-            (false, _) => term(i, false),
-            (true, kind @ (KnotRow::StartPose | KnotRow::EndPose)) => {
-                let start = kind == KnotRow::StartPose;
-                let mut v = S::zero();
-                for i in 0..=K {
-                    v += term(i, start);
-                }
-                v - target
-            }
-            (true, kind @ (KnotRow::StartVelocity | KnotRow::EndVelocity)) => {
-                // d/ds of a_i s^i at s = -+w, times w: i a_i w^i (-+1)^(i-1).
-                let start = kind == KnotRow::StartVelocity;
-                let mut v = S::zero();
-                for i in 1..=K {
-                    let t = term(i, false) * S::from_f64(i as f64);
-                    v += if start && i % 2 == 0 { -t } else { t };
-                }
-                v
-            }
-            (true, KnotRow::Band(e)) => {
-                if band.as_ref().is_none_or(|(item, _)| *item != info.item) {
+        let value = match KnotRow::of(i) {
+            KnotRow::StartPose => x.eval(&start) - target,
+            KnotRow::EndPose => x.eval(w) - target,
+            KnotRow::StartVelocity => x.derivative().eval(&start).mul_ref(w),
+            KnotRow::EndVelocity => x.derivative().eval(w).mul_ref(w),
+            KnotRow::Band(e) => {
+                if cached.as_ref().is_none_or(|(item, _)| *item != info.item) {
                     let spec = ContinuousSpec {
                         family: info.family,
                         item: info.item,
@@ -256,9 +236,9 @@ pub fn contact_rows<S: Scalar, const K: usize>(
                         BAND_MARGIN_SCALE * tol,
                         &mut rows,
                     );
-                    band = Some((info.item, rows));
+                    cached = Some((info.item, rows));
                 }
-                band.as_ref().expect("just set").1[e].value.clone()
+                cached.as_ref().expect("just set").1[e].value.clone()
             }
         };
         out.push(Row { info, value });

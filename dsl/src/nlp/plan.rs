@@ -160,6 +160,25 @@ impl Plan {
         s
     }
 
+    /// Start of each row's entries in [`Plan::jacobian_structure`] (every row's entries are
+    /// written together, rows in order), and the total at the end: length `m + 1`.
+    pub fn row_offsets(&self) -> Vec<usize> {
+        let mut offsets = Vec::with_capacity(self.m + 1);
+        let mut at = 0;
+        for ip in &self.intervals {
+            for _ in &ip.info {
+                offsets.push(at);
+                at += ip.deps.len();
+            }
+        }
+        for (_, deps) in &self.limits {
+            offsets.push(at);
+            at += deps.len();
+        }
+        offsets.push(at);
+        offsets
+    }
+
     /// Every row's origin and bounds, in row order.
     pub fn rows(&self) -> Vec<RowInfo> {
         let mut v: Vec<RowInfo> = self

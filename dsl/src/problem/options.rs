@@ -86,6 +86,14 @@ impl ContactRows {
     /// Knot rows with the default band, 1e-3 (measured on `table_lean`: 53 iterations,
     /// against 105 with 1e-4; README).
     pub const KNOTS: ContactRows = ContactRows::Knots { band: 1e-3 };
+
+    /// The band of knot rows (`None` for coefficient rows).
+    pub fn band(self) -> Option<f64> {
+        match self {
+            ContactRows::Knots { band } => Some(band),
+            ContactRows::Coefficients => None,
+        }
+    }
 }
 
 /// What Ipopt sees of the enclosure rows (`solve::working_set`).
