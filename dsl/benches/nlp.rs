@@ -7,6 +7,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mcmotion::ctrl;
 use mcmotion::nlp::{interval_input, interval_rows, Transcription};
 use mcmotion::problem::{At, ConstraintSpec, Contact, Duration, Phase, Problem, Surface};
+use mcmotion::working_set::can_leave_out;
 use mcmotion_core::dual::DofOrder;
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::scalar::dual_variable;
@@ -195,6 +196,24 @@ fn bench_hessian(c: &mut Criterion) {
             b.iter(|| p.install(|| t.hessian(black_box(&x), 1.0, &lambda).unwrap()))
         });
     }
+    // As a working set sends it: zero multipliers on every row it may leave out.
+    let rows = t.plan.rows();
+    let contact_rows = t.resolved.options.contact_rows;
+    let working: Vec<f64> = lambda
+        .iter()
+        .zip(&rows)
+        .map(|(l, r)| {
+            if can_leave_out(r, contact_rows) {
+                0.0
+            } else {
+                *l
+            }
+        })
+        .collect();
+    let p = pool(2);
+    g.bench_function(BenchmarkId::new("hess_working_set/3x10", "t2"), |b| {
+        b.iter(|| p.install(|| t.hessian(black_box(&x), 1.0, &working).unwrap()))
+    });
     g.finish();
 }
 

@@ -13,17 +13,28 @@
 //!   it is a KKT point of the full problem as well (their multipliers are zero); the solve
 //!   ends. Otherwise the violated rows and those within [`ADD_MARGIN`] join, and Ipopt
 //!   re-solves from the returned point and multipliers.
-//! - At most [`MAX_ROUNDS`] rounds; if left-out rows are still violated after them, one last
+//! - At most `Options::working_set_rounds` rounds (default [`MAX_ROUNDS`]); if left-out rows are still violated after them, one last
 //!   round sends every row (the plain solve, warm-started), so the guarantee never depends
 //!   on the exchange converging.
 //!
+//! - A round need not run to its end: when the rows Ipopt sees hold within
+//!   [`PRIMAL_SETTLED`] but a left-out row is violated at an iterate (checked at every
+//!   constraint evaluation, at no cost: the rows are evaluated together), the round stops
+//!   there, and the next starts warm at that barrier parameter, so a solve stopped by its
+//!   iteration budget does not end with left-out rows violated that an earlier exchange
+//!   would have caught. Only after [`MIN_ROUND_ITERATIONS`] and once the barrier parameter
+//!   has fallen in the round, i.e. at the end of a barrier problem: a restart resets
+//!   Ipopt's filter and line search, and stopping every few iterations (measured on `kick`:
+//!   nine rounds of 10 iterations) keeps it from converging.
+//!
 //! Ipopt's iteration limit is a budget over all rounds.
 
-use crate::constraints::{Family, RowInfo};
+use crate::constraints::{Family, KnotRow, RowInfo};
 use crate::nlp::{describe, MotionNlp};
-use crate::problem::ProblemError;
+use crate::problem::{ContactRows, ProblemError};
 use crate::solver::{EvalError, IpoptSolver, Nlp, Progress, SolveResult};
 use serde::Serialize;
+use std::cell::Cell;
 use std::time::{Duration, Instant};
 
 /// An enclosure row whose start-point slack is below this fraction of its scale joins the
@@ -32,8 +43,13 @@ pub const INITIAL_MARGIN: f64 = 0.2;
 /// After a round with violated left-out rows, every left-out row whose slack is below this
 /// fraction of its scale joins (not only the violated ones), to spare rounds.
 pub const ADD_MARGIN: f64 = 0.1;
-/// Exchange rounds before the fallback round with every row.
-pub const MAX_ROUNDS: usize = 5;
+/// Exchange rounds before the fallback round with every row, by default.
+pub const MAX_ROUNDS: usize = 10;
+/// Iterations a round runs before it may stop early for violated left-out rows.
+pub const MIN_ROUND_ITERATIONS: usize = 10;
+/// Primal infeasibility of the working rows below which a round may stop early: before, the
+/// iterates are in transit and a left-out row they cross says little about the solution.
+pub const PRIMAL_SETTLED: f64 = 1e-2;
 
 /// Options set on the warm-started rounds unless the solver already sets them: a small
 /// barrier parameter and small pushes keep Ipopt near the point and multipliers it starts
@@ -48,24 +64,41 @@ const WARM_OPTIONS: [(&str, f64); 6] = [
 ];
 
 /// Whether a row may be left out of the working set: an inequality enclosure row of a
-/// continuous family (torque, friction, bound, custom) on an interval.
-pub fn can_leave_out(row: &RowInfo) -> bool {
-    row.interval.is_some()
-        && row.subtract.is_none()
-        && row.lower < row.upper
-        && matches!(
-            row.family,
-            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom
-        )
+/// continuous family (torque, friction, bound, custom) on an interval, or with knot contact
+/// rows (`contact_rows`) an enclosure row of a contact's band (the knot equalities stay).
+pub fn can_leave_out(row: &RowInfo, contact_rows: ContactRows) -> bool {
+    let inequality = row.interval.is_some() && row.lower < row.upper;
+    inequality
+        && match row.family {
+            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom => {
+                row.subtract.is_none()
+            }
+            Family::ContactGeometry | Family::FloatingContact => {
+                contact_rows.band().is_some() && matches!(KnotRow::of(row.index), KnotRow::Band(_))
+            }
+            _ => false,
+        }
 }
 
 /// The scale margins are relative to: the largest finite bound magnitude, at least 1
-/// (friction rows are in units of a point's weight share, so 1 is their natural scale).
+/// (friction rows are in units of a point's weight share, so 1 is their natural scale),
+/// except for contact rows, whose scale is their band (1e-3 m would otherwise always look
+/// tight).
 pub fn row_scale(row: &RowInfo) -> f64 {
-    [row.lower, row.upper]
+    let floor = match row.family {
+        Family::ContactGeometry | Family::FloatingContact => 0.0,
+        _ => 1.0,
+    };
+    let scale = [row.lower, row.upper]
         .iter()
         .filter(|b| b.is_finite())
-        .fold(1.0f64, |m, b| m.max(b.abs()))
+        .fold(floor, |m: f64, b| m.max(b.abs()));
+    // A contact equality (0, 0) has no band to be relative to.
+    if scale > 0.0 {
+        scale
+    } else {
+        1.0
+    }
 }
 
 /// Room left to the nearer bound relative to [`row_scale`] (negative: violated; NaN
@@ -94,6 +127,8 @@ pub struct Round {
     pub violated: usize,
     /// Rows that joined the working set after it.
     pub added: usize,
+    /// Whether the round stopped before Ipopt's own end, for violated left-out rows.
+    pub stopped_early: bool,
 }
 
 /// The tightest row outside the final working set.
@@ -125,7 +160,7 @@ pub struct WorkingSetReport {
     pub tightest_outside: Option<TightestRow>,
     /// The Ipopt solves, in order.
     pub rounds: Vec<Round>,
-    /// Whether the last round sent every row because [`MAX_ROUNDS`] did not settle it.
+    /// Whether the last round sent every row because the exchange rounds did not settle it.
     pub full_fallback: bool,
 }
 
@@ -143,6 +178,11 @@ struct Subset<'a> {
     full_g: Vec<f64>,
     full_jac: Vec<f64>,
     lambda: Vec<f64>,
+    /// The left-out rows and every row's bounds, for `violated`.
+    outside: &'a [usize],
+    all_rows: &'a [RowInfo],
+    /// Left-out rows violated at the last point whose rows were evaluated.
+    violated: &'a Cell<usize>,
 }
 
 impl Nlp for Subset<'_> {
@@ -185,6 +225,12 @@ impl Nlp for Subset<'_> {
         for (v, &r) in g.iter_mut().zip(self.rows) {
             *v = self.full_g[r];
         }
+        let violated = self
+            .outside
+            .iter()
+            .filter(|&&r| relative_slack(&self.all_rows[r], self.full_g[r]) < 0.0)
+            .count();
+        self.violated.set(violated);
         Ok(())
     }
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
@@ -259,6 +305,8 @@ pub(crate) fn solve(
 ) -> Result<Outcome, ProblemError> {
     let started = Instant::now();
     let rows = nlp.t.plan.rows();
+    let contact_rows = nlp.t.resolved.options.contact_rows;
+    let max_rounds = nlp.t.resolved.options.working_set_rounds;
     let m = rows.len();
     let offsets = nlp.t.plan.row_offsets();
     let full_nnz = offsets[m];
@@ -267,7 +315,7 @@ pub(crate) fn solve(
         .values(&x_start)
         .map_err(|e| ProblemError::Invalid(format!("at the initial guess: {}", e.0)))?;
     let (mut working, mut outside): (Vec<usize>, Vec<usize>) = (0..m).partition(|&r| {
-        !can_leave_out(&rows[r]) || relative_slack(&rows[r], g0[r]) < INITIAL_MARGIN
+        !can_leave_out(&rows[r], contact_rows) || relative_slack(&rows[r], g0[r]) < INITIAL_MARGIN
     });
     let budget = solver
         .options()
@@ -292,6 +340,9 @@ pub(crate) fn solve(
     let mut lock_wait = Duration::ZERO;
     let mut full_fallback = false;
     let n = nlp.n();
+    let violated_now = Cell::new(0);
+    let mut resume_mu: Option<f64> = None;
+    let user_mu = solver.options().iter().any(|(n, _)| n == "mu_init");
     loop {
         let mut sub = Subset {
             rows: &working,
@@ -311,15 +362,41 @@ pub(crate) fn solve(
             full_g: vec![0.0; m],
             full_jac: vec![0.0; full_nnz],
             lambda: vec![0.0; m],
+            outside: &outside,
+            all_rows: &rows,
+            violated: &violated_now,
             nlp: &mut *nlp,
         };
         let remaining = budget.saturating_sub(iterations);
-        let s = if warm.is_some() { &warm_solver } else { solver };
-        let s = s
-            .clone()
-            .max_iter(i32::try_from(remaining.max(1)).unwrap_or(i32::MAX));
+        let mut s = if warm.is_some() {
+            warm_solver.clone()
+        } else {
+            solver.clone()
+        };
+        if let Some(mu) = resume_mu.filter(|_| !user_mu) {
+            s = s.option_num("mu_init", mu);
+        }
+        let s = s.max_iter(i32::try_from(remaining.max(1)).unwrap_or(i32::MAX));
+        // Stops the round early (see the module's header) unless this is the last one.
+        let mut early: Option<f64> = None;
+        let mut round_mu: Option<f64> = None;
+        let may_stop = !full_fallback && rounds.len() + 1 < max_rounds;
         let result = s
-            .solve_with_progress(&mut sub, &mut *progress)
+            .solve_with_progress(&mut sub, |p: &Progress| {
+                if !progress(p) {
+                    return false;
+                }
+                let mu0 = *round_mu.get_or_insert(p.mu);
+                let settled = p.iteration >= MIN_ROUND_ITERATIONS
+                    && !p.restoration
+                    && p.inf_pr <= PRIMAL_SETTLED
+                    && p.mu < mu0;
+                if may_stop && settled && violated_now.get() > 0 {
+                    early = Some(p.mu);
+                    return false;
+                }
+                true
+            })
             .map_err(|e| ProblemError::Solver(e.to_string()))?;
         let sent_nnz: usize = working.iter().map(|&r| offsets[r + 1] - offsets[r]).sum();
         drop(sub);
@@ -341,17 +418,19 @@ pub(crate) fn solve(
             seconds: result.elapsed.as_secs_f64(),
             violated: violated.len(),
             added: 0,
+            stopped_early: early.is_some(),
         };
         let mut mult_g = vec![0.0; m];
         for (&r, &l) in working.iter().zip(&result.mult_g) {
             mult_g[r] = l;
         }
-        let stop = violated.is_empty()
-            || !result.status.is_success()
-            || result.interrupted
+        // A round stopped early goes on with a next one even if the check at the returned
+        // iterate finds nothing (the trigger saw the last evaluated point, usually the same).
+        let stop = result.interrupted
             || result.callback_error.is_some()
             || full_fallback
-            || iterations >= budget;
+            || iterations >= budget
+            || (early.is_none() && (violated.is_empty() || !result.status.is_success()));
         if stop {
             rounds.push(round);
             return Ok(finish(
@@ -366,7 +445,7 @@ pub(crate) fn solve(
                 (rounds, full_fallback, full_nnz),
             ));
         }
-        let add = if rounds.len() + 1 >= MAX_ROUNDS {
+        let add = if rounds.len() + 1 >= max_rounds {
             full_fallback = true;
             std::mem::take(&mut outside)
         } else {
@@ -379,6 +458,8 @@ pub(crate) fn solve(
         working.sort_unstable();
         debug_assert_eq!(working.len() + outside.len(), m);
         warm = Some((mult_g, result.mult_x_l, result.mult_x_u));
+        // A round stopped early resumes at its barrier parameter, a finished one near zero.
+        resume_mu = early;
         debug_assert_eq!(warm.as_ref().map(|w| w.1.len()), Some(n));
     }
 }
@@ -447,27 +528,37 @@ mod tests {
     #[test]
     fn only_inequality_enclosure_rows_may_be_left_out() {
         let inf = f64::INFINITY;
-        assert!(can_leave_out(&row(Family::Torque, Some(0), -inf, 50.0)));
-        assert!(can_leave_out(&row(
-            Family::FrictionCone,
-            Some(3),
-            -inf,
-            0.0
-        )));
-        assert!(can_leave_out(&row(Family::Bound, Some(1), 0.5, 0.7)));
+        let leave = |r: &RowInfo| can_leave_out(r, ContactRows::Coefficients);
+        assert!(leave(&row(Family::Torque, Some(0), -inf, 50.0)));
+        assert!(leave(&row(Family::FrictionCone, Some(3), -inf, 0.0)));
+        assert!(leave(&row(Family::Bound, Some(1), 0.5, 0.7)));
         // Control-point limits, contact rows, discrete rows and equalities stay.
-        assert!(!can_leave_out(&row(Family::PositionLimit, None, -1.0, 1.0)));
-        assert!(!can_leave_out(&row(
-            Family::ContactGeometry,
-            Some(0),
-            -1e-4,
-            1e-4
-        )));
-        assert!(!can_leave_out(&row(Family::Discrete, Some(0), 0.0, 1.0)));
-        assert!(!can_leave_out(&row(Family::Bound, Some(0), 0.6, 0.6)));
+        assert!(!leave(&row(Family::PositionLimit, None, -1.0, 1.0)));
+        assert!(!leave(&row(Family::ContactGeometry, Some(0), -1e-4, 1e-4)));
+        assert!(!leave(&row(Family::Discrete, Some(0), 0.0, 1.0)));
+        assert!(!leave(&row(Family::Bound, Some(0), 0.6, 0.6)));
         let mut floating = row(Family::Bound, Some(0), 0.0, 1.0);
         floating.subtract = Some(7);
-        assert!(!can_leave_out(&floating));
+        assert!(!leave(&floating));
+    }
+
+    #[test]
+    fn knot_bands_may_be_left_out_but_not_the_knot_equalities() {
+        let knots = ContactRows::KNOTS;
+        let mut band = row(Family::FloatingContact, Some(2), -1e-3, 1e-3);
+        band.index = KnotRow::Band(3).index();
+        band.subtract = Some(5);
+        assert!(can_leave_out(&band, knots));
+        // The same index is a Taylor coefficient with coefficient rows: it stays.
+        band.family = Family::ContactGeometry;
+        assert!(!can_leave_out(&band, ContactRows::Coefficients));
+        let mut start = row(Family::ContactGeometry, Some(2), 0.0, 0.0);
+        start.index = KnotRow::StartPose.index();
+        assert!(!can_leave_out(&start, knots));
+        // A band row is relative to its band: 0.4 mm of room in a 1 mm band is 0.4.
+        assert_eq!(row_scale(&band), 1e-3);
+        assert!((relative_slack(&band, 0.6e-3) - 0.4).abs() < 1e-12);
+        assert_eq!(row_scale(&start), 1.0);
     }
 
     #[test]

@@ -131,7 +131,9 @@ fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
         // ones is the count at the returned point.
         let g = t.evaluate(&sol.x, false).unwrap().g;
         let rows = t.plan.rows();
-        let leavable: Vec<usize> = (0..t.plan.m).filter(|&r| can_leave_out(&rows[r])).collect();
+        let leavable: Vec<usize> = (0..t.plan.m)
+            .filter(|&r| can_leave_out(&rows[r], t.resolved.options.contact_rows))
+            .collect();
         assert!(ws.checked_outside <= leavable.len(), "{name}");
         let violated_leavable = leavable
             .iter()

@@ -9,7 +9,9 @@ use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{Problem, WorkingSet};
 use mcmotion::solve::{solve, Solution, SolveSettings};
-use mcmotion::working_set::{can_leave_out, relative_slack, WorkingSetReport, MAX_ROUNDS};
+use mcmotion::working_set::{
+    can_leave_out, relative_slack, WorkingSetReport, MAX_ROUNDS, MIN_ROUND_ITERATIONS,
+};
 
 fn on(mut p: Problem) -> Problem {
     p.options.working_set = WorkingSet::On;
@@ -60,7 +62,7 @@ fn check_report(sol: &Solution) {
     let outside_min = rows
         .iter()
         .zip(&g)
-        .filter(|(r, _)| can_leave_out(r))
+        .filter(|(r, _)| can_leave_out(r, t.resolved.options.contact_rows))
         .map(|(r, &v)| relative_slack(r, v))
         .fold(f64::INFINITY, f64::min);
     if let Some(tight) = &ws.tightest_outside {
@@ -131,6 +133,12 @@ fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
         first.violated > 0 && first.added >= first.violated,
         "{rep:#?}"
     );
+    // The first round did not run to its end: it stopped once its own rows held and
+    // left-out ones were violated, and the next resumed from there.
+    assert!(
+        first.stopped_early && first.iterations >= MIN_ROUND_ITERATIONS,
+        "{rep:#?}"
+    );
     let (last, before) = rep.rounds.split_last().unwrap();
     assert!(before.iter().all(|r| r.violated > 0 && r.added > 0));
     assert_eq!(last.violated, 0);
@@ -151,4 +159,30 @@ fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
         table.contains("working set:") && table.contains("0 violated"),
         "{table}"
     );
+}
+
+/// With one exchange round the constructed case cannot settle in it (the first set leaves
+/// every torque row out, and the round may not stop early, being the last), so the fallback
+/// round sends every row: nothing is left outside and the result holds every row.
+#[test]
+fn rounds_that_do_not_settle_end_with_a_round_of_every_row() {
+    let mut p = on(common::arm(Enclosure::Bernstein));
+    p.options.working_set_rounds = 1;
+    let sol = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(sol.succeeded(), "{:?}", sol.status);
+    check_report(&sol);
+    let rep = exchange(&sol);
+    assert!(rep.full_fallback, "{rep:#?}");
+    assert_eq!(rep.rounds.len(), 2, "{rep:#?}");
+    let (first, last) = (&rep.rounds[0], &rep.rounds[1]);
+    assert!(!first.stopped_early && first.violated > 0, "{rep:#?}");
+    assert_eq!(first.added, rep.full_rows - first.rows);
+    assert_eq!(last.rows, rep.full_rows);
+    assert_eq!((rep.checked_outside, rep.violated_outside), (0, 0));
+    assert!(rep.tightest_outside.is_none());
+    assert!(full_worst(&sol) <= 1e-6, "{}", full_worst(&sol));
+    // No round is not a working set.
+    p.options.working_set_rounds = 0;
+    let e = p.resolve().unwrap_err().to_string();
+    assert!(e.contains("at least 1 exchange round"), "{e}");
 }

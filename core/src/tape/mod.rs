@@ -330,17 +330,24 @@ impl Recording {
                 adj[nd.c as usize] += s;
             }
         }
+        let needed = self.ancestors(outputs);
         let mut hessian = vec![0.0; n * n];
         let mut tan = vec![[0.0; LANES]; len];
         let mut bar = vec![[0.0; LANES]; len];
         for j0 in (0..n).step_by(LANES) {
-            self.block(j0, &adj, &mut tan, &mut bar);
-            for i in 0..n {
+            self.block(j0, &adj, &needed, &mut tan, &mut bar);
+            // Rows from `j0` on are exact (see `block`); the others come by symmetry.
+            for i in j0..n {
                 for (l, v) in bar[i].iter().enumerate() {
                     if j0 + l < n {
                         hessian[i * n + j0 + l] = *v;
                     }
                 }
+            }
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                hessian[i * n + j] = hessian[j * n + i];
             }
         }
         SecondOrder {
@@ -350,10 +357,44 @@ impl Recording {
         }
     }
 
+    /// Which nodes some weighted output depends on. The others (rows with a zero weight, as
+    /// those a working set leaves out) neither need tangents nor receive adjoint tangents,
+    /// so the sweeps skip them.
+    fn ancestors(&self, outputs: &[(TVar, f64)]) -> Vec<bool> {
+        let mut needed = vec![false; self.nodes.len()];
+        for (y, w) in outputs {
+            if y.i != NONE && *w != 0.0 {
+                needed[y.i as usize] = true;
+            }
+        }
+        for k in (self.inputs..self.nodes.len()).rev() {
+            if needed[k] {
+                let nd = &self.nodes[k];
+                for o in [nd.a, nd.b, nd.c] {
+                    if o != NONE {
+                        needed[o as usize] = true;
+                    }
+                }
+            }
+        }
+        needed
+    }
+
     /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`. Nodes whose
     /// input range misses the block have zero tangents: the forward sweep writes zeros, and
-    /// the reverse sweep passes only their first-order adjoint tangents on.
-    fn block(&self, j0: usize, adj: &[f64], tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+    /// the reverse sweep passes only their first-order adjoint tangents on. Nodes no output
+    /// needs are skipped by both (their tangents are never read, their adjoints are zero).
+    /// Only rows `j0..` of the block's columns are kept (the lower triangle and the diagonal
+    /// block), so the reverse sweep also skips nodes that depend on inputs before `j0` alone:
+    /// what they receive flows only to those inputs.
+    fn block(
+        &self,
+        j0: usize,
+        adj: &[f64],
+        needed: &[bool],
+        tan: &mut [[f64; LANES]],
+        bar: &mut [[f64; LANES]],
+    ) {
         let n = self.inputs;
         let (lo, hi) = (j0 as u32, (j0 + LANES - 1) as u32);
         let live = |k: usize| {
@@ -367,6 +408,9 @@ impl Recording {
             }
         }
         for k in n..self.nodes.len() {
+            if !needed[k] {
+                continue;
+            }
             if !live(k) {
                 tan[k] = [0.0; LANES];
                 continue;
@@ -394,6 +438,9 @@ impl Recording {
         }
         bar.fill([0.0; LANES]);
         for k in (n..self.nodes.len()).rev() {
+            if !needed[k] || self.range[k][1] < lo {
+                continue;
+            }
             let s = adj[k];
             let g = bar[k];
             let nd = self.nodes[k];

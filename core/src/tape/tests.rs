@@ -103,3 +103,26 @@ fn nested_recordings_are_refused_and_a_panic_frees_the_tape() {
     assert!(r.is_err());
     assert!(record(|| TVar::variable(1.0)).is_ok());
 }
+
+#[test]
+fn outputs_with_zero_weight_change_nothing() {
+    // The working set gives zero weights to the rows it leaves out: their nodes are skipped,
+    // and the result is the one of a recording without them, bit for bit.
+    let x = [0.3, -0.8, 1.1, 0.5];
+    let vars = || x.iter().map(|v| TVar::variable(*v)).collect::<Vec<_>>();
+    let ((yf, yg), both) = record(|| {
+        let v = vars();
+        (g(&v), f(&v[..3]))
+    })
+    .unwrap();
+    let (yf_alone, alone) = record(|| g(&vars())).unwrap();
+    let skipped = both.hessian(&[(yf, 0.7), (yg, 0.0)]);
+    let reference = alone.hessian(&[(yf_alone, 0.7)]);
+    assert_eq!(skipped.gradient, reference.gradient);
+    assert_eq!(skipped.hessian, reference.hessian);
+    // And the skipped output is not ignored when it has a weight.
+    assert_ne!(
+        both.hessian(&[(yf, 0.7), (yg, 1.0)]).hessian,
+        reference.hessian
+    );
+}

@@ -68,7 +68,8 @@ impl KnotRow {
         }
     }
 
-    fn index(self) -> usize {
+    /// The row index ([`RowInfo::index`]) of a knot-mode row kind.
+    pub fn index(self) -> usize {
         match self {
             KnotRow::StartPose => 0,
             KnotRow::EndPose => 1,

@@ -144,6 +144,9 @@ pub struct Options {
     pub friction: Friction,
     /// Every row to Ipopt, or a working set of them (default off).
     pub working_set: WorkingSet,
+    /// With the working set on: exchange rounds before a last round that sends every row
+    /// (default [`MAX_ROUNDS`](crate::working_set::MAX_ROUNDS); at least 1).
+    pub working_set_rounds: usize,
 }
 
 impl Default for Options {
@@ -166,6 +169,7 @@ impl Default for Options {
             hessian: Hessian::Exact,
             friction: Friction::Pyramid,
             working_set: WorkingSet::Off,
+            working_set_rounds: crate::working_set::MAX_ROUNDS,
         }
     }
 }

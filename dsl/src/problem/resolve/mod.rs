@@ -251,6 +251,11 @@ fn options(o: &Options) -> Result<(), ProblemError> {
         rules::grid_samples(k).map_err(invalid)?;
     }
     rules::verifier_samples(o.verifier_samples).map_err(invalid)?;
+    if o.working_set_rounds == 0 {
+        return Err(invalid(
+            "the working set needs at least 1 exchange round".into(),
+        ));
+    }
     for (n, w) in [("a", o.cost.a), ("b", o.cost.b), ("c", o.cost.c)] {
         if !(finite(|| format!("cost weight {n}"), w)? >= 0.0) {
             return Err(invalid(format!("cost weight {n} = {w} is negative")));
