@@ -8,6 +8,7 @@
 //! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //! - [`tape`]: [`TVar`], a recording scalar for exact Hessians (forward-over-reverse);
+//! - [`collision`]: balls covering link shapes, boxes, smooth distances for clearance;
 //! - [`caps`] and [`vocabulary`]: sizes, names and option rules shared with `motion!`;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
@@ -15,6 +16,7 @@
 
 pub mod bspline;
 pub mod caps;
+pub mod collision;
 pub mod dual;
 pub mod dynamics;
 pub mod jet;

@@ -99,6 +99,17 @@ impl fmt::Display for SolutionTable<'_> {
                     .unwrap_or_default();
             write!(out, "\n  {:24} {:>12.3e}{at}", f.family, f.worst)?;
         }
+        for c in &sol.report.clearance {
+            let at =
+                c.at.as_ref()
+                    .map(|w| format!(" at {} t={:.3}s ({})", w.phase, w.t, w.item))
+                    .unwrap_or_default();
+            write!(
+                out,
+                "\n  clearance {}: smallest distance {:.4} m (min {}){at}",
+                c.pair, c.distance, c.min
+            )?;
+        }
         if let Some(ws) = &sol.report.working_set {
             let tight = ws
                 .tightest_outside

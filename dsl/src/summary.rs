@@ -283,7 +283,9 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
                 };
                 format!("{model}; {}", enclosure_name(o.enclosure, o.order))
             }
-            Family::Torque | Family::Bound | Family::Custom => enclosure_name(o.enclosure, o.order),
+            Family::Torque | Family::Bound | Family::Custom | Family::Clearance => {
+                enclosure_name(o.enclosure, o.order)
+            }
         }
     };
     for ((f, j), (n, ks, items)) in &by {

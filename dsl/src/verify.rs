@@ -54,6 +54,20 @@ pub struct DriftReport {
     pub t: f64,
 }
 
+/// The smallest distance of one clearance pair (`avoid`) over the samples.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ClearanceReport {
+    /// The pair: `link / obstacle` or `link / link`.
+    pub pair: String,
+    /// Its clearance `min` (m).
+    pub min: f64,
+    /// The smallest distance found (m; the lower bound of the formulation, see
+    /// [`mcmotion_core::collision`]); below `min` is a violation, below 0 a penetration.
+    pub distance: f64,
+    /// Where (the item names the ball pair).
+    pub at: Option<Where>,
+}
+
 /// The verifier's findings.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct VerifierReport {
@@ -67,6 +81,9 @@ pub struct VerifierReport {
     pub balance_residual: f64,
     /// The cost recomputed by Simpson quadrature of the sampled torques and jerks.
     pub cost: f64,
+    /// Per clearance pair, the smallest distance (empty without `avoid` constraints).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub clearance: Vec<ClearanceReport>,
     /// With a working-set solve (`Options::working_set`): the rows Ipopt saw and the exact
     /// check of the others at the returned point (`None` when every row was sent).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -93,6 +110,7 @@ impl VerifierReport {
 
 struct Acc {
     fams: Vec<FamilyReport>,
+    pairs: Vec<ClearanceReport>,
 }
 
 impl Acc {
@@ -183,7 +201,17 @@ pub fn verify_trajectory(
     let r = &t.resolved;
     let names = r.model.dof_names();
     let base = r.model.base.ndof();
-    let mut acc = Acc { fams: Vec::new() };
+    let mut acc = Acc {
+        fams: Vec::new(),
+        pairs: (r.clearance.pairs.iter())
+            .map(|p| ClearanceReport {
+                pair: p.label.clone(),
+                min: p.min,
+                distance: f64::INFINITY,
+                at: None,
+            })
+            .collect(),
+    };
     let mut drift: Vec<DriftReport> = Vec::new();
     let mut balance: f64 = 0.0;
     let cw = r.options.cost;
@@ -241,6 +269,7 @@ pub fn verify_trajectory(
         drift,
         balance_residual: balance,
         cost,
+        clearance: acc.pairs,
         working_set: None,
     }
 }
@@ -306,10 +335,22 @@ fn continuous_at(
                 }
             }
             Family::Custom => (r.customs[c.item].label.clone(), 1.0),
+            Family::Clearance => (r.clearance.label(c.item), 1.0),
             _ => (r.bounds[c.item].label.clone(), 1.0),
         };
         // A NaN (a custom constraint asking for an unknown name) is a violation.
         let v = if value.is_nan() { f64::INFINITY } else { value };
+        if c.family == Family::Clearance {
+            let pair = &mut acc.pairs[r.clearance.terms[c.item].pair];
+            if value.is_nan() || value < pair.distance {
+                pair.distance = if value.is_nan() {
+                    f64::NEG_INFINITY
+                } else {
+                    value
+                };
+                pair.at = Some(at(label.clone()));
+            }
+        }
         acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
     }
 }

@@ -48,14 +48,18 @@ const WARM_OPTIONS: [(&str, f64); 6] = [
 ];
 
 /// Whether a row may be left out of the working set: an inequality enclosure row of a
-/// continuous family (torque, friction, bound, custom) on an interval.
+/// continuous family (torque, friction, bound, custom, clearance) on an interval.
 pub fn can_leave_out(row: &RowInfo) -> bool {
     row.interval.is_some()
         && row.subtract.is_none()
         && row.lower < row.upper
         && matches!(
             row.family,
-            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom
+            Family::Torque
+                | Family::FrictionCone
+                | Family::Bound
+                | Family::Custom
+                | Family::Clearance
         )
 }
 
@@ -448,6 +452,7 @@ mod tests {
     fn only_inequality_enclosure_rows_may_be_left_out() {
         let inf = f64::INFINITY;
         assert!(can_leave_out(&row(Family::Torque, Some(0), -inf, 50.0)));
+        assert!(can_leave_out(&row(Family::Clearance, Some(2), 0.03, inf)));
         assert!(can_leave_out(&row(
             Family::FrictionCone,
             Some(3),

@@ -85,6 +85,20 @@ fn jacobian_of_every_family_matches_finite_differences() {
 }
 
 #[test]
+fn clearance_jacobian_matches_finite_differences() {
+    for mode in [Enclosure::Bernstein, Enclosure::Grid(3)] {
+        let mut p = common::biped_clearance(2);
+        p.options.enclosure = mode;
+        let worst = check(&p);
+        let (w, _, total) = worst[&Family::Clearance];
+        assert!(
+            total > 0 && w < 1e-4,
+            "{mode:?}: worst relative Jacobian error {w:e}"
+        );
+    }
+}
+
+#[test]
 fn ipopt_derivative_checker_passes() {
     let t = Transcription::new(common::biped_weight_shift(2).resolve().unwrap()).unwrap();
     let mut nlp = MotionNlp::new(t);

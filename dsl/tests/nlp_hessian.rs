@@ -62,16 +62,17 @@ fn dense(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<Vec<f6
 }
 
 /// Worst `|H - FD| / (1 + |FD|)` for one choice of weights, FD being central differences of
-/// the exact gradient. Each entry takes the better of two steps: near-binding torque rows
-/// have third derivatives large enough that a step of 1e-6 is off by 4e-5 (the error falls
-/// with h^2), while entries near zero pick up rounding noise of order 1e-5 at 1e-7.
-fn worst_error(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> f64 {
+/// the exact gradient. Each entry takes the better of the `steps` (1e-6 and 1e-7 by default):
+/// near-binding torque rows have third derivatives large enough that a step of 1e-6 is off by
+/// 4e-5 (the error falls with h^2), while entries near zero pick up rounding noise of order
+/// 1e-5 at 1e-7.
+fn worst_error(t: &Transcription, x: &[f64], (sigma, lambda): (f64, &[f64]), steps: &[f64]) -> f64 {
     let h = dense(t, x, sigma, lambda);
     let n = t.layout.n;
     let mut worst = 0.0f64;
     for c in 0..n {
         let mut best = vec![f64::INFINITY; n];
-        for step in [1e-6, 1e-7] {
+        for &step in steps {
             let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
             xp[c] += step;
             xm[c] -= step;
@@ -90,12 +91,20 @@ fn worst_error(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> f64 
 /// For each family (and the cost, as `None`): the worst error with random multipliers on
 /// that family's rows only.
 fn per_family(p: &Problem) -> BTreeMap<Option<Family>, f64> {
+    per_family_with(p, &[1e-6, 1e-7])
+}
+
+/// [`per_family`] with the better of the given steps.
+fn per_family_with(p: &Problem, steps: &[f64]) -> BTreeMap<Option<Family>, f64> {
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
     let x = common::perturbed(&t.start.x, 11);
     let rows = t.plan.rows();
     let lambda = uniform(rows.len(), 5);
     let mut out = BTreeMap::new();
-    out.insert(None, worst_error(&t, &x, 0.7, &vec![0.0; rows.len()]));
+    out.insert(
+        None,
+        worst_error(&t, &x, (0.7, &vec![0.0; rows.len()]), steps),
+    );
     let mut families: Vec<Family> = rows.iter().map(|r| r.family).collect();
     families.sort();
     families.dedup();
@@ -105,7 +114,7 @@ fn per_family(p: &Problem) -> BTreeMap<Option<Family>, f64> {
             .zip(&lambda)
             .map(|(r, l)| if r.family == f { *l } else { 0.0 })
             .collect();
-        out.insert(Some(f), worst_error(&t, &x, 0.0, &l));
+        out.insert(Some(f), worst_error(&t, &x, (0.0, &l), steps));
     }
     out
 }
@@ -159,6 +168,29 @@ fn custom_constraints_match_differences_of_the_gradient() {
     let mut p = common::biped_weight_shift(1);
     p.constrain(ConstraintSpec::custom(mixed {}, -5.0, 5.0, Scope::All));
     assert_all("custom", &per_family(&p), &[Family::Custom]);
+}
+
+#[test]
+fn clearance_rows_match_differences_of_the_gradient() {
+    // Steps up to 1e-4: on the pendulum the Lagrangian's gradient (multipliers up to 100 on
+    // every ball's rows) has rounding noise ~1e-9, so the differences' error falls as 1/h
+    // (measured worst: 3.3e-3 at 1e-7, 2.1e-4 at 1e-6, 2.7e-5 at 1e-5, 4.3e-6 at 1e-4).
+    let steps = [1e-4, 1e-5, 1e-6, 1e-7];
+    for mode in [Enclosure::Bernstein, Enclosure::Extrema, Enclosure::Grid(3)] {
+        let p = common::pendulum_under_a_beam(mode, 2);
+        let errs = per_family_with(&p, &steps);
+        assert_all(&format!("pendulum {mode:?}"), &errs, &[Family::Clearance]);
+    }
+    // A free-flyer: ball pairs between the legs and a foot against a box.
+    for mode in [Enclosure::Bernstein, Enclosure::Grid(3)] {
+        let mut p = common::biped_clearance(1);
+        p.options.enclosure = mode;
+        assert_all(
+            &format!("biped {mode:?}"),
+            &per_family(&p),
+            &[Family::Clearance],
+        );
+    }
 }
 
 #[test]

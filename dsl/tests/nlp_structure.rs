@@ -92,10 +92,16 @@ fn declared_structure_matches_evaluation_on_the_test_specs() {
         let mut w = common::biped_weight_shift(3);
         w.options.enclosure = mode;
         seen.extend(check(&w, &format!("biped weight shift, {mode:?}")));
+        let mut c = common::biped_clearance(2);
+        c.options.enclosure = mode;
+        seen.extend(check(&c, &format!("biped clearance, {mode:?}")));
     }
     seen.sort();
     seen.dedup();
-    for f in common::ALL_FAMILIES.iter().chain([&Family::Custom]) {
+    for f in common::ALL_FAMILIES
+        .iter()
+        .chain([&Family::Custom, &Family::Clearance])
+    {
         assert!(seen.contains(f), "no spec exercises {f:?}");
     }
 }

@@ -24,10 +24,10 @@ pub struct Checked {
 
 /// Collects errors.
 #[derive(Default)]
-struct Errors(Vec<syn::Error>);
+pub(crate) struct Errors(pub(crate) Vec<syn::Error>);
 
 impl Errors {
-    fn at(&mut self, span: Span, msg: impl std::fmt::Display) {
+    pub(crate) fn at(&mut self, span: Span, msg: impl std::fmt::Display) {
         self.0.push(syn::Error::new(span, msg));
     }
     fn sp(&mut self, sp: Sp, msg: impl std::fmt::Display) {
@@ -47,7 +47,7 @@ impl Errors {
     }
 }
 
-fn unknown(what: &str, name: &Name, names: &[&str]) -> syn::Error {
+pub(crate) fn unknown(what: &str, name: &Name, names: &[&str]) -> syn::Error {
     let (what, note) = match what {
         "frame" => ("robot frame", " (frames are the URDF's links and joints)"),
         w => (w, ""),
@@ -98,7 +98,7 @@ fn check_range(e: &mut Errors, r: &Range, what: &str) {
     }
 }
 
-fn positive(e: &mut Errors, n: &Num, what: &str) {
+pub(crate) fn positive(e: &mut Errors, n: &Num, what: &str) {
     if let Some(v) = n.value() {
         if v <= 0.0 {
             e.sp(n.span(), format!("{what} must be positive, got {}", fmt(v)));
@@ -106,7 +106,7 @@ fn positive(e: &mut Errors, n: &Num, what: &str) {
     }
 }
 
-fn non_negative(e: &mut Errors, n: &Num, what: &str) {
+pub(crate) fn non_negative(e: &mut Errors, n: &Num, what: &str) {
     if let Some(v) = n.value() {
         if v < 0.0 {
             e.sp(
@@ -180,6 +180,7 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     for c in &spec.constraints {
         constraint(&mut e, c, &names);
     }
+    crate::clearance::check(&mut e, spec, &model, &names);
     cost(&mut e, spec.cost.as_ref());
     if let Some(o) = &spec.options {
         options(&mut e, o, total_intervals);
@@ -201,7 +202,7 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
 }
 
 /// The names a spec may refer to: the model's frames and dofs, the spec's own items.
-struct Names<'a> {
+pub(crate) struct Names<'a> {
     base: Base,
     frames: Vec<&'a str>,
     dofs: Vec<String>,
@@ -245,7 +246,7 @@ impl<'a> Names<'a> {
             .filter_map(|(n, _)| self.dof_idx(e, n))
             .collect()
     }
-    fn phase_ok(&self, e: &mut Errors, n: &Name) {
+    pub(crate) fn phase_ok(&self, e: &mut Errors, n: &Name) {
         if !self.phases.contains(&n.value.as_str()) {
             e.0.push(unknown("phase", n, &self.phases));
         }

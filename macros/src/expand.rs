@@ -21,7 +21,7 @@ fn f64_tokens(v: f64) -> TokenStream {
     }
 }
 
-fn num(n: &Num) -> TokenStream {
+pub(crate) fn num(n: &Num) -> TokenStream {
     match n {
         Num::Lit { value, .. } => f64_tokens(*value),
         // `identity::<f64>` types the expression without a cast or conversion lint.
@@ -39,7 +39,7 @@ fn vec3(v: &Vec3) -> TokenStream {
     quote!([#a, #b, #c])
 }
 
-fn vec3_or_zero(v: &Option<Vec3>) -> TokenStream {
+pub(crate) fn vec3_or_zero(v: &Option<Vec3>) -> TokenStream {
     v.as_ref().map_or_else(|| quote!([0.0, 0.0, 0.0]), vec3)
 }
 
@@ -155,7 +155,7 @@ fn quantity(q: &Quantity) -> TokenStream {
     }
 }
 
-fn scope(during: &Option<Vec<Name>>) -> TokenStream {
+pub(crate) fn scope(during: &Option<Vec<Name>>) -> TokenStream {
     match during {
         None => quote!(::mcmotion::problem::Scope::All),
         Some(list) => {
@@ -378,6 +378,7 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         let c = constraint(c);
         body.push(quote!(#p.constrain(#c);));
     }
+    body.extend(crate::clearance::expand(spec, &p));
     if let Some(o) = options(&spec.cost, &spec.options) {
         body.push(quote!(#p.with_options(#o);));
     }

@@ -9,6 +9,7 @@
 
 mod attribute;
 mod check;
+mod clearance;
 mod expand;
 mod model;
 mod parse;
@@ -102,6 +103,14 @@ fn manifest_dir() -> PathBuf {
 /// constraint  dof DOF at (start|end) of PHASE = NUM
 /// constraint  frame FRAME.(x|y|z) at (start|end) of PHASE = NUM
 /// constraint  frame FRAME at (start|end) of PHASE = (NUM | _, NUM | _, NUM | _)
+/// obstacle    NAME at (x, y, z) [rpy (r, p, y)] size (lx, ly, lz)       (a box to keep clear of)
+/// collision   LINK: SHAPE [at (x, y, z)] [rpy (r, p, y)]  (replaces the URDF's for LINK)
+///   SHAPE     sphere(r) | capsule(r, length) | cylinder(r, length) | box(lx, ly, lz)
+/// avoid       LINK with OBSTACLE | SURFACE min NUM [during [PHASE, ...]]
+///                              (a surface's box is its `extent`, below its frame)
+/// avoid       self [min NUM] [pairs [(LINK, LINK), ...]] [except [(LINK, LINK), ...]]
+///                  [during [..]]   (without `pairs`: every pair of links with shapes that
+///                                   are not on one body or parent and child; min 0)
 /// cost        { time: NUM, torque: NUM, jerk: NUM }                   (any subset)
 /// options     { order: N, ne: N, contact_tolerance: NUM, enclosure: bernstein | extrema | grid(N),
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
@@ -130,7 +139,10 @@ fn manifest_dir() -> PathBuf {
 /// contact points; a phase with the same contacts as the one before it (without
 /// `contacts unchanged`); contacts or base-wrench bounds on a fixed base; option values
 /// (`order` in 3..=8, `ne <= order`, `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an
-/// unreadable or invalid URDF.
+/// unreadable or invalid URDF. Clearance: unknown links, obstacles and surfaces; an `avoid` on
+/// a link with no collision shape or only meshes, or with a surface without an extent; a
+/// `collision` shape on a link without mass; non-positive shape and obstacle sizes; negative
+/// clearances.
 #[proc_macro]
 pub fn motion(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     match run(input.into(), &manifest_dir()) {

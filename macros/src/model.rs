@@ -411,6 +411,12 @@ pub struct Spec {
     pub phases: Vec<Phase>,
     /// Constraints, in order.
     pub constraints: Vec<Constraint>,
+    /// Obstacle boxes, in order.
+    pub obstacles: Vec<crate::clearance::Obstacle>,
+    /// Collision shapes declared for links, in order.
+    pub collisions: Vec<crate::clearance::Collision>,
+    /// Clearance constraints, in order.
+    pub avoids: Vec<crate::clearance::Avoid>,
     /// Cost weights.
     pub cost: Option<Cost>,
     /// Problem options.

@@ -18,6 +18,9 @@ pub const ITEMS: &[&str] = &[
     "contact",
     "phase",
     "constraint",
+    "obstacle",
+    "collision",
+    "avoid",
     "cost",
     "options",
     "solver",
@@ -56,7 +59,7 @@ fn peek_kw(input: ParseStream, kw: &str) -> bool {
 }
 
 /// Consumes the identifier `kw` or fails with "expected `kw`" (and what `ctx` is).
-fn kw(input: ParseStream, kw: &str, ctx: &str) -> Result<Span> {
+pub(crate) fn kw(input: ParseStream, kw: &str, ctx: &str) -> Result<Span> {
     match input.fork().call(Ident::parse_any) {
         Ok(i) if i == kw => Ok(input.call(Ident::parse_any)?.span()),
         _ => Err(input.error(format!("expected `{kw}` {ctx}"))),
@@ -64,7 +67,7 @@ fn kw(input: ParseStream, kw: &str, ctx: &str) -> Result<Span> {
 }
 
 /// Consumes `kw` if it is next.
-fn opt_kw(input: ParseStream, kw: &str) -> Result<Option<Span>> {
+pub(crate) fn opt_kw(input: ParseStream, kw: &str) -> Result<Option<Span>> {
     if peek_kw(input, kw) {
         Ok(Some(input.call(Ident::parse_any)?.span()))
     } else {
@@ -73,7 +76,7 @@ fn opt_kw(input: ParseStream, kw: &str) -> Result<Option<Span>> {
 }
 
 /// An identifier (keywords allowed) or a string literal.
-fn ident_or_str(input: ParseStream, what: &str) -> Result<Name> {
+pub(crate) fn ident_or_str(input: ParseStream, what: &str) -> Result<Name> {
     if input.peek(LitStr) {
         let s: LitStr = input.parse()?;
         Ok(Name {
@@ -112,7 +115,7 @@ fn check_suffix(suffix: &str, span: Span) -> Result<()> {
 }
 
 /// `1.0`, `-2`, `1e-6` or `{ expr }`.
-fn num(input: ParseStream) -> Result<Num> {
+pub(crate) fn num(input: ParseStream) -> Result<Num> {
     if input.peek(syn::token::Brace) {
         let content;
         braced!(content in input);
@@ -188,7 +191,7 @@ fn range(input: ParseStream) -> Result<Range> {
 }
 
 /// `(a, b, c)`.
-fn vec3(input: ParseStream) -> Result<Vec3> {
+pub(crate) fn vec3(input: ParseStream) -> Result<Vec3> {
     if !input.peek(syn::token::Paren) {
         return Err(input.error("expected `(x, y, z)`"));
     }
@@ -213,7 +216,7 @@ fn vec3(input: ParseStream) -> Result<Vec3> {
 }
 
 /// A comma-separated list of names in brackets.
-fn name_list(input: ParseStream, what: &str) -> Result<(Vec<Name>, Span)> {
+pub(crate) fn name_list(input: ParseStream, what: &str) -> Result<(Vec<Name>, Span)> {
     if !input.peek(syn::token::Bracket) {
         return Err(input.error(format!("expected `[{what}, ...]`")));
     }
@@ -846,6 +849,9 @@ impl Parse for Spec {
                 "contact" => spec.contacts.push(contact(input)?),
                 "phase" => spec.phases.push(phase(input)?),
                 "constraint" => spec.constraints.push(constraint(input)?),
+                "obstacle" => spec.obstacles.push(crate::clearance::obstacle(input)?),
+                "collision" => spec.collisions.push(crate::clearance::collision(input)?),
+                "avoid" => spec.avoids.push(crate::clearance::avoid(input)?),
                 "cost" => {
                     if spec.cost.is_some() {
                         return Err(duplicate(head.span(), "cost"));

@@ -6,6 +6,7 @@
 //! value), and declares its rows from the resolved problem alone ([`structure`]): the
 //! program's structure is known before anything is evaluated.
 
+mod clearance;
 mod contact_geometry;
 pub mod custom;
 mod discrete;
@@ -16,6 +17,7 @@ mod quantity_bounds;
 pub mod structure;
 mod torque_limits;
 
+pub use clearance::{clearance_specs, clearances, term_distance};
 pub use contact_geometry::{contact_rows, contact_specs, KnotRow};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
@@ -53,6 +55,8 @@ pub enum Family {
     Discrete,
     /// A user-defined constraint type (item: index in `Resolved::customs`).
     Custom,
+    /// Clearance of a ball pair (item: index in `Resolved::clearance.terms`).
+    Clearance,
 }
 
 impl Family {
@@ -68,6 +72,7 @@ impl Family {
             Family::Bound => "bounds",
             Family::Discrete => "discrete constraints",
             Family::Custom => "custom constraints",
+            Family::Clearance => "clearance",
         }
     }
 }
@@ -141,6 +146,7 @@ pub fn continuous<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>) -> Vec<C
     friction_cones(r, j, q, &mut out);
     quantity_bounds(r, j, q, &mut out);
     custom_constraints(r, j, q, &mut out);
+    clearances(r, j, q, &mut out);
     out
 }
 
@@ -150,5 +156,6 @@ pub fn continuous_specs(r: &Resolved, j: usize) -> Vec<ContinuousSpec> {
     out.extend(friction_specs(r, j));
     out.extend(bound_specs(r, j));
     out.extend(custom_specs(r, j));
+    out.extend(clearance_specs(r, j));
     out
 }

@@ -36,6 +36,7 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         Family::Bound => r.bounds[row.item].label.clone(),
         Family::Discrete => r.discrete[row.item].label.clone(),
         Family::Custom => r.customs[row.item].label.clone(),
+        Family::Clearance => r.clearance.label(row.item),
     };
     format!("{}: {at}, {item}", row.family.name())
 }

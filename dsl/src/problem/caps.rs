@@ -168,9 +168,25 @@ fn bounds(p: &Problem) -> Result<(), ProblemError> {
     Ok(())
 }
 
+/// The scope of an `avoid`, named for errors.
+fn avoid_scope(c: &ConstraintSpec) -> Option<(String, &Scope)> {
+    match c {
+        ConstraintSpec::Avoid {
+            link, with, scope, ..
+        } => Some((format!("avoid {link} with {with}"), scope)),
+        ConstraintSpec::AvoidSelf { scope, .. } => Some(("avoid self".to_string(), scope)),
+        _ => None,
+    }
+}
+
 /// `during [..]` lists that name at least one phase.
 fn scopes(p: &Problem) -> Result<(), ProblemError> {
-    for (what, _, _, scope) in p.constraints.iter().filter_map(ranged) {
+    let ranged_scopes = p
+        .constraints
+        .iter()
+        .filter_map(ranged)
+        .map(|(w, _, _, s)| (w, s));
+    for (what, scope) in ranged_scopes.chain(p.constraints.iter().filter_map(avoid_scope)) {
         if matches!(scope, Scope::Phases(v) if v.is_empty()) {
             return Err(invalid(format!(
                 "{what}: its phase list is empty, so it would constrain nothing (name phases, \

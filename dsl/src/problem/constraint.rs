@@ -103,6 +103,34 @@ pub enum ConstraintSpec {
         /// Target x, y, z; `None` leaves a component free.
         position: [Option<f64>; 3],
     },
+    /// The distance between a link's collision shapes and an obstacle box or a surface's
+    /// box extent is at least `min` for every t of the scoped phases (see
+    /// [`mcmotion_core::collision`] for the formulation).
+    Avoid {
+        /// Link name (with a collision primitive in the URDF or a declared shape).
+        link: String,
+        /// An obstacle, or a surface with an extent.
+        with: String,
+        /// Smallest distance (m), at least 0.
+        min: f64,
+        /// Phases it covers.
+        scope: Scope,
+    },
+    /// Self-collision: the distance between the shapes of two links is at least `min` for
+    /// every t of the scoped phases, for the given `pairs` or, when `pairs` is `None`, for
+    /// every pair of links with shapes that are not adjacent in the kinematic tree (on the
+    /// same body or parent and child body; links with mesh-only collisions are left out),
+    /// less the pairs in `except`.
+    AvoidSelf {
+        /// Smallest distance (m), at least 0 ([`crate::problem::SELF_CLEARANCE`] by default).
+        min: f64,
+        /// The link pairs, or every non-adjacent pair of links with shapes.
+        pairs: Option<Vec<(String, String)>>,
+        /// Pairs left out (either order).
+        except: Vec<(String, String)>,
+        /// Phases it covers.
+        scope: Scope,
+    },
     /// `lower <= c(t) <= upper` for every t of the scoped phases, for a user-defined
     /// constraint type `c` (see [`crate::custom`]).
     Custom {

@@ -9,6 +9,7 @@
 //! ```
 
 mod caps;
+mod collision;
 mod constraint;
 mod contact;
 mod environment;
@@ -17,6 +18,7 @@ mod options;
 mod phase;
 mod resolve;
 
+pub use collision::{CollisionShape, Obstacle, SELF_CLEARANCE};
 pub use constraint::{At, ConstraintSpec, Quantity, Scope};
 pub use contact::{Component, Contact, COMPONENT_NAMES};
 pub use environment::Surface;
@@ -25,8 +27,8 @@ pub use error::ProblemError;
 pub use options::{Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet};
 pub use phase::{Duration, Phase};
 pub use resolve::{
-    DiscreteKind, Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete,
-    ResolvedQuantity, Stance,
+    ClearancePair, ClearanceTerm, Clearances, DiscreteKind, Obstruction, Resolved, ResolvedBound,
+    ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity, Stance,
 };
 
 use mcmotion_core::{BaseKind, Model};
@@ -55,6 +57,10 @@ pub struct Problem {
     pub model: Arc<Model>,
     /// Environment surfaces.
     pub surfaces: Vec<Surface>,
+    /// Obstacle boxes (not contact surfaces), for clearance constraints.
+    pub obstacles: Vec<Obstacle>,
+    /// Collision shapes declared for links (replacing the URDF's for those links).
+    pub collision_shapes: Vec<CollisionShape>,
     /// Contacts.
     pub contacts: Vec<Contact>,
     /// Phases in time order.
@@ -75,6 +81,8 @@ impl Problem {
             name: model.name.clone(),
             model: Arc::new(model),
             surfaces: vec![],
+            obstacles: vec![],
+            collision_shapes: vec![],
             contacts: vec![],
             phases: vec![],
             constraints: vec![],
@@ -97,6 +105,16 @@ impl Problem {
     /// Adds a surface.
     pub fn surface(&mut self, s: Surface) -> &mut Self {
         self.surfaces.push(s);
+        self
+    }
+    /// Adds an obstacle box.
+    pub fn obstacle(&mut self, o: Obstacle) -> &mut Self {
+        self.obstacles.push(o);
+        self
+    }
+    /// Declares a collision shape for a link.
+    pub fn collision(&mut self, s: CollisionShape) -> &mut Self {
+        self.collision_shapes.push(s);
         self
     }
     /// Adds a contact.

@@ -180,6 +180,16 @@ pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
         "wrist_2_joint",
         "wrist_3_joint",
     ];
+    p.named("ur5_point_to_point")
+        .with_options(o)
+        .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]));
+    rest_to_rest(&mut p, "move", &names, &start, &end);
+    p
+}
+
+/// Phase `phase` of `p` from posture `start` to `end` of the dofs `names`, at rest at both
+/// ends, starting from the straight interpolation.
+pub fn rest_to_rest(p: &mut Problem, phase: &str, names: &[&str], start: &[f64], end: &[f64]) {
     let posture = |q: &[f64]| {
         names
             .iter()
@@ -187,25 +197,20 @@ pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
             .map(|(n, v)| (n.to_string(), *v))
             .collect::<Vec<_>>()
     };
-    p.named("ur5_point_to_point")
-        .with_options(o)
-        .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]))
-        .constrain(ConstraintSpec::Posture {
-            at: At::Start("move".into()),
-            dofs: posture(&start),
-        })
-        .constrain(ConstraintSpec::Posture {
-            at: At::End("move".into()),
-            dofs: posture(&end),
-        })
-        .constrain(ConstraintSpec::Rest {
-            at: At::Start("move".into()),
-        })
-        .constrain(ConstraintSpec::Rest {
-            at: At::End("move".into()),
-        })
-        .initial_interpolation(start.clone(), end.clone());
-    p
+    let ends = [
+        (At::Start(phase.into()), start),
+        (At::End(phase.into()), end),
+    ];
+    for (at, q) in &ends {
+        p.constrain(ConstraintSpec::Posture {
+            at: at.clone(),
+            dofs: posture(q),
+        });
+    }
+    for (at, _) in ends {
+        p.constrain(ConstraintSpec::Rest { at });
+    }
+    p.initial_interpolation(start.to_vec(), end.to_vec());
 }
 
 /// `x` moved by a deterministic pseudo-random offset in [-0.01, 0.01] per entry (seeded LCG):
@@ -307,10 +312,100 @@ pub fn synthetic_record(
             drift: Vec::new(),
             balance_residual: 0.0,
             cost: 0.0,
+            clearance: Vec::new(),
             working_set: None,
         },
         worst_rows: Vec::new(),
         samples,
         x: Vec::new(),
     }
+}
+
+/// The double pendulum (fixed base, two joints about x, box collisions in its URDF) swinging
+/// from one side over the top to the other, rest to rest with a free duration, under a beam:
+/// the straight swing runs its upper link into the beam at the top (the knot between
+/// intervals 1 and 2 of 4), where a one-sample grid does not look.
+pub fn pendulum_under_a_beam(mode: mcmotion::enclosure::Enclosure, intervals: usize) -> Problem {
+    use mcmotion::problem::{Obstacle, Scope};
+    let model = Model::from_urdf_file(
+        data().join("robots/double_pendulum_simple.urdf"),
+        BaseKind::Fixed,
+    )
+    .unwrap();
+    let mut p = Problem::new(model);
+    p.options.enclosure = mode;
+    p.named("pendulum_under_a_beam")
+        .obstacle(Obstacle::new(
+            "beam",
+            [0.0, 0.0, 0.33],
+            [0.0; 3],
+            [0.3, 0.04, 0.06],
+        ))
+        .phase(Phase::new(
+            "swing",
+            Duration::free(0.3, 3.0),
+            intervals,
+            &[],
+        ))
+        .constrain(ConstraintSpec::Avoid {
+            link: "link2".into(),
+            with: "beam".into(),
+            min: 0.01,
+            scope: Scope::All,
+        });
+    rest_to_rest(
+        &mut p,
+        "swing",
+        &["joint1", "joint2"],
+        &[-1.2, 0.0],
+        &[1.2, 0.0],
+    );
+    p
+}
+
+/// [`biped_weight_shift`] with declared collision shapes (a capsule along each foot, a
+/// sphere at each knee), the left foot clear of a box beside it and self-collision between
+/// the shapes (less each leg's knee and foot): clearance rows on a free-flyer.
+pub fn biped_clearance(intervals: usize) -> Problem {
+    use mcmotion::problem::{CollisionShape, Obstacle, Scope};
+    let mut p = biped_weight_shift(intervals);
+    let q0 = biped_posture(&p.model);
+    let l = frame_position(&p.model, &q0, "l_sole");
+    let along_x = [0.0, std::f64::consts::FRAC_PI_2, 0.0];
+    for side in ["l", "r"] {
+        p.collision(CollisionShape::capsule(
+            &format!("{side}_foot"),
+            0.03,
+            0.1,
+            [0.0, 0.0, -0.02],
+            along_x,
+        ))
+        .collision(CollisionShape::sphere(
+            &format!("{side}_shin"),
+            0.05,
+            [0.0; 3],
+        ));
+    }
+    p.obstacle(Obstacle::new(
+        "crate",
+        [l[0] + 0.25, l[1], 0.06],
+        [0.0, 0.0, 0.3],
+        [0.1, 0.1, 0.12],
+    ))
+    .constrain(ConstraintSpec::Avoid {
+        link: "l_foot".into(),
+        with: "crate".into(),
+        min: 0.02,
+        scope: Scope::All,
+    })
+    .constrain(ConstraintSpec::AvoidSelf {
+        min: 0.01,
+        pairs: None,
+        except: vec![
+            ("l_shin".into(), "l_foot".into()),
+            ("r_foot".into(), "r_shin".into()),
+        ],
+        scope: Scope::All,
+    });
+    p
 }

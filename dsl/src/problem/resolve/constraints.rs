@@ -1,5 +1,6 @@
 //! The user's constraints: one function per kind, in the order they are given.
 
+use super::clearance::{Clearances, Shapes};
 use super::{
     check_range, invalid, unknown, DiscreteKind, ResolvedBound, ResolvedCustom, ResolvedDiscrete,
     ResolvedQuantity,
@@ -15,6 +16,7 @@ pub(super) struct Constraints {
     pub bounds: Vec<ResolvedBound>,
     pub discrete: Vec<ResolvedDiscrete>,
     pub customs: Vec<ResolvedCustom>,
+    pub clearance: Clearances,
 }
 
 /// Phase names, to resolve scopes and instants.
@@ -53,6 +55,7 @@ fn at_label(at: &At) -> String {
 pub(super) fn resolve(p: &Problem) -> Result<Constraints, ProblemError> {
     let phases = Phases(p.phases.iter().map(|s| s.name.as_str()).collect());
     let mut out = Constraints::default();
+    let shapes = Shapes::of(p)?;
     for c in &p.constraints {
         match c {
             ConstraintSpec::Bound {
@@ -67,6 +70,25 @@ pub(super) fn resolve(p: &Problem) -> Result<Constraints, ProblemError> {
                 out.discrete.push(posture(p, &phases, at, dofs)?)
             }
             ConstraintSpec::Rest { at } => out.discrete.push(rest(&phases, at)?),
+            ConstraintSpec::Avoid {
+                link,
+                with,
+                min,
+                scope,
+            } => out
+                .clearance
+                .avoid(p, &shapes, (link, with, *min), phases.scope(scope)?)?,
+            ConstraintSpec::AvoidSelf {
+                min,
+                pairs,
+                except,
+                scope,
+            } => out.clearance.avoid_self(
+                p,
+                &shapes,
+                (*min, pairs.as_deref(), except),
+                phases.scope(scope)?,
+            )?,
             ConstraintSpec::Custom {
                 constraint,
                 lower,

@@ -1,7 +1,10 @@
 //! Validation of a [`Problem`] and resolution of its names to indices.
 
+mod clearance;
 mod constraints;
 mod contacts;
+
+pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction};
 
 use super::{
     finite, Beta, Component, ContactRows, InitialGuess, Options, Phase, Problem, ProblemError,
@@ -148,6 +151,8 @@ pub struct Resolved {
     pub discrete: Vec<ResolvedDiscrete>,
     /// User-defined constraints.
     pub customs: Vec<ResolvedCustom>,
+    /// Clearance constraints (`avoid`), as ball pairs.
+    pub clearance: Clearances,
     /// Options.
     pub options: Options,
     /// Initial guess.
@@ -208,6 +213,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     unique("contact", p.contacts.iter().map(|c| c.name.as_str()))?;
     unique("phase", p.phases.iter().map(|c| c.name.as_str()))?;
     p.surfaces.iter().try_for_each(surface)?;
+    clearance::obstacles(p)?;
     let contacts: Vec<ResolvedContact> = p
         .contacts
         .iter()
@@ -233,6 +239,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         bounds: c.bounds,
         discrete: c.discrete,
         customs: c.customs,
+        clearance: c.clearance,
         options: p.options.clone(),
         initial: p.initial.clone(),
     })

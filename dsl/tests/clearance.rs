@@ -1,0 +1,330 @@
+//! Clearance rows (`avoid`): a grid of samples lets a link through an obstacle between its
+//! samples where Bernstein enclosures do not; the self-collision default pairs; bad input.
+
+mod common;
+
+use common::pendulum_under_a_beam;
+use mcmotion::constraints::Family;
+use mcmotion::enclosure::Enclosure;
+use mcmotion::nlp::Transcription;
+use mcmotion::problem::{CollisionShape, ConstraintSpec, Obstacle, Problem, Scope};
+use mcmotion::verify::verify;
+
+fn transcription(p: &Problem) -> Transcription {
+    Transcription::new(p.resolve().unwrap()).unwrap()
+}
+
+/// The smallest margin `value - lower` of the clearance rows at `x`.
+fn worst_clearance_row(t: &Transcription, x: &[f64]) -> f64 {
+    let g = t.evaluate(x, false).unwrap().g;
+    let rows = t.plan.rows();
+    let margins: Vec<f64> = rows
+        .iter()
+        .zip(&g)
+        .filter(|(r, _)| r.family == Family::Clearance)
+        .map(|(r, v)| v - r.lower)
+        .collect();
+    assert!(!margins.is_empty(), "no clearance rows");
+    margins.into_iter().fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_grid_passes_its_samples_through_the_beam_and_bernstein_does_not() {
+    // The straight swing of the initial guess: its upper link meets the beam at the top.
+    let grid = transcription(&pendulum_under_a_beam(Enclosure::Grid(1), 4));
+    let x = grid.start.x.clone();
+    assert!(
+        worst_clearance_row(&grid, &x) > 0.0,
+        "the one-sample grid sees the beam: {}",
+        worst_clearance_row(&grid, &x)
+    );
+    let report = verify(&grid, &x, 200);
+    let c = report
+        .family(Family::Clearance)
+        .expect("clearance verified");
+    assert!(c.worst > 0.01, "the verifier finds no penetration: {c:?}");
+    let at = c.at.as_ref().unwrap();
+    assert!(at.item.starts_with("link2 / beam"), "{at:?}");
+    // At the top, where the grid does not look: the knot t = T / 2.
+    let half = grid.start.x[grid.layout.duration[0].unwrap()] / 2.0;
+    assert!((at.t - half).abs() < 0.02 * half, "{} vs {half}", at.t);
+
+    let bernstein = transcription(&pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    assert!(
+        worst_clearance_row(&bernstein, &x) < 0.0,
+        "the Bernstein rows accept the straight swing"
+    );
+}
+
+/// The smallest verified distance (m) of the solve's one clearance pair, which the family
+/// line gives too.
+fn min_distance(s: &mcmotion::solve::Solution, d_min: f64) -> f64 {
+    let pairs = &s.report.clearance;
+    assert_eq!(pairs.len(), 1);
+    assert_eq!(
+        (pairs[0].pair.as_str(), pairs[0].min),
+        ("link2 / beam", d_min)
+    );
+    let from_family = d_min - s.report.family(Family::Clearance).unwrap().worst_abs;
+    assert!((pairs[0].distance - from_family).abs() < 1e-12);
+    eprintln!("{}", s.table("pendulum"));
+    pairs[0].distance
+}
+
+#[test]
+fn a_bernstein_solve_clears_the_beam_and_a_grid_solve_goes_through_it() {
+    use mcmotion::solve::{solve, SolveSettings};
+    let settings = SolveSettings::default();
+    let b = solve(&pendulum_under_a_beam(Enclosure::Bernstein, 8), &settings).unwrap();
+    assert!(
+        b.succeeded(),
+        "Bernstein: {:?} {:?}",
+        b.status,
+        b.worst_rows
+    );
+    assert!(b.report.worst() <= 1e-9, "{:?}", b.report.families);
+    let db = min_distance(&b, 0.01);
+    assert!(db >= 0.01, "Bernstein: smallest distance {db}");
+    let g = solve(&pendulum_under_a_beam(Enclosure::Grid(1), 8), &settings).unwrap();
+    assert!(g.succeeded(), "Grid: {:?}", g.status);
+    let dg = min_distance(&g, 0.01);
+    assert!(dg < 0.0, "Grid: smallest distance {dg}, no penetration");
+    // Seeing less of each interval, the grid allows a faster swing.
+    assert!(g.trajectory.duration() < b.trajectory.duration());
+}
+
+fn without_avoid(mut p: Problem) -> Problem {
+    p.constraints
+        .retain(|c| !matches!(c, ConstraintSpec::Avoid { .. }));
+    p
+}
+
+fn avoid_self(except: &[(&str, &str)]) -> ConstraintSpec {
+    ConstraintSpec::AvoidSelf {
+        min: 0.0,
+        pairs: None,
+        except: except
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect(),
+        scope: Scope::All,
+    }
+}
+
+fn pair_labels(p: &Problem) -> Vec<String> {
+    let r = p.resolve().unwrap();
+    r.clearance.pairs.iter().map(|c| c.label.clone()).collect()
+}
+
+#[test]
+fn self_collision_takes_every_non_adjacent_pair_with_shapes_less_the_exceptions() {
+    // URDF boxes on base_link, link1, link2 (a chain): only the two ends are not adjacent.
+    let mut p = without_avoid(pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    p.constrain(avoid_self(&[]));
+    assert_eq!(pair_labels(&p), ["base_link / link2"]);
+    let r = p.resolve().unwrap();
+    // One ball for the base's cube, four along link2.
+    assert_eq!(r.clearance.terms.len(), 4);
+    // A declared sphere on link3 (welded to link2): clear of the base, not of link1 or link2.
+    p.collision(CollisionShape::sphere("link3", 0.03, [0.0; 3]));
+    assert_eq!(pair_labels(&p), ["base_link / link2", "base_link / link3"]);
+    let mut q = without_avoid(pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    q.constrain(avoid_self(&[("link2", "base_link")]));
+    assert!(pair_labels(&q).is_empty());
+}
+
+/// The error message of resolving `p`.
+fn error(p: &Problem) -> String {
+    p.resolve().unwrap_err().to_string()
+}
+
+fn with(c: ConstraintSpec) -> Problem {
+    let mut p = without_avoid(pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    p.constrain(c);
+    p
+}
+
+fn avoid(link: &str, obstacle: &str, min: f64) -> ConstraintSpec {
+    ConstraintSpec::Avoid {
+        link: link.into(),
+        with: obstacle.into(),
+        min,
+        scope: Scope::All,
+    }
+}
+
+#[test]
+fn bad_clearance_input_is_a_clear_error() {
+    let e = error(&with(avoid("lnk2", "beam", 0.01)));
+    assert!(e.contains("`lnk2`") && e.contains("link2"), "{e}");
+    let e = error(&with(avoid("link2", "bem", 0.01)));
+    assert!(
+        e.contains("obstacle or surface `bem`") && e.contains("beam"),
+        "{e}"
+    );
+    let e = error(&with(avoid("link2", "beam", -0.01)));
+    assert!(
+        e.contains("avoid link2 / beam: min -0.01 is negative"),
+        "{e}"
+    );
+    let e = error(&with(avoid("joint1", "beam", 0.01)));
+    assert!(e.contains("`joint1` is a joint frame"), "{e}");
+    let mut p = with(avoid("link2", "ground", 0.01));
+    p.surface(mcmotion::problem::Surface::ground(0.8));
+    assert!(
+        error(&p).contains("surface `ground` has no extent"),
+        "{}",
+        error(&p)
+    );
+    let mut p = with(avoid("link2", "beam", 0.01));
+    p.obstacle(Obstacle::new("beam", [0.0; 3], [0.0; 3], [0.1; 3]));
+    assert!(
+        error(&p).contains("duplicate obstacle or surface `beam`"),
+        "{}",
+        error(&p)
+    );
+    let mut p = with(avoid("link2", "beam", 0.01));
+    p.obstacle(Obstacle::new("slab", [0.0; 3], [0.0; 3], [0.1, 0.0, 0.1]));
+    assert!(
+        error(&p).contains("obstacle `slab`: size 0 must be positive"),
+        "{}",
+        error(&p)
+    );
+    let mut p = with(avoid("link2", "beam", 0.01));
+    p.collision(CollisionShape::sphere("link1", -0.02, [0.0; 3]));
+    assert!(
+        error(&p).contains("collision shape of `link1`: size -0.02"),
+        "{}",
+        error(&p)
+    );
+    let e = error(&with(ConstraintSpec::Avoid {
+        link: "link2".into(),
+        with: "beam".into(),
+        min: 0.01,
+        scope: Scope::Phases(vec![]),
+    }));
+    assert!(
+        e.contains("avoid link2 with beam: its phase list is empty"),
+        "{e}"
+    );
+    let e = error(&with(ConstraintSpec::AvoidSelf {
+        min: 0.0,
+        pairs: Some(vec![("link1".into(), "link3".into())]),
+        except: vec![],
+        scope: Scope::All,
+    }));
+    assert!(
+        e.contains("link `link3` has no collision shape; declare one"),
+        "{e}"
+    );
+}
+
+#[test]
+fn mesh_only_and_massless_links_are_named() {
+    // The UR5's collisions are all meshes.
+    let mut p = common::arm(Enclosure::Bernstein);
+    p.obstacle(Obstacle::new("box", [0.5, 0.0, 0.2], [0.0; 3], [0.2; 3]))
+        .constrain(avoid("forearm_link", "box", 0.02));
+    let e = error(&p);
+    assert!(
+        e.contains("link `forearm_link` has only mesh collision shapes"),
+        "{e}"
+    );
+    // A declared sphere makes it usable.
+    p.collision(CollisionShape::sphere(
+        "forearm_link",
+        0.06,
+        [0.0, 0.0, 0.2],
+    ));
+    assert_eq!(p.resolve().unwrap().clearance.terms.len(), 1);
+    // A moving link without mass.
+    let urdf = r#"<robot name="ghost">
+      <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+      <link name="ghost"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="ghost"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    </robot>"#;
+    let model =
+        mcmotion::core::Model::from_urdf_str(urdf, mcmotion::core::BaseKind::Fixed).unwrap();
+    let mut p = Problem::new(model);
+    p.phase(mcmotion::problem::Phase::new(
+        "move",
+        mcmotion::problem::Duration::Fixed(1.0),
+        2,
+        &[],
+    ))
+    .collision(CollisionShape::sphere("ghost", 0.05, [0.0; 3]));
+    let e = error(&p);
+    assert!(
+        e.contains("collision shape of `ghost`: the link has no mass"),
+        "{e}"
+    );
+}
+
+#[test]
+fn motion_macro_states_the_same_clearance_as_the_builder() {
+    let m = mcmotion::motion! {
+        robot "../tests/data/robots/double_pendulum_simple.urdf" with fixed_base;
+        obstacle beam at (0.0, 0.0, 0.33) size (0.3, 0.04, 0.06);
+        obstacle post at (0.2, 0.0, 0.0) rpy (0.0, 0.0, 0.5) size (0.05, 0.05, { 0.2 * 2.0 });
+        collision link3: capsule(0.02, 0.05) at (0.0, 0.0, 0.01) rpy (0.0, 1.0, 0.0);
+        phase swing: 0.3..3.0 s, 4 intervals, contacts [];
+        avoid link2 with beam min 0.01;
+        avoid link3 with post min 0.02 during [swing];
+        avoid self except [(link2, base_link)];
+        avoid self min 0.005 pairs [(base_link, link3)];
+    };
+    let mut b = Problem::new((*m.model).clone());
+    let pair = |a: &str, b: &str| (a.to_string(), b.to_string());
+    b.obstacle(Obstacle::new(
+        "beam",
+        [0.0, 0.0, 0.33],
+        [0.0; 3],
+        [0.3, 0.04, 0.06],
+    ))
+    .obstacle(Obstacle::new(
+        "post",
+        [0.2, 0.0, 0.0],
+        [0.0, 0.0, 0.5],
+        [0.05, 0.05, 0.4],
+    ))
+    .collision(CollisionShape::capsule(
+        "link3",
+        0.02,
+        0.05,
+        [0.0, 0.0, 0.01],
+        [0.0, 1.0, 0.0],
+    ))
+    .constrain(avoid("link2", "beam", 0.01))
+    .constrain(ConstraintSpec::Avoid {
+        link: "link3".into(),
+        with: "post".into(),
+        min: 0.02,
+        scope: Scope::phases(&["swing"]),
+    })
+    .constrain(ConstraintSpec::AvoidSelf {
+        min: mcmotion::problem::SELF_CLEARANCE,
+        pairs: None,
+        except: vec![pair("link2", "base_link")],
+        scope: Scope::All,
+    })
+    .constrain(ConstraintSpec::AvoidSelf {
+        min: 0.005,
+        pairs: Some(vec![pair("base_link", "link3")]),
+        except: vec![],
+        scope: Scope::All,
+    });
+    assert_eq!(m.obstacles, b.obstacles);
+    assert_eq!(m.collision_shapes, b.collision_shapes);
+    assert_eq!(m.constraints, b.constraints);
+    let r = m.resolve().unwrap();
+    let labels: Vec<&str> = r.clearance.pairs.iter().map(|p| p.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "link2 / beam",
+            "link3 / post",
+            "base_link / link3",
+            "base_link / link3"
+        ]
+    );
+}
