@@ -4,7 +4,9 @@
 //! F_z range of each as a percentage of the static value m g.
 //!
 //! `cargo run --release --example platform_walk` writes `out/platform_walk/` and
-//! `out/platform_walk_band/` (flags after `--`: `--quiet`, `--grid`, `--max-iter N`).
+//! `out/platform_walk_band/` (flags after `--`: `--quiet`, `--grid`, `--max-iter N`; `--clear`
+//! for the variant without via points, the feet kept clear of the platform by clearance rows,
+//! into `out/platform_walk_clear/` and `out/platform_walk_band_clear/`).
 
 mod common;
 
@@ -15,7 +17,14 @@ fn main() {
         (None, "platform_walk"),
         (Some((560.0, 580.0)), "platform_walk_band"),
     ] {
-        let (p, name) = common::mode(common::platform_walk(band), name, &args);
+        let (spec, name) = match args.clear {
+            true => (
+                common::clear_specs::platform_walk_clear(band),
+                format!("{name}_clear"),
+            ),
+            false => (common::platform_walk(band), name.to_string()),
+        };
+        let (p, name) = common::mode(spec, &name, &args);
         let (sol, rec) = common::run(&p, &name, &args);
         let (lo, hi) = common::fz_range_percent(&rec, &sol.transcription.resolved.model);
         rows.push((name, band, lo, hi));

@@ -3,13 +3,18 @@
 //! optimiser chooses where to lean.
 //!
 //! `cargo run --release --example table_lean` (flags after `--`: `--quiet` drops the
-//! progress lines, `--grid` solves in Grid mode into `out/table_lean_grid/`).
+//! progress lines, `--grid` solves in Grid mode into `out/table_lean_grid/`, `--clear` keeps
+//! the reaching arm clear of the desk, into `out/table_lean_clear/`).
 
 mod common;
 
 fn main() {
     let args = common::args();
-    let (p, name) = common::mode(common::table_lean(), "table_lean", &args);
+    let (spec, name) = match args.clear {
+        true => (common::clear_specs::table_lean_clear(), "table_lean_clear"),
+        false => (common::table_lean(), "table_lean"),
+    };
+    let (p, name) = common::mode(spec, name, &args);
     let (sol, _) = common::run(&p, &name, &args);
     let end = sol.trajectory.state(sol.trajectory.duration());
     let hand = common::frame(&sol.transcription.resolved.model, &end.q, "l_hand_tip");

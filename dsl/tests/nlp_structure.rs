@@ -117,8 +117,21 @@ fn declared_structure_matches_evaluation_on_the_example_specs() {
         ("kick", examples::kick(false)),
         ("kick_hand", examples::kick(true)),
         ("sit", examples::sit()),
+        (
+            "table_lean_clear",
+            examples::clear_specs::table_lean_clear(),
+        ),
+        (
+            "platform_walk_clear",
+            examples::clear_specs::platform_walk_clear(None),
+        ),
     ];
     for (name, p) in specs {
-        check(&p, name);
+        let families = check(&p, name);
+        assert_eq!(
+            families.contains(&Family::Clearance),
+            name.ends_with("_clear"),
+            "{name}"
+        );
     }
 }

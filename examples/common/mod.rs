@@ -3,6 +3,7 @@
 //! (`dsl/tests/example_specs.rs`), so every spec is built and briefly solved by the tests.
 #![allow(dead_code)]
 
+pub mod clear_specs;
 mod specs;
 pub use specs::*;
 
@@ -84,6 +85,9 @@ pub struct Args {
     /// `--working-set`: the working-set solve (`Options::working_set`), writing to
     /// `out/<name>_ws/`.
     pub working_set: bool,
+    /// `--clear`: the clearance variant of `platform_walk` or `table_lean` (no via points;
+    /// feet or arm kept clear by clearance rows), writing to `out/<name>_clear/`.
+    pub clear: bool,
     /// `--only NAME` (repeatable): the examples a multi-example run solves (all by default).
     pub only: Vec<String>,
 }
@@ -115,6 +119,7 @@ pub fn args() -> Args {
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
             "--knots" => a.knots = true,
+            "--clear" => a.clear = true,
             "--working-set" => a.working_set = true,
             "--stall-stop" => a.stall_stop = true,
             "--lbfgs-first" => match it.next().and_then(|v| v.parse().ok()) {
@@ -141,7 +146,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
     );
     std::process::exit(2)
 }
