@@ -67,30 +67,68 @@ fn min_distance(s: &mcmotion::solve::Solution, d_min: f64) -> f64 {
     );
     let from_family = d_min - s.report.family(Family::Clearance).unwrap().worst_abs;
     assert!((pairs[0].distance - from_family).abs() < 1e-12);
-    eprintln!("{}", s.table("pendulum"));
     pairs[0].distance
+}
+
+/// The exact signed distance from the centre of the top face of `link2`'s URDF box to the
+/// beam, smallest over 2000 instants of the motion.
+fn link_top_in_beam(s: &mcmotion::solve::Solution) -> f64 {
+    let m = &s.transcription.resolved.model;
+    let f = &m.frames[m.frame_id("link2").unwrap()];
+    let top = f.placement.rot * nalgebra::Vector3::new(0.0, 0.0, 0.2) + f.placement.trans;
+    let (centre, half) = (nalgebra::Vector3::new(0.0, 0.0, 0.32), [0.15, 0.02, 0.03]);
+    (0..=2000)
+        .map(|i| {
+            let st = s
+                .trajectory
+                .state(s.trajectory.duration() * i as f64 / 2000.0);
+            let kin = mcmotion::core::dynamics::forward_kinematics(m, &st.q);
+            let p = kin.point(f.body, &top).re() - centre;
+            let q: Vec<f64> = (0..3).map(|k| p[k].abs() - half[k]).collect();
+            let outside = q.iter().map(|v| v.max(0.0).powi(2)).sum::<f64>().sqrt();
+            outside + q.iter().fold(f64::NEG_INFINITY, |a, v| a.max(*v)).min(0.0)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[test]
 fn a_bernstein_solve_clears_the_beam_and_a_grid_solve_goes_through_it() {
     use mcmotion::solve::{solve, SolveSettings};
     let settings = SolveSettings::default();
-    let b = solve(&pendulum_under_a_beam(Enclosure::Bernstein, 8), &settings).unwrap();
+    let mut out = Vec::new();
+    for mode in [
+        Enclosure::Bernstein,
+        Enclosure::Extrema,
+        Enclosure::Grid(1),
+        Enclosure::Grid(5),
+    ] {
+        let s = solve(&pendulum_under_a_beam(mode, 12), &settings).unwrap();
+        assert!(s.succeeded(), "{mode:?}: {:?} {:?}", s.status, s.worst_rows);
+        let (d, top) = (min_distance(&s, 0.01), link_top_in_beam(&s));
+        eprintln!(
+            "{mode:?}: {} rows, {} iterations, swing {:.3} s, smallest distance {d:.4} m \
+             (balls), {top:.4} m (top of the link's box, exact)",
+            s.transcription.plan.m,
+            s.iterations,
+            s.trajectory.duration()
+        );
+        out.push((mode, d, s.trajectory.duration(), s.report.worst(), top));
+    }
+    let (_, db, tb, worst, top) = out[0];
     assert!(
-        b.succeeded(),
-        "Bernstein: {:?} {:?}",
-        b.status,
-        b.worst_rows
+        db >= 0.01 && worst <= 1e-9,
+        "Bernstein: smallest distance {db}"
     );
-    assert!(b.report.worst() <= 1e-9, "{:?}", b.report.families);
-    let db = min_distance(&b, 0.01);
-    assert!(db >= 0.01, "Bernstein: smallest distance {db}");
-    let g = solve(&pendulum_under_a_beam(Enclosure::Grid(1), 8), &settings).unwrap();
-    assert!(g.succeeded(), "Grid: {:?}", g.status);
-    let dg = min_distance(&g, 0.01);
-    assert!(dg < 0.0, "Grid: smallest distance {dg}, no penetration");
-    // Seeing less of each interval, the grid allows a faster swing.
-    assert!(g.trajectory.duration() < b.trajectory.duration());
+    assert!(top >= db, "the balls cover the link: {top} < {db}");
+    let (_, dg, tg, _, top) = out[2];
+    assert!(dg < 0.0, "Grid(1): smallest distance {dg}, no penetration");
+    // Not only the covering balls: the top of the link itself enters the beam.
+    assert!(
+        top < -0.005,
+        "Grid(1): the link's top stays {top} m from the beam"
+    );
+    // Seeing less of each interval, the one-sample grid allows a faster swing.
+    assert!(tg < tb);
 }
 
 fn without_avoid(mut p: Problem) -> Problem {

@@ -323,7 +323,7 @@ pub fn synthetic_record(
 
 /// The double pendulum (fixed base, two joints about x, box collisions in its URDF) swinging
 /// from one side over the top to the other, rest to rest with a free duration, under a beam:
-/// the straight swing runs its upper link into the beam at the top (the knot between
+/// the straight swing runs its upper link 1 cm into the beam at the top (the knot between
 /// intervals 1 and 2 of 4), where a one-sample grid does not look.
 pub fn pendulum_under_a_beam(mode: mcmotion::enclosure::Enclosure, intervals: usize) -> Problem {
     use mcmotion::problem::{Obstacle, Scope};
@@ -337,7 +337,7 @@ pub fn pendulum_under_a_beam(mode: mcmotion::enclosure::Enclosure, intervals: us
     p.named("pendulum_under_a_beam")
         .obstacle(Obstacle::new(
             "beam",
-            [0.0, 0.0, 0.33],
+            [0.0, 0.0, 0.32],
             [0.0; 3],
             [0.3, 0.04, 0.06],
         ))
