@@ -366,3 +366,22 @@ fn motion_macro_states_the_same_clearance_as_the_builder() {
         ]
     );
 }
+
+#[test]
+fn obstacles_are_written_with_the_surfaces_for_the_viewer() {
+    use mcmotion::solve::{solve, SolveSettings};
+    let sol = solve(
+        &pendulum_under_a_beam(Enclosure::Grid(1), 4),
+        &SolveSettings::default(),
+    )
+    .unwrap();
+    let rec = mcmotion::output::record(&sol, 0.05).unwrap();
+    let beam = rec
+        .surfaces
+        .iter()
+        .find(|s| s.name == "beam")
+        .expect("the beam");
+    // Its top face's centre, the box below it.
+    assert_eq!(beam.translation, [0.0, 0.0, 0.35]);
+    assert_eq!(beam.extent, Some([0.3, 0.04, 0.06]));
+}

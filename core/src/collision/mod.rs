@@ -5,7 +5,7 @@
 //!
 //! ## Formulation
 //!
-//! **Robot shapes are covered by balls** ([`cover`]). A sphere is itself. A capsule of radius
+//! **Robot shapes are covered by balls** ([`cover()`]). A sphere is itself. A capsule of radius
 //! `r` and axis length `L` becomes a chain of `n = ceil(L / (r / sqrt 2)) + 1` balls centred
 //! on its axis at spacing `s = L / (n - 1) <= r / sqrt 2`, of radius `R = sqrt(r^2 + s^2 / 4)`
 //! (`<= 1.061 r`): every point of the capsule is within `R` of a centre (its nearest axis

@@ -67,7 +67,7 @@ pub struct MotionRecord {
     pub phases: Vec<PhaseRecord>,
     /// Contacts.
     pub contacts: Vec<ContactRecord>,
-    /// Surfaces.
+    /// Surfaces, then the obstacle boxes (drawn alike; an obstacle's frame is its top face).
     pub surfaces: Vec<SurfaceRecord>,
     /// Floating contact components.
     pub floating: Vec<FloatingValue>,
@@ -207,6 +207,13 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
                 rotation: std::array::from_fn(|i| std::array::from_fn(|k| s.pose.rot[(i, k)])),
                 extent: s.extent,
             })
+            // Obstacles are drawn like surfaces' extents: a box below its top face's centre.
+            .chain(r.obstacles.iter().map(|o| SurfaceRecord {
+                name: o.name.clone(),
+                translation: arr(o.pose.trans + o.pose.rot.column(2) * (o.size[2] / 2.0)),
+                rotation: std::array::from_fn(|i| std::array::from_fn(|k| o.pose.rot[(i, k)])),
+                extent: Some(o.size),
+            }))
             .collect(),
         floating: sol.floating.clone(),
         verifier: sol.report.clone(),

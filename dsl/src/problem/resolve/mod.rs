@@ -135,6 +135,8 @@ pub struct Resolved {
     pub model: Arc<Model>,
     /// Surfaces.
     pub surfaces: Vec<Surface>,
+    /// Obstacle boxes.
+    pub obstacles: Vec<super::Obstacle>,
     /// Contacts.
     pub contacts: Vec<ResolvedContact>,
     /// Phases as given.
@@ -231,6 +233,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         name: p.name.clone(),
         model: p.model.clone(),
         surfaces: p.surfaces.clone(),
+        obstacles: p.obstacles.clone(),
         contacts,
         phases: p.phases.clone(),
         phase_contacts,
