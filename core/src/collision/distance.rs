@@ -22,10 +22,16 @@ pub struct Cuboid {
     pub half: [f64; 3],
 }
 
-/// Distance between two balls (negative when they overlap): `|a - b| - ra - rb`.
+/// Regularisation of the centre distance (m): `sqrt(d^2 + e^2) - e` is smooth where the centres
+/// meet and within `e` below `d` everywhere.
+const CENTRE_REGULARISATION: f64 = 1e-9;
+
+/// Distance between two balls (negative when they overlap): `|a - b| - ra - rb`, less at most
+/// 1 nm so that it stays smooth (and finite in its derivatives) where the centres meet.
 pub fn ball_ball<S: Scalar>(a: &Vec3<S>, ra: f64, b: &Vec3<S>, rb: f64) -> S {
     let d = a.sub(b);
-    d.dot(&d).sqrt() - (ra + rb)
+    let e = CENTRE_REGULARISATION;
+    (d.dot(&d) + e * e).sqrt() - (ra + rb + e)
 }
 
 /// The 26 support directions `m / |m|`, `m` in `{-1, 0, 1}^3 \ 0`.

@@ -18,9 +18,10 @@
 //! the box's shortest edge for a box.
 //!
 //! **A distance between two shapes of the robot** is the smallest distance between a ball of
-//! one and a ball of the other, `|c_a - c_b| - R_a - R_b`, analytic wherever the centres
-//! differ. The smallest is not smooth, but `min_i d_i >= d_min` is the conjunction of
-//! `d_i >= d_min`: each ball pair is its own constraint, so nothing is smoothed.
+//! one and a ball of the other, `|c_a - c_b| - R_a - R_b` (less at most 1 nm, so that it is
+//! analytic where the centres meet too). The smallest is not smooth, but `min_i d_i >= d_min`
+//! is the conjunction of `d_i >= d_min`: each ball pair is its own constraint, so nothing is
+//! smoothed.
 //!
 //! **A distance from a ball to a box** (an obstacle, or a surface's extent) uses the box's
 //! support planes in the 26 directions `n = m / |m|`, `m` in `{-1, 0, 1}^3 \ 0` (6 faces, 12

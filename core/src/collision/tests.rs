@@ -41,9 +41,14 @@ fn v3(p: &[f64]) -> Vec3<f64> {
 #[test]
 fn ball_ball_is_the_distance_of_the_surfaces() {
     let d = ball_ball(&v3(&[0.0, 0.0, 0.0]), 0.1, &v3(&[0.3, 0.4, 0.0]), 0.15);
-    assert!((d - 0.25).abs() < 1e-15);
+    assert!((d - 0.25).abs() < 2e-9);
     let overlap = ball_ball(&v3(&[0.0; 3]), 0.2, &v3(&[0.1, 0.0, 0.0]), 0.2);
-    assert!((overlap + 0.3).abs() < 1e-15);
+    assert!((overlap + 0.3).abs() < 2e-9);
+    // Where the centres meet: smooth, a lower bound, and finite derivatives.
+    let x = Vec3(std::array::from_fn(|i| dual_variable(0.0, 3, i)));
+    let same = ball_ball(&x, 0.1, &Vec3::from_f64(&Vector3::zeros()), 0.1);
+    assert!(same.re <= -0.2 && same.re > -0.2 - 2e-9, "{}", same.re);
+    assert!(dual_gradient(&same, 3).iter().all(|g| g.is_finite()));
 }
 
 #[test]
