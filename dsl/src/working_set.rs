@@ -64,15 +64,18 @@ const WARM_OPTIONS: [(&str, f64); 6] = [
 ];
 
 /// Whether a row may be left out of the working set: an inequality enclosure row of a
-/// continuous family (torque, friction, bound, custom) on an interval, or with knot contact
-/// rows (`contact_rows`) an enclosure row of a contact's band (the knot equalities stay).
+/// continuous family (torque, friction, bound, custom, clearance) on an interval, or with
+/// knot contact rows (`contact_rows`) an enclosure row of a contact's band (the knot
+/// equalities stay).
 pub fn can_leave_out(row: &RowInfo, contact_rows: ContactRows) -> bool {
     let inequality = row.interval.is_some() && row.lower < row.upper;
     inequality
         && match row.family {
-            Family::Torque | Family::FrictionCone | Family::Bound | Family::Custom => {
-                row.subtract.is_none()
-            }
+            Family::Torque
+            | Family::FrictionCone
+            | Family::Bound
+            | Family::Custom
+            | Family::Clearance => row.subtract.is_none(),
             Family::ContactGeometry | Family::FloatingContact => {
                 contact_rows.band().is_some() && matches!(KnotRow::of(row.index), KnotRow::Band(_))
             }
@@ -530,6 +533,7 @@ mod tests {
         let inf = f64::INFINITY;
         let leave = |r: &RowInfo| can_leave_out(r, ContactRows::Coefficients);
         assert!(leave(&row(Family::Torque, Some(0), -inf, 50.0)));
+        assert!(leave(&row(Family::Clearance, Some(2), 0.03, inf)));
         assert!(leave(&row(Family::FrictionCone, Some(3), -inf, 0.0)));
         assert!(leave(&row(Family::Bound, Some(1), 0.5, 0.7)));
         // Control-point limits, contact rows, discrete rows and equalities stay.

@@ -92,10 +92,16 @@ fn declared_structure_matches_evaluation_on_the_test_specs() {
         let mut w = common::biped_weight_shift(3);
         w.options.enclosure = mode;
         seen.extend(check(&w, &format!("biped weight shift, {mode:?}")));
+        let mut c = common::biped_clearance(2);
+        c.options.enclosure = mode;
+        seen.extend(check(&c, &format!("biped clearance, {mode:?}")));
     }
     seen.sort();
     seen.dedup();
-    for f in common::ALL_FAMILIES.iter().chain([&Family::Custom]) {
+    for f in common::ALL_FAMILIES
+        .iter()
+        .chain([&Family::Custom, &Family::Clearance])
+    {
         assert!(seen.contains(f), "no spec exercises {f:?}");
     }
 }
@@ -111,8 +117,21 @@ fn declared_structure_matches_evaluation_on_the_example_specs() {
         ("kick", examples::kick(false)),
         ("kick_hand", examples::kick(true)),
         ("sit", examples::sit()),
+        (
+            "table_lean_clear",
+            examples::clear_specs::table_lean_clear(),
+        ),
+        (
+            "platform_walk_clear",
+            examples::clear_specs::platform_walk_clear(None),
+        ),
     ];
     for (name, p) in specs {
-        check(&p, name);
+        let families = check(&p, name);
+        assert_eq!(
+            families.contains(&Family::Clearance),
+            name.ends_with("_clear"),
+            "{name}"
+        );
     }
 }
