@@ -44,7 +44,7 @@ pub const INITIAL_MARGIN: f64 = 0.2;
 /// fraction of its scale joins (not only the violated ones), to spare rounds.
 pub const ADD_MARGIN: f64 = 0.1;
 /// Exchange rounds before the fallback round with every row, by default.
-pub const MAX_ROUNDS: usize = 10;
+pub const MAX_ROUNDS: usize = crate::problem::WORKING_SET_ROUNDS;
 /// Iterations a round runs before it may stop early for violated left-out rows.
 pub const MIN_ROUND_ITERATIONS: usize = 10;
 /// Primal infeasibility of the working rows below which a round may stop early: before, the

@@ -24,7 +24,9 @@ pub use contact::{Component, Contact, COMPONENT_NAMES};
 pub use environment::Surface;
 pub(crate) use error::finite;
 pub use error::ProblemError;
-pub use options::{Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet};
+pub use options::{
+    Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, WORKING_SET_ROUNDS,
+};
 pub use phase::{Duration, Phase};
 pub use resolve::{
     ClearancePair, ClearanceTerm, Clearances, DiscreteKind, Obstruction, Resolved, ResolvedBound,

@@ -110,6 +110,9 @@ pub enum WorkingSet {
     On,
 }
 
+/// Default of [`Options::working_set_rounds`].
+pub const WORKING_SET_ROUNDS: usize = 10;
+
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -145,7 +148,7 @@ pub struct Options {
     /// Every row to Ipopt, or a working set of them (default off).
     pub working_set: WorkingSet,
     /// With the working set on: exchange rounds before a last round that sends every row
-    /// (default [`MAX_ROUNDS`](crate::working_set::MAX_ROUNDS); at least 1).
+    /// (default [`WORKING_SET_ROUNDS`]; at least 1).
     pub working_set_rounds: usize,
 }
 
@@ -169,7 +172,7 @@ impl Default for Options {
             hessian: Hessian::Exact,
             friction: Friction::Pyramid,
             working_set: WorkingSet::Off,
-            working_set_rounds: crate::working_set::MAX_ROUNDS,
+            working_set_rounds: WORKING_SET_ROUNDS,
         }
     }
 }
