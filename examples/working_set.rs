@@ -1,8 +1,8 @@
 //! Every paper example solved twice in one run, every row to Ipopt (`working_set: off`) and
 //! the working-set solve (`working_set: on`), side by side: rows and Jacobian non-zeros sent
 //! to Ipopt (the final working set), iterations, Ipopt's own time per iteration (KKT
-//! factorisations and solves, line search), exchange rounds, total solve time, status and
-//! the verifier's worst violation per family.
+//! factorisations and solves, line search) and the Hessian's, exchange rounds, total solve
+//! time, status, objective and the verifier's worst violation per family.
 //!
 //! `cargo run --release --example working_set -- --quiet` (full solves, at most 500
 //! iterations; `--only NAME` (repeatable) picks examples, `--max-iter N` and
@@ -47,11 +47,13 @@ fn row(name: &str, mode: &str, sol: &Solution) {
         })
         .unwrap_or_else(|| "-".into());
     println!(
-        "| {name} | {mode} | {rows} | {nnz} | {} | {:.3} | {rounds} | {:.1} | {:?} | {} | {outside} |",
+        "| {name} | {mode} | {rows} | {nnz} | {} | {:.3} | {:.3} | {rounds} | {:.1} | {:?} | {:.6} | {} | {outside} |",
         sol.iterations,
         tm.ipopt / it,
+        tm.callbacks.hessian / it,
         tm.total,
         sol.status,
+        sol.objective,
         families.join(", "),
     );
 }
@@ -60,9 +62,9 @@ fn main() {
     let mut args = common::args();
     args.quiet = true;
     println!(
-        "| example | working set | rows to Ipopt | Jacobian non-zeros to Ipopt | iterations | Ipopt per iteration (s) | rounds | solve (s) | status | verified worst per family | rows outside the set |"
+        "| example | working set | rows to Ipopt | Jacobian non-zeros to Ipopt | iterations | Ipopt per iteration (s) | Hessian per iteration (s) | rounds | solve (s) | status | objective | verified worst per family | rows outside the set |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (name, p) in common::paper_examples(&args) {
         let (p, name) = common::mode(p, name, &args);
         for (mode, ws) in [("off", WorkingSet::Off), ("on", WorkingSet::On)] {

@@ -25,7 +25,11 @@
 //!   would have caught. Only after [`MIN_ROUND_ITERATIONS`] and once the barrier parameter
 //!   has fallen in the round, i.e. at the end of a barrier problem: a restart resets
 //!   Ipopt's filter and line search, and stopping every few iterations (measured on `kick`:
-//!   nine rounds of 10 iterations) keeps it from converging.
+//!   nine rounds of 10 iterations) keeps it from converging. A round whose own rows do not
+//!   settle stops after [`PATIENT_ROUND_ITERATIONS`] all the same (measured: on
+//!   `platform_walk` the working rows alone never became feasible in 300 iterations, and the
+//!   rows they crossed were never added; after 50 iterations instead of 100, `kick`, which
+//!   converges with 100, did not).
 //!
 //! Ipopt's iteration limit is a budget over all rounds.
 
@@ -47,6 +51,9 @@ pub const ADD_MARGIN: f64 = 0.1;
 pub const MAX_ROUNDS: usize = crate::problem::WORKING_SET_ROUNDS;
 /// Iterations a round runs before it may stop early for violated left-out rows.
 pub const MIN_ROUND_ITERATIONS: usize = 10;
+/// Iterations after which a round stops for violated left-out rows even if its own rows have
+/// not settled.
+pub const PATIENT_ROUND_ITERATIONS: usize = 100;
 /// Primal infeasibility of the working rows below which a round may stop early: before, the
 /// iterates are in transit and a left-out row they cross says little about the solution.
 pub const PRIMAL_SETTLED: f64 = 1e-2;
@@ -394,7 +401,10 @@ pub(crate) fn solve(
                     && !p.restoration
                     && p.inf_pr <= PRIMAL_SETTLED
                     && p.mu < mu0;
-                if may_stop && settled && violated_now.get() > 0 {
+                // A round whose own rows do not settle is cut after a while all the same:
+                // rows it crosses may be what keeps it from settling.
+                let patient = p.iteration >= PATIENT_ROUND_ITERATIONS && !p.restoration;
+                if may_stop && (settled || patient) && violated_now.get() > 0 {
                     early = Some(p.mu);
                     return false;
                 }
