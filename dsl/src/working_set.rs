@@ -13,10 +13,10 @@
 //!   it is a KKT point of the full problem as well (their multipliers are zero); the solve
 //!   ends. Otherwise the violated rows and those within [`ADD_MARGIN`] join, and Ipopt
 //!   re-solves from the returned point and multipliers.
-//! - At most `Options::working_set_rounds` rounds (default [`MAX_ROUNDS`]); if left-out rows are still violated after them, one last
-//!   round sends every row (the plain solve, warm-started), so the guarantee never depends
-//!   on the exchange converging.
-//!
+//! - At most `Options::working_set_rounds` rounds (default
+//!   [`WORKING_SET_ROUNDS`](crate::problem::WORKING_SET_ROUNDS)); if left-out rows are still
+//!   violated after them, one last round sends every row (the plain solve, warm-started),
+//!   so the guarantee never depends on the exchange converging.
 //! - A round need not run to its end: when the rows Ipopt sees hold within
 //!   [`PRIMAL_SETTLED`] but a left-out row is violated at an iterate (checked at every
 //!   constraint evaluation, at no cost: the rows are evaluated together), the round stops
@@ -47,8 +47,6 @@ pub const INITIAL_MARGIN: f64 = 0.2;
 /// After a round with violated left-out rows, every left-out row whose slack is below this
 /// fraction of its scale joins (not only the violated ones), to spare rounds.
 pub const ADD_MARGIN: f64 = 0.1;
-/// Exchange rounds before the fallback round with every row, by default.
-pub const MAX_ROUNDS: usize = crate::problem::WORKING_SET_ROUNDS;
 /// Iterations a round runs before it may stop early for violated left-out rows.
 pub const MIN_ROUND_ITERATIONS: usize = 10;
 /// Iterations after which a round stops for violated left-out rows even if its own rows have
@@ -95,19 +93,14 @@ pub fn can_leave_out(row: &RowInfo, contact_rows: ContactRows) -> bool {
 /// except for contact rows, whose scale is their band (1e-3 m would otherwise always look
 /// tight).
 pub fn row_scale(row: &RowInfo) -> f64 {
-    let floor = match row.family {
-        Family::ContactGeometry | Family::FloatingContact => 0.0,
-        _ => 1.0,
-    };
-    let scale = [row.lower, row.upper]
+    let largest = [row.lower, row.upper]
         .iter()
         .filter(|b| b.is_finite())
-        .fold(floor, |m: f64, b| m.max(b.abs()));
-    // A contact equality (0, 0) has no band to be relative to.
-    if scale > 0.0 {
-        scale
-    } else {
-        1.0
+        .fold(0.0f64, |m, b| m.max(b.abs()));
+    match row.family {
+        // A contact equality (0, 0) has no band to be relative to.
+        Family::ContactGeometry | Family::FloatingContact if largest > 0.0 => largest,
+        _ => largest.max(1.0),
     }
 }
 
@@ -235,11 +228,7 @@ impl Nlp for Subset<'_> {
         for (v, &r) in g.iter_mut().zip(self.rows) {
             *v = self.full_g[r];
         }
-        let violated = self
-            .outside
-            .iter()
-            .filter(|&&r| relative_slack(&self.all_rows[r], self.full_g[r]) < 0.0)
-            .count();
+        let violated = tight(self.all_rows, &self.full_g, self.outside, 0.0).len();
         self.violated.set(violated);
         Ok(())
     }

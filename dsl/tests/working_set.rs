@@ -7,10 +7,10 @@ mod common;
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
-use mcmotion::problem::{Problem, WorkingSet};
+use mcmotion::problem::{Problem, WorkingSet, WORKING_SET_ROUNDS};
 use mcmotion::solve::{solve, Solution, SolveSettings};
 use mcmotion::working_set::{
-    can_leave_out, relative_slack, WorkingSetReport, MAX_ROUNDS, MIN_ROUND_ITERATIONS,
+    can_leave_out, relative_slack, WorkingSetReport, MIN_ROUND_ITERATIONS,
 };
 
 fn on(mut p: Problem) -> Problem {
@@ -46,7 +46,7 @@ fn check_report(sol: &Solution) {
     assert_eq!(ws.full_rows, t.plan.m);
     assert_eq!(ws.full_jacobian_nonzeros, t.plan.nnz);
     assert_eq!(ws.working_rows + ws.checked_outside, t.plan.m);
-    assert!(!ws.rounds.is_empty() && ws.rounds.len() <= MAX_ROUNDS + 1);
+    assert!(!ws.rounds.is_empty() && ws.rounds.len() <= WORKING_SET_ROUNDS + 1);
     assert_eq!(
         ws.rounds.iter().map(|r| r.iterations).sum::<usize>(),
         sol.iterations
