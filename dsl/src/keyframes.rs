@@ -414,12 +414,16 @@ fn fit_controls(
 }
 
 /// How far control point `i` of `n` (Greville abscissa `g` in [0, 1]) has moved from the
-/// phase's first keyframe to its last: a smoothstep `3 g^2 - 2 g^3`, with the first two
-/// and the last two control points on the keyframes, so the phase starts and ends at rest.
+/// phase's first keyframe to its last: a smoothstep `3 g^2 - 2 g^3`, with the first three
+/// and the last three control points on the keyframes where the phase has six or more, so
+/// the phase starts and ends at rest with zero acceleration. Then the C2 junction asks
+/// nothing of the next phase and the fitted control points are these targets exactly; with
+/// an end acceleration, the junction pushed the next phase's first posture off its contacts.
 fn progress(i: usize, n: usize, g: f64) -> f64 {
-    if i <= 1 {
+    let held = if n >= 6 { 3 } else { 2 };
+    if i < held {
         0.0
-    } else if i + 2 >= n {
+    } else if i + held >= n {
         1.0
     } else {
         let g = g.clamp(0.0, 1.0);

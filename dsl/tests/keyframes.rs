@@ -113,3 +113,44 @@ fn keyframes_start_much_closer_to_feasible_than_one_posture() {
         assert!(with < 0.2 * without, "{name}: {without} -> {with}");
     }
 }
+
+/// Phases of three or more spans start and end their guess with zero velocity and zero
+/// acceleration (three control points on each keyframe, before the least-squares fit to the
+/// C2 junctions), so a junction asks little of the next phase: on `sit` the start then meets
+/// every joint limit (with two control points held, the junction pushed `seated`'s first
+/// posture 0.035 rad past a limit).
+#[test]
+fn guess_phases_end_without_acceleration_and_start_within_joint_limits() {
+    let p = examples::sit();
+    let r = p.resolve().unwrap();
+    let InitialGuess::Keyframes(reference) = p.initial.clone() else {
+        panic!("sit starts from keyframes")
+    };
+    let spans: Vec<usize> = r.phases.iter().map(|p| p.intervals).collect();
+    assert_eq!(spans[0], 3);
+    let g = mcmotion::keyframes::guess(&r, &reference, &spans);
+    // The first phase has no junction before it: its first three points are the keyframe.
+    for i in 0..3 {
+        let gap = g.controls[0][i]
+            .iter()
+            .zip(&g.keyframes[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(gap < 1e-9, "control point {i}: {gap}");
+    }
+    let t = Transcription::new(r).unwrap();
+    let x = t.start.x.clone();
+    let mut nlp = MotionNlp::new(t);
+    let mut g = vec![0.0; nlp.m()];
+    nlp.constraints(&x, true, &mut g).unwrap();
+    let worst = nlp
+        .t
+        .plan
+        .rows()
+        .iter()
+        .zip(&g)
+        .filter(|(row, _)| row.family == Family::PositionLimit)
+        .map(|(row, v)| (v - row.upper).max(row.lower - v))
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(worst <= 0.0, "a joint limit row is over by {worst}");
+}

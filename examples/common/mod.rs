@@ -71,6 +71,10 @@ pub struct Args {
     /// `--knots`: contact rows at the knots with a guaranteed band (`ContactRows::KNOTS`)
     /// instead of the paper's Taylor coefficients, writing to `out/<name>_knots/`.
     pub knots: bool,
+    /// `--coefficients`: the paper's Taylor-coefficient contact rows
+    /// (`ContactRows::Coefficients`) even where the spec states knots, writing to
+    /// `out/<name>_coef/`.
+    pub coefficients: bool,
     /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
     /// `mcmotion::solve::with_stall_stop`).
     pub stall_stop: bool,
@@ -119,6 +123,7 @@ pub fn args() -> Args {
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
             "--knots" => a.knots = true,
+            "--coefficients" => a.coefficients = true,
             "--clear" => a.clear = true,
             "--working-set" => a.working_set = true,
             "--stall-stop" => a.stall_stop = true,
@@ -146,7 +151,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
     );
     std::process::exit(2)
 }
@@ -170,6 +175,10 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.knots {
         p.options.contact_rows = mcmotion::problem::ContactRows::KNOTS;
         name.push_str("_knots");
+    }
+    if args.coefficients {
+        p.options.contact_rows = mcmotion::problem::ContactRows::Coefficients;
+        name.push_str("_coef");
     }
     if args.working_set {
         p.options.working_set = mcmotion::problem::WorkingSet::On;
