@@ -109,6 +109,7 @@ fn bench_interval(c: &mut Criterion) {
         betas: (0..nb)
             .map(|i| dual_variable(input.betas[i], n, 4 * nv + 1 + i))
             .collect(),
+        planes: vec![],
     };
     // The WinDual numbering of `nlp::eval` (head: duration, base, betas, trunk).
     let order = DofOrder::new(&r.model);
@@ -128,6 +129,7 @@ fn bench_interval(c: &mut Criterion) {
         betas: (0..nb)
             .map(|i| WinDual::variable(input.betas[i], n, head, 1 + 4 * order.base + i))
             .collect(),
+        planes: vec![],
     };
     let mut g = c.benchmark_group("interval_rows");
     g.measurement_time(Time::from_secs(4))

@@ -1,11 +1,14 @@
-//! The decision vector (paper Eq. 11): `[control points | beta | durations | floating]`.
+//! The decision vector (paper Eq. 11): `[control points | beta | durations | floating]`, then
+//! the separating planes of clearance against boxes (beyond the paper).
 //!
 //! Control points are stored phase by phase, dof by dof. Phase 0 owns all `m_0 = n_0 + 3`
 //! control points of each dof; every later phase owns only its last `m_j - 3 = n_j`, because
 //! its first three are computed from the previous phase (C2 junction). One beta per active
 //! contact per phase except the first of each phase (the forces are invariant to scaling all
 //! betas, so one is fixed at 1 to remove that direction). One duration per free-duration
-//! phase. One variable per floating component per stance.
+//! phase. One variable per floating component per stance. Six variables (`[n+; n-]`, see
+//! [`mcmotion_core::collision::ball_plane`]) per separating plane: one per link-box clearance
+//! pair per interval of the phases it covers.
 
 use crate::problem::{Beta, Duration, Resolved};
 
@@ -37,6 +40,9 @@ pub struct Layout {
     pub duration: Vec<Option<usize>>,
     /// `floating[stance][component]`: variable of a floating component.
     pub floating: Vec<[Option<usize>; 6]>,
+    /// `planes[phase][interval][p]`: first of the 6 variables of the separating plane of the
+    /// `p`-th pair of `Clearances::plane_pairs(phase)` on that interval.
+    pub planes: Vec<Vec<Vec<usize>>>,
     /// The blocks, in order.
     pub blocks: Vec<Block>,
 }
@@ -121,6 +127,30 @@ impl Layout {
             start,
             len: n - start,
         });
+        let start = n;
+        let planes = (0..r.phases.len())
+            .map(|j| {
+                let count = r.clearance.plane_pairs(j).len();
+                (0..spans[j])
+                    .map(|_| {
+                        (0..count)
+                            .map(|_| {
+                                n += 6;
+                                n - 6
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect();
+        // Listed only when there are some, so summaries without clearance stay as they were.
+        if n > start {
+            blocks.push(Block {
+                name: "separating planes".into(),
+                start,
+                len: n - start,
+            });
+        }
         Layout {
             n,
             nv,
@@ -129,6 +159,7 @@ impl Layout {
             beta,
             duration,
             floating,
+            planes,
             blocks,
         }
     }

@@ -1,10 +1,22 @@
 //! The start point and the variable bounds of the decision vector ([`Layout`]): control
 //! points from the initial guess (a posture, a line between two postures, keyframes by
 //! inverse kinematics, or a warm start), betas at 1, durations and floating components at
-//! their initial values; owned control points carry the joints' position limits.
+//! their initial values; owned control points carry the joints' position limits; separating
+//! planes in `[0, 1]`, started from the motion of the initial guess (see
+//! [`Layout::start_planes`]).
 
+use crate::ctrl::{self, CtrlDeps};
 use crate::layout::Layout;
-use crate::problem::{Beta, Component, Duration, InitialGuess, ProblemError, Resolved};
+use crate::problem::{
+    Beta, Component, Duration, InitialGuess, Obstruction, ProblemError, Resolved,
+};
+use mcmotion_core::bspline::{span_poly_centred, ClampedCubic};
+use mcmotion_core::collision::initial_plane;
+use mcmotion_core::dynamics::forward_kinematics;
+use nalgebra::Vector3;
+
+/// Instants of an interval (in half-widths from its middle) where a plane's start is chosen.
+const PLANE_SAMPLES: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
 
 /// Initial point and variable bounds.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,6 +112,11 @@ impl Layout {
                 }
             }
         }
+        for v in self.planes.iter().flatten().flatten() {
+            lo[*v..*v + 6].fill(0.0);
+            hi[*v..*v + 6].fill(1.0);
+        }
+        self.start_planes(r, &mut x);
         if let InitialGuess::Warm(w) = &r.initial {
             if w.len() != self.n {
                 return Err(ProblemError::Invalid(format!(
@@ -118,5 +135,59 @@ impl Layout {
             lower: lo,
             upper: hi,
         })
+    }
+
+    /// Each separating plane at the motion that `x` encodes (its control points and
+    /// durations): the direction that [`initial_plane`] picks for the link's balls at
+    /// [`PLANE_SAMPLES`] of the interval, towards their centroid at its middle.
+    fn start_planes(&self, r: &Resolved, x: &mut [f64]) {
+        let warm = matches!(r.initial, InitialGuess::Warm(_));
+        if warm || self.planes.iter().flatten().all(Vec::is_empty) {
+            return;
+        }
+        let fixed: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
+        let cv = ctrl::evaluate(self, &CtrlDeps::new(self), &fixed, x);
+        for (j, spans) in self.planes.iter().enumerate() {
+            let pairs = r.clearance.plane_pairs(j);
+            let matrices = ClampedCubic::new(self.spans[j]).centred_span_matrices();
+            let h = cv.durations[j] / self.spans[j] as f64;
+            for (k, planes) in spans.iter().enumerate() {
+                let kins: Vec<_> = PLANE_SAMPLES
+                    .iter()
+                    .map(|s| {
+                        let q: Vec<f64> = (0..self.nv)
+                            .map(|d| {
+                                let c = std::array::from_fn(|i| cv.value[d][j][k + i]);
+                                span_poly_centred(&matrices[k], &c, &h).value(&(s * h / 2.0))
+                            })
+                            .collect();
+                        forward_kinematics(&r.model, &q)
+                    })
+                    .collect();
+                for (&pair, &v) in pairs.iter().zip(planes) {
+                    let terms = r.clearance.terms.iter().filter(|t| t.pair == pair);
+                    let mut balls = Vec::new();
+                    let mut mid = Vec::new();
+                    let mut cuboid = None;
+                    for t in terms {
+                        let Obstruction::Box(b) = t.other else {
+                            continue;
+                        };
+                        cuboid = Some(b);
+                        for (i, kin) in kins.iter().enumerate() {
+                            let c = kin.point(t.body, &t.ball.center).re();
+                            balls.push((c, t.ball.radius));
+                            if PLANE_SAMPLES[i] == 0.0 {
+                                mid.push(c);
+                            }
+                        }
+                    }
+                    if let Some(b) = cuboid {
+                        let centroid = mid.iter().sum::<Vector3<f64>>() / mid.len() as f64;
+                        x[v..v + 6].copy_from_slice(&initial_plane(&balls, &[centroid], &b));
+                    }
+                }
+            }
+        }
     }
 }

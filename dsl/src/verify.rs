@@ -3,7 +3,7 @@
 //! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
 //! recomputed, and the worst violation of each family is reported with where it happens.
 
-use crate::constraints::{continuous, Continuous, Family};
+use crate::constraints::{continuous, BoxMeasure, Continuous, Family};
 use crate::interval::quantities::{quantities, Quantities};
 use crate::nlp::Transcription;
 use crate::problem::{Component, DiscreteKind, Resolved};
@@ -61,8 +61,9 @@ pub struct ClearanceReport {
     pub pair: String,
     /// Its clearance `min` (m).
     pub min: f64,
-    /// The smallest distance found (m; the lower bound of the formulation, see
-    /// [`mcmotion_core::collision`]); below `min` is a violation, below 0 a penetration.
+    /// The smallest distance found (m; between the robot's covering balls and the box, exact,
+    /// or between two robot balls, see [`mcmotion_core::collision`]); below `min` is a
+    /// violation, below 0 a penetration.
     pub distance: f64,
     /// Where (the item names the ball pair).
     pub at: Option<Where>,
@@ -308,7 +309,8 @@ fn continuous_at(
     names: &[String],
     at: &dyn Fn(String) -> Where,
 ) {
-    for Continuous { spec: c, value } in continuous(r, j, qty) {
+    // Against boxes the exact distance, not the planes: the proof is about the geometry.
+    for Continuous { spec: c, value } in continuous(r, j, qty, BoxMeasure::Exact) {
         let (label, scale) = match c.family {
             Family::Torque => (names[c.item].clone(), 1.0),
             Family::FrictionCone => {

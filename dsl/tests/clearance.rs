@@ -28,11 +28,83 @@ fn worst_clearance_row(t: &Transcription, x: &[f64]) -> f64 {
     margins.into_iter().fold(f64::INFINITY, f64::min)
 }
 
+/// The smallest margin of the clearance rows of each interval (phase, interval) at `x`.
+fn interval_margins(t: &Transcription, x: &[f64]) -> Vec<((usize, usize), f64)> {
+    let g = t.evaluate(x, false).unwrap().g;
+    let mut out: Vec<((usize, usize), f64)> = Vec::new();
+    for (r, v) in t.plan.rows().iter().zip(&g) {
+        if r.family != Family::Clearance {
+            continue;
+        }
+        let at = (r.phase, r.interval.unwrap());
+        match out.iter_mut().find(|(a, _)| *a == at) {
+            Some((_, m)) => *m = m.min(v - r.lower),
+            None => out.push((at, v - r.lower)),
+        }
+    }
+    out
+}
+
+/// `x` with each interval's separating plane the best, for that interval's clearance rows, of
+/// 720 unit directions in the pendulum's plane (x-z, every half degree) and the 26 support
+/// directions: the rows of an interval depend on its own plane only.
+fn best_planes(t: &Transcription, x: &[f64]) -> Vec<f64> {
+    let mut dirs: Vec<[f64; 3]> = (0..720)
+        .map(|i| {
+            let a = (i as f64 * 0.5).to_radians();
+            [a.cos(), 0.0, a.sin()]
+        })
+        .collect();
+    for i in (0..27).filter(|&i| i != 13) {
+        let m = [
+            (i / 9) as f64 - 1.0,
+            ((i / 3) % 3) as f64 - 1.0,
+            (i % 3) as f64 - 1.0,
+        ];
+        let l = m.iter().map(|v| v * v).sum::<f64>().sqrt();
+        dirs.push(m.map(|v| v / l));
+    }
+    let with = |n: &[f64; 3]| {
+        let mut y = x.to_vec();
+        for &v in t.layout.planes.iter().flatten().flatten() {
+            for i in 0..3 {
+                y[v + i] = n[i].max(0.0);
+                y[v + 3 + i] = (-n[i]).max(0.0);
+            }
+        }
+        y
+    };
+    let mut best: Vec<((usize, usize), f64, Vec<f64>)> = Vec::new();
+    for n in &dirs {
+        let y = with(n);
+        for (at, m) in interval_margins(t, &y) {
+            let plane: Vec<f64> = t.layout.planes[at.0][at.1]
+                .iter()
+                .flat_map(|&v| y[v..v + 6].to_vec())
+                .collect();
+            match best.iter_mut().find(|(a, _, _)| *a == at) {
+                Some(b) if b.1 >= m => {}
+                Some(b) => *b = (at, m, plane),
+                None => best.push((at, m, plane)),
+            }
+        }
+    }
+    let mut y = x.to_vec();
+    for ((j, k), _, plane) in best {
+        for (p, &v) in t.layout.planes[j][k].iter().enumerate() {
+            y[v..v + 6].copy_from_slice(&plane[6 * p..6 * p + 6]);
+        }
+    }
+    y
+}
+
 #[test]
 fn a_grid_passes_its_samples_through_the_beam_and_bernstein_does_not() {
     // The straight swing of the initial guess: its upper link meets the beam at the top.
+    // Every interval's separating plane is the best there is for its rows (for a Grid(1) row,
+    // the sample's nearest-point direction is among the candidates up to half a degree).
     let grid = transcription(&pendulum_under_a_beam(Enclosure::Grid(1), 4));
-    let x = grid.start.x.clone();
+    let x = best_planes(&grid, &grid.start.x);
     assert!(
         worst_clearance_row(&grid, &x) > 0.0,
         "the one-sample grid sees the beam: {}",
@@ -49,10 +121,15 @@ fn a_grid_passes_its_samples_through_the_beam_and_bernstein_does_not() {
     let half = grid.start.x[grid.layout.duration[0].unwrap()] / 2.0;
     assert!((at.t - half).abs() < 0.02 * half, "{} vs {half}", at.t);
 
+    // The Bernstein rows enclose each row over its whole interval, knots included, where the
+    // link is in the beam whatever the plane: no plane makes them hold.
     let bernstein = transcription(&pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    let xb = best_planes(&bernstein, &bernstein.start.x);
+    assert_eq!(xb.len(), x.len());
     assert!(
-        worst_clearance_row(&bernstein, &x) < 0.0,
-        "the Bernstein rows accept the straight swing"
+        worst_clearance_row(&bernstein, &xb) < 0.0,
+        "the Bernstein rows accept the straight swing: {}",
+        worst_clearance_row(&bernstein, &xb)
     );
 }
 

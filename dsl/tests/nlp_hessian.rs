@@ -179,7 +179,11 @@ fn clearance_rows_match_differences_of_the_gradient() {
     for mode in [Enclosure::Bernstein, Enclosure::Extrema, Enclosure::Grid(3)] {
         let p = common::pendulum_under_a_beam(mode, 2);
         let errs = per_family_with(&p, &steps);
-        assert_all(&format!("pendulum {mode:?}"), &errs, &[Family::Clearance]);
+        assert_all(
+            &format!("pendulum {mode:?}"),
+            &errs,
+            &[Family::Clearance, Family::SeparatingPlane],
+        );
     }
     // A free-flyer: ball pairs between the legs and a foot against a box.
     for mode in [Enclosure::Bernstein, Enclosure::Grid(3)] {
@@ -188,7 +192,7 @@ fn clearance_rows_match_differences_of_the_gradient() {
         assert_all(
             &format!("biped {mode:?}"),
             &per_family(&p),
-            &[Family::Clearance],
+            &[Family::Clearance, Family::SeparatingPlane],
         );
     }
 }

@@ -1,17 +1,11 @@
 //! Distances between balls and boxes, generic over the scalar (see the [module
-//! header](super) for the formulation and its error bound).
+//! header](super) for the formulation): ball-ball, the exact ball-box distance, and the
+//! separating-plane row that bounds it from below.
 
 use crate::model::Placement;
 use crate::spatial::Vec3;
 use crate::Scalar;
-
-/// The largest excess of the smoothed box distance over the largest support-plane distance
-/// (m): the log-sum-exp's offset `eps ln 26`, subtracted so the result is a lower bound.
-pub const BOX_SMOOTHING: f64 = 0.01;
-
-/// The smallest, over unit vectors `u`, of the largest `n . u` over the 26 support
-/// directions: facing a corner, the support planes see at least `KAPPA` times the distance.
-pub const KAPPA: f64 = 0.8867;
+use nalgebra::Vector3;
 
 /// A box: its frame in the world (centred) and half edge lengths along the frame's axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,41 +28,117 @@ pub fn ball_ball<S: Scalar>(a: &Vec3<S>, ra: f64, b: &Vec3<S>, rb: f64) -> S {
     (d.dot(&d) + e * e).sqrt() - (ra + rb + e)
 }
 
-/// The 26 support directions `m / |m|`, `m` in `{-1, 0, 1}^3 \ 0`.
-fn directions() -> impl Iterator<Item = [f64; 3]> {
-    (0..27).filter(|&i| i != 13).map(|i| {
-        let m = [
-            (i / 9) as f64 - 1.0,
-            ((i / 3) % 3) as f64 - 1.0,
-            (i % 3) as f64 - 1.0,
-        ];
-        let l = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
-        m.map(|v| v / l)
+/// A world point in the box frame (relative to the box centre).
+fn in_box_frame<S: Scalar>(c: &Vec3<S>, b: &Cuboid) -> Vec3<S> {
+    c.sub(&Vec3::from_f64(&b.pose.trans))
+        .rotated_by_f64(&b.pose.rot.transpose())
+}
+
+/// The exact signed distance from a ball (centre `c` in the world, radius `r`) to a box:
+/// `|max(|p| - e, 0)| - r` outside, `max_i (|p_i| - e_i) - r` inside (`p` the centre in the box
+/// frame, `e` the half extents). Exact in value; not smooth where the nearest feature changes
+/// (the verifier's measure; rows use [`ball_plane`]).
+pub fn ball_box<S: Scalar>(c: &Vec3<S>, r: f64, b: &Cuboid) -> S {
+    let p = in_box_frame(c, b);
+    let q: [S; 3] = std::array::from_fn(|i| {
+        let v = &p.0[i];
+        let abs = if v.re() < 0.0 { -v.clone() } else { v.clone() };
+        abs - b.half[i]
+    });
+    if q.iter().all(|v| v.re() <= 0.0) {
+        let deepest = (0..3)
+            .max_by(|&a, &z| q[a].re().total_cmp(&q[z].re()))
+            .expect("three axes");
+        return q[deepest].clone() - r;
+    }
+    let mut s = S::zero();
+    for v in q.iter().filter(|v| v.re() > 0.0) {
+        s.add_mul_assign(v, v);
+    }
+    s.sqrt() - r
+}
+
+/// The separating-plane row of a ball against a box: with `plane = [n+; n-]` (box frame,
+/// `n = n+ - n-`), `n . p - sum_i (n+_i + n-_i) e_i - r`, `p` the centre in the box frame.
+/// Whenever `|n| <= 1` and `n+, n- >= 0` it is at most the ball's distance from the box
+/// (support-function duality, [module header](super)); at the nearest-point direction it is
+/// equal outside the box. Linear in the centre, bilinear in (plane, centre).
+pub fn ball_plane<S: Scalar>(c: &Vec3<S>, r: f64, b: &Cuboid, plane: &[S; 6]) -> S {
+    let p = in_box_frame(c, b);
+    let mut v = S::from_f64(-r);
+    for i in 0..3 {
+        let n = plane[i].clone() - &plane[i + 3];
+        v.add_mul_assign(&n, &p.0[i]);
+        let both = plane[i].clone() + &plane[i + 3];
+        v -= both * b.half[i];
+    }
+    v
+}
+
+/// `|n+ - n-|^2` of a plane's variables (the norm row, at most 1).
+pub fn plane_norm<S: Scalar>(plane: &[S; 6]) -> S {
+    let mut s = S::zero();
+    for i in 0..3 {
+        let n = plane[i].clone() - &plane[i + 3];
+        s.add_mul_assign(&n, &n);
+    }
+    s
+}
+
+/// A unit direction (box frame) split into the plane variables `[n+; n-]`.
+pub fn plane_of(n: &Vector3<f64>) -> [f64; 6] {
+    std::array::from_fn(|i| {
+        if i < 3 {
+            n[i].max(0.0)
+        } else {
+            (-n[i - 3]).max(0.0)
+        }
     })
 }
 
-/// Smooth lower bound of the signed distance from a ball (centre `c` in the world, radius
-/// `r`) to a box: within [`BOX_SMOOTHING`] of the true distance inside and facing a face,
-/// and of [`KAPPA`] times it facing an edge or a corner; never above it.
-pub fn ball_box<S: Scalar>(c: &Vec3<S>, r: f64, b: &Cuboid) -> S {
-    let p = c
-        .sub(&Vec3::from_f64(&b.pose.trans))
-        .rotated_by_f64(&b.pose.rot.transpose());
-    let h: Vec<S> = directions()
-        .map(|n| {
-            let support: f64 = (0..3).map(|i| n[i].abs() * b.half[i]).sum();
-            let mut v = p.0[0].clone() * n[0];
-            v.add_scaled_assign(&p.0[1], n[1]);
-            v.add_scaled_assign(&p.0[2], n[2]);
-            v - support
-        })
-        .collect();
-    let eps = BOX_SMOOTHING / (h.len() as f64).ln();
-    // The log-sum-exp is shifted by the largest plain value, a constant, for range only.
-    let top = h.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v.re()));
-    let mut sum = S::zero();
-    for v in &h {
-        sum.add_assign_ref(&((v.clone() - top) * (1.0 / eps)).exp());
+/// The direction (box frame, unit) from the box's nearest point to the world point `c`, or
+/// `None` inside the box.
+pub fn nearest_direction(c: &Vector3<f64>, b: &Cuboid) -> Option<Vector3<f64>> {
+    let p = b.pose.rot.transpose() * (c - b.pose.trans);
+    let d = Vector3::from_fn(|i, _| p[i] - p[i].clamp(-b.half[i], b.half[i]));
+    let l = d.norm();
+    (l > 0.0).then(|| d / l)
+}
+
+/// The 26 support directions `m / |m|`, `m` in `{-1, 0, 1}^3 \ 0` (faces, edges, corners).
+fn support_directions() -> impl Iterator<Item = Vector3<f64>> {
+    (0..27).filter(|&i| i != 13).map(|i| {
+        Vector3::new(
+            (i / 9) as f64 - 1.0,
+            ((i / 3) % 3) as f64 - 1.0,
+            (i % 3) as f64 - 1.0,
+        )
+        .normalize()
+    })
+}
+
+/// A starting plane for balls (world centres, radii) against a box: among the 26 support
+/// directions and the nearest-point direction from the box to each of `towards`, the unit
+/// direction whose smallest [`ball_plane`] row over the balls is largest, as `[n+; n-]`.
+pub fn initial_plane(
+    balls: &[(Vector3<f64>, f64)],
+    towards: &[Vector3<f64>],
+    b: &Cuboid,
+) -> [f64; 6] {
+    let row = |plane: &[f64; 6]| {
+        balls
+            .iter()
+            .map(|(c, r)| ball_plane(&Vec3([c.x, c.y, c.z]), *r, b, plane))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut best = (f64::NEG_INFINITY, [0.0; 6]);
+    let nearest = towards.iter().filter_map(|c| nearest_direction(c, b));
+    for n in nearest.chain(support_directions()) {
+        let plane = plane_of(&n);
+        let v = row(&plane);
+        if v > best.0 {
+            best = (v, plane);
+        }
     }
-    sum.ln() * eps + (top - BOX_SMOOTHING - r)
+    best.1
 }

@@ -23,32 +23,34 @@
 //! is the conjunction of `d_i >= d_min`: each ball pair is its own constraint, so nothing is
 //! smoothed.
 //!
-//! **A distance from a ball to a box** (an obstacle, or a surface's extent) uses the box's
-//! support planes in the 26 directions `n = m / |m|`, `m` in `{-1, 0, 1}^3 \ 0` (6 faces, 12
-//! edges, 8 corners): with `p` the centre in the box frame and `e` the half extents,
-//! `h_n(p) = n . p - sum_i |n_i| e_i` is the signed distance to the half space that holds
-//! the box, so `h_n(p) <= d(p)`, the true signed distance. The largest `h_n` is exact inside
-//! the box and in the regions facing a face; facing an edge or a corner it is at least
-//! `kappa d(p)` with `kappa = 0.8867` (the smallest, over unit vectors `u`, of the largest
-//! `n . u`; 0.924 facing an edge). The largest is smoothed by a log-sum-exp at temperature
-//! `eps = BOX_SMOOTHING / ln 26`, shifted down by its worst excess:
-//! `d~(p) = eps ln sum_n exp(h_n(p) / eps) - BOX_SMOOTHING`, so that
-//! `max_n h_n - BOX_SMOOTHING <= d~ <= max_n h_n`, and altogether
-//! `min(d, kappa d) - BOX_SMOOTHING <= d~(p) <= d(p)`: a smooth (analytic) lower bound of the
-//! signed distance, within `BOX_SMOOTHING` (1 cm) of it inside and facing a face. The ball's
-//! distance is `d~(p) - R`.
-//!
-//! **Limits of the smoothing.** The log-sum-exp is analytic, but near a change of the nearest
-//! feature (a foot passing over an edge) its Taylor series in time converges only within
-//! about `pi eps / |rate of change of h_n - h_m|` (about 10 ms at 1 m/s): there, on longer
-//! intervals, the Bernstein margin (an estimate) can miss, and the dense verifier, which
-//! samples the same `d~` in `f64`, is the proof, as for every family.
+//! **A distance from a ball to a box** (an obstacle, or a surface's extent) is bounded by a
+//! separating plane, exactly. With `p` the ball's centre in the box frame and `e` the box's
+//! half extents, support-function duality gives the distance of `p` from the box outside it:
+//! `d(p) = max over |n| <= 1 of [ n . p - sum_i |n_i| e_i ]` (the maximum is the unit vector
+//! from the nearest point; inside the box the maximum is 0). Writing `n = n+ - n-` with
+//! `n+, n- >= 0` (6 variables, `|n_i| <= n+_i + n-_i`), the row
+//! `g(t) = n . p(t) - sum_i (n+_i + n-_i) e_i - R >= min` ([`ball_plane`]), with the norm row
+//! `|n+ - n-|^2 <= 1` ([`plane_norm`]) and bounds `0 <= n+, n- <= 1`, implies
+//! `d(p(t)) - R >= min` at every `t` where it holds: no smoothing, nothing lost. Conversely, a
+//! motion with clearance `min` admits such variables whenever one fixed plane separates the
+//! balls from the box over the whole interval: the only conservatism is a path that wraps
+//! around an edge or corner of the box within one interval (a shorter interval then helps).
+//! The row is linear in the ball centre, so its Taylor series in time converges as far as the
+//! kinematics' does (no feature switch inside it), and bilinear in (plane, centre): analytic,
+//! with exact gradients and Hessians. One plane (its 6 variables) is shared by every ball of
+//! one link's cover against one box on one interval, since a capsule's or a box's cover is
+//! separated from a box by one plane whenever their hulls are disjoint. [`ball_box`] is the
+//! exact signed distance (`|max(|p| - e, 0)| - R` outside, `max_i (|p_i| - e_i) - R` inside),
+//! what the verifier samples; [`initial_plane`] picks a start among the 26 support directions
+//! and the nearest-point directions.
 
 pub mod cover;
 pub mod distance;
 
 pub use cover::{cover, Ball};
-pub use distance::{ball_ball, ball_box, Cuboid, BOX_SMOOTHING, KAPPA};
+pub use distance::{
+    ball_ball, ball_box, ball_plane, initial_plane, nearest_direction, plane_norm, plane_of, Cuboid,
+};
 
 #[cfg(test)]
 mod tests;

@@ -52,94 +52,160 @@ fn ball_ball_is_the_distance_of_the_surfaces() {
 }
 
 #[test]
-fn the_smooth_box_distance_is_a_lower_bound_within_its_stated_error() {
-    let b = tilted();
-    let xs = uniform(3 * 4000, 7);
-    let mut face_checked = 0;
-    for p in xs.chunks(3) {
-        let c = Vector3::new(p[0], p[1], p[2]) * 1.2 + b.pose.trans;
-        let d = exact_box(&c, &b);
-        let s = ball_box(&v3(c.as_slice()), 0.0, &b);
-        assert!(s <= d + 1e-12, "{s} above the distance {d} at {c:?}");
-        let floor = d.min(KAPPA * d) - BOX_SMOOTHING;
-        assert!(s >= floor - 1e-12, "{s} below {floor} (distance {d})");
-        // Facing a face (or inside): within the smoothing of the exact distance.
-        let local = b.pose.rot.transpose() * (c - b.pose.trans);
-        let out = (0..3).filter(|&i| local[i].abs() > b.half[i]).count();
-        if out <= 1 {
-            face_checked += 1;
-            assert!(s >= d - BOX_SMOOTHING - 1e-12, "{s} vs {d}");
+fn the_box_distance_is_exact_inside_and_facing_faces_edges_and_corners() {
+    // An axis-aligned box of half extents (0.4, 0.25, 0.1) at (1, 2, 3): closed forms.
+    let b = Cuboid {
+        pose: Placement::from_xyz_rpy([1.0, 2.0, 3.0], [0.0; 3]),
+        half: [0.4, 0.25, 0.1],
+    };
+    let at = |p: [f64; 3], r: f64| ball_box(&v3(&[p[0] + 1.0, p[1] + 2.0, p[2] + 3.0]), r, &b);
+    // Inside: minus the depth below the nearest face (z: 0.1 - 0.02), less the radius.
+    assert!((at([0.1, -0.05, 0.02], 0.0) + 0.08).abs() < 1e-15);
+    assert!((at([0.1, -0.05, 0.02], 0.03) + 0.11).abs() < 1e-15);
+    // Facing the +x face, 0.3 away; the -y face, 0.05 away.
+    assert!((at([0.7, 0.1, -0.05], 0.05) - 0.25).abs() < 1e-15);
+    assert!((at([0.0, -0.3, 0.0], 0.0) - 0.05).abs() < 1e-15);
+    // Facing the (+x, +z) edge: (0.3, 0.4) off it.
+    assert!((at([0.7, 0.0, 0.5], 0.0) - 0.5).abs() < 1e-15);
+    // Facing the (-x, +y, -z) corner: (0.2, 0.3, 0.6) off it (sqrt 0.49 = 0.7).
+    assert!((at([-0.6, 0.55, -0.7], 0.1) - 0.6).abs() < 1e-15);
+    // The same on a tilted box against its own closed form, everywhere around it.
+    let t = tilted();
+    for p in uniform(3 * 2000, 7).chunks(3) {
+        let c = Vector3::new(p[0], p[1], p[2]) * 1.2 + t.pose.trans;
+        let d = ball_box(&v3(c.as_slice()), 0.02, &t);
+        assert!(
+            (d - (exact_box(&c, &t) - 0.02)).abs() < 1e-14,
+            "{d} at {c:?}"
+        );
+    }
+}
+
+/// `max over |n| <= 1` of the plane row, by brute force: the best of 4000 directions on a
+/// Fibonacci sphere, then a compass search on the angles down to 1e-10 rad.
+fn best_plane_row(c: &Vector3<f64>, r: f64, b: &Cuboid) -> f64 {
+    let row = |th: f64, ph: f64| {
+        let n = Vector3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+        ball_plane(&v3(c.as_slice()), r, b, &plane_of(&n))
+    };
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
+    for i in 0..4000 {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / 4000.0;
+        let (th, ph) = (z.acos(), golden * i as f64);
+        let v = row(th, ph);
+        if v > best.0 {
+            best = (v, th, ph);
         }
     }
-    assert!(face_checked > 500, "{face_checked}");
-    // Far above the top face the offset is the whole smoothing: a tight test of the sign.
-    let top = b.pose.rot * Vector3::new(0.0, 0.0, 0.1 + 0.3) + b.pose.trans;
-    let s = ball_box(&v3(top.as_slice()), 0.05, &b);
-    assert!((s - (0.3 - 0.05 - BOX_SMOOTHING)).abs() < 1e-9, "{s}");
+    let mut step = 0.05;
+    while step > 1e-10 {
+        let (v, th, ph) = best;
+        let moves = [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)];
+        match moves
+            .iter()
+            .map(|(a, z)| (row(th + a, ph + z), th + a, ph + z))
+            .find(|m| m.0 > v)
+        {
+            Some(m) => best = m,
+            None => step /= 2.0,
+        }
+    }
+    best.0
 }
 
 #[test]
-fn kappa_is_the_worst_cosine_of_the_26_directions() {
-    // Facing a corner far away, the support planes see KAPPA times the distance at worst:
-    // probe directions of the positive orthant on a fine grid.
-    let b = Cuboid {
-        pose: Placement::identity(),
-        half: [0.0; 3],
-    };
-    let mut worst = f64::INFINITY;
-    for i in 0..=60 {
-        for j in 0..=60 {
-            let (th, ph) = (
-                std::f64::consts::FRAC_PI_2 * i as f64 / 60.0,
-                std::f64::consts::FRAC_PI_2 * j as f64 / 60.0,
-            );
-            let u = [th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()];
-            let s = ball_box(&v3(&u.map(|v| v * 100.0)), 0.0, &b);
-            worst = worst.min((s + BOX_SMOOTHING) / 100.0);
+fn the_best_separating_plane_is_the_exact_distance_outside_the_box() {
+    let b = tilted();
+    let mut checked = [0; 4];
+    for p in uniform(3 * 300, 13).chunks(3) {
+        let c = Vector3::new(p[0], p[1], p[2]) * 1.5 + b.pose.trans;
+        let d = exact_box(&c, &b);
+        if d <= 0.0 {
+            continue;
         }
+        let local = b.pose.rot.transpose() * (c - b.pose.trans);
+        checked[(0..3).filter(|&i| local[i].abs() > b.half[i]).count()] += 1;
+        // The maximum over the plane variables (brute force) is the distance, less the radius.
+        let best = best_plane_row(&c, 0.05, &b);
+        assert!((best - (d - 0.05)).abs() < 1e-6, "{best} vs {d} at {c:?}");
+        // At the nearest-point direction the row is the distance less the radius, exactly.
+        let n = nearest_direction(&c, &b).unwrap();
+        let at = ball_plane(&v3(c.as_slice()), 0.05, &b, &plane_of(&n));
+        assert!((at - (d - 0.05)).abs() < 1e-12, "{at} vs {d}");
+        // Any feasible variables (|n| <= 1, n+ and n- overlapping) give at most that.
+        let u = uniform(6, (1000.0 * d) as u64);
+        let mut plane: [f64; 6] = std::array::from_fn(|i| 0.5 * (u[i] + 1.0));
+        let norm = plane_norm(&plane).sqrt();
+        if norm > 1.0 {
+            plane.iter_mut().for_each(|v| *v /= norm);
+        }
+        assert!(ball_plane(&v3(c.as_slice()), 0.05, &b, &plane) <= d - 0.05 + 1e-12);
     }
-    assert!((KAPPA..KAPPA + 2e-3).contains(&worst), "{worst}");
+    // Facing faces, edges and corners all occur.
+    assert!(checked[1..].iter().all(|&k| k > 10), "{checked:?}");
+    // The starting plane of a ball facing the +x face is that face's: the exact distance.
+    let c = b.pose.rot * Vector3::new(0.9, 0.05, 0.0) + b.pose.trans;
+    let plane = initial_plane(&[(c, 0.05)], &[], &b);
+    assert_eq!(plane, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    // Facing an edge, the nearest-point direction beats every support direction.
+    let c = b.pose.rot * Vector3::new(0.7, 0.0, 0.5) + b.pose.trans;
+    let plane = initial_plane(&[(c, 0.05)], &[c], &b);
+    let row = ball_plane(&v3(c.as_slice()), 0.05, &b, &plane);
+    assert!((row - (exact_box(&c, &b) - 0.05)).abs() < 1e-12, "{row}");
+    assert!((plane_norm(&plane) - 1.0).abs() < 1e-12);
 }
 
 #[test]
 fn gradients_match_central_differences() {
+    // Parameters: the centre (0..3), the other ball's centre (3..6), the plane (6..12).
     let b = tilted();
+    let plane0 = [0.6, 0.0, 0.64, 0.0, 0.48, 0.1];
     for (k, p) in uniform(3 * 20, 3).chunks(3).enumerate() {
         let c: Vec<f64> = (0..3).map(|i| p[i] * 0.8 + b.pose.trans[i]).collect();
-        let x = Vec3(std::array::from_fn(|i| dual_variable(c[i], 6, i)));
+        let x = Vec3(std::array::from_fn(|i| dual_variable(c[i], 12, i)));
         let y = Vec3(std::array::from_fn(|i| {
-            dual_variable(0.1 * i as f64, 6, 3 + i)
+            dual_variable(0.1 * i as f64, 12, 3 + i)
         }));
-        let dual_box = ball_box(&x, 0.05, &b);
+        let plane = std::array::from_fn(|i| dual_variable(plane0[i], 12, 6 + i));
+        let dual_box = ball_plane(&x, 0.05, &b, &plane);
         let dual_pair = ball_ball(&x, 0.05, &y, 0.02);
-        let (gb, gp) = (dual_gradient(&dual_box, 6), dual_gradient(&dual_pair, 6));
+        let dual_norm = plane_norm(&plane);
+        let (gb, gp, gn) = (
+            dual_gradient(&dual_box, 12),
+            dual_gradient(&dual_pair, 12),
+            dual_gradient(&dual_norm, 12),
+        );
         let f = |d: usize, e: f64| {
             let mut c = c.clone();
             let mut o = vec![0.0, 0.1, 0.2];
-            if d < 3 {
-                c[d] += e;
-            } else {
-                o[d - 3] += e;
+            let mut pl = plane0;
+            match d {
+                0..3 => c[d] += e,
+                3..6 => o[d - 3] += e,
+                _ => pl[d - 6] += e,
             }
             (
-                ball_box(&v3(&c), 0.05, &b),
+                ball_plane(&v3(&c), 0.05, &b, &pl),
                 ball_ball(&v3(&c), 0.05, &v3(&o), 0.02),
+                plane_norm(&pl),
             )
         };
-        for d in 0..6 {
+        for d in 0..12 {
             let h = 1e-6;
-            let ((bp, pp), (bm, pm)) = (f(d, h), f(d, -h));
-            let (fb, fp) = ((bp - bm) / (2.0 * h), (pp - pm) / (2.0 * h));
-            assert!(
-                (gb[d] - fb).abs() < 1e-6,
-                "box point {k} dof {d}: {} vs {fb}",
-                gb[d]
-            );
-            assert!(
-                (gp[d] - fp).abs() < 1e-6,
-                "pair point {k} dof {d}: {} vs {fp}",
-                gp[d]
-            );
+            let ((bp, pp, np), (bm, pm, nm)) = (f(d, h), f(d, -h));
+            let fd = [bp - bm, pp - pm, np - nm].map(|v| v / (2.0 * h));
+            for (what, g, fd) in [
+                ("plane row", &gb, fd[0]),
+                ("pair", &gp, fd[1]),
+                ("norm", &gn, fd[2]),
+            ] {
+                assert!(
+                    (g[d] - fd).abs() < 1e-6,
+                    "{what}, point {k}, parameter {d}: {} vs {fd}",
+                    g[d]
+                );
+            }
         }
     }
 }
@@ -155,6 +221,7 @@ fn jets_are_the_taylor_series_of_the_distance_along_a_path() {
     let jet = Vec3(std::array::from_fn(|i| {
         Jet::<f64, 4>::from_fn(|k| [p0[i], v[i], a[i], 0.0, 0.0][k])
     }));
+    // The exact distance (facing an edge here) has the series of its closed form.
     let s = ball_box(&jet, 0.03, &b);
     let f = |t: f64| ball_box(&v3(path(t).as_slice()), 0.03, &b);
     let h = 1e-3;
@@ -168,6 +235,18 @@ fn jets_are_the_taylor_series_of_the_distance_along_a_path() {
         s.coeff(2),
         d2 / 2.0
     );
+    // A plane row is linear in the centre: its series is the path's, exactly (degree 2).
+    let n = nearest_direction(&p0, &b).unwrap();
+    let plane = plane_of(&n).map(Jet::<f64, 4>::constant);
+    let row = ball_plane(&jet, 0.03, &b, &plane);
+    let (vl, al) = (b.pose.rot.transpose() * v, b.pose.rot.transpose() * a);
+    assert!(
+        (row.coeff(0) - f(0.0)).abs() < 1e-14,
+        "the nearest plane is exact"
+    );
+    assert!((row.coeff(1) - n.dot(&vl)).abs() < 1e-14);
+    assert!((row.coeff(2) - n.dot(&al)).abs() < 1e-14);
+    assert!(*row.coeff(3) == 0.0 && *row.coeff(4) == 0.0);
     let pair = ball_ball(&jet, 0.03, &Vec3::from_f64(&b.pose.trans), 0.0);
     let g = |t: f64| (path(t) - b.pose.trans).norm() - 0.03;
     assert!((pair.coeff(1) - (g(h) - g(-h)) / (2.0 * h)).abs() < 1e-6);

@@ -17,7 +17,9 @@ mod quantity_bounds;
 pub mod structure;
 mod torque_limits;
 
-pub use clearance::{clearance_specs, clearances, term_distance};
+pub use clearance::{
+    clearance_specs, clearances, plane_rows, plane_specs, term_distance, BoxMeasure,
+};
 pub use contact_geometry::{contact_rows, contact_specs, KnotRow};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
@@ -57,6 +59,9 @@ pub enum Family {
     Custom,
     /// Clearance of a ball pair (item: index in `Resolved::clearance.terms`).
     Clearance,
+    /// The norm row `|n|^2 <= 1` of a separating plane on an interval (item: index in
+    /// `Resolved::clearance.pairs`).
+    SeparatingPlane,
 }
 
 impl Family {
@@ -73,6 +78,7 @@ impl Family {
             Family::Discrete => "discrete constraints",
             Family::Custom => "custom constraints",
             Family::Clearance => "clearance",
+            Family::SeparatingPlane => "separating planes",
         }
     }
 }
@@ -139,14 +145,19 @@ pub struct Continuous<T> {
 }
 
 /// Every continuous inequality of phase `j` at the given quantities, in the order of
-/// [`continuous_specs`].
-pub fn continuous<T: Scalar>(r: &Resolved, j: usize, q: &Quantities<T>) -> Vec<Continuous<T>> {
+/// [`continuous_specs`]; clearance against boxes measured as `boxes` says.
+pub fn continuous<T: Scalar>(
+    r: &Resolved,
+    j: usize,
+    q: &Quantities<T>,
+    boxes: BoxMeasure<'_, T>,
+) -> Vec<Continuous<T>> {
     let mut out = Vec::new();
     torque_limits(r, q, &mut out);
     friction_cones(r, j, q, &mut out);
     quantity_bounds(r, j, q, &mut out);
     custom_constraints(r, j, q, &mut out);
-    clearances(r, j, q, &mut out);
+    clearances(r, j, q, boxes, &mut out);
     out
 }
 

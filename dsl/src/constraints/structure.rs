@@ -3,12 +3,15 @@
 //! [`super::limit_structure`]). The plan is built from these; `tests/nlp_structure.rs` checks them against an evaluation of
 //! every test spec.
 
-use super::{contact_specs, continuous_specs, discrete_specs, enclosure_rows, RowInfo};
+use super::{
+    contact_specs, continuous_specs, discrete_specs, enclosure_rows, plane_specs, RowInfo,
+};
 use crate::layout::Layout;
 use crate::problem::Resolved;
 
 /// The rows of interval `k` of phase `j`: the continuous families' enclosure rows, the
-/// contact rows, then the discrete rows at the phase's start (first interval) and end (last).
+/// contact rows, the discrete rows at the phase's start (first interval) and end (last), then
+/// the norm rows of the interval's separating planes.
 pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
     let (mode, order) = (r.options.enclosure, r.options.order);
     let mut out: Vec<RowInfo> = continuous_specs(r, j)
@@ -22,5 +25,6 @@ pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> 
     if k + 1 == layout.spans[j] {
         out.extend(discrete_specs(r, j, k, true));
     }
+    out.extend(plane_specs(r, j, k));
     out
 }

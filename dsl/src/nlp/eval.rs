@@ -73,20 +73,27 @@ pub fn interval_input(
             .collect(),
         duration: cv.durations[j],
         betas: layout.betas(j, x),
+        planes: layout.planes[j][k]
+            .iter()
+            .map(|&v| std::array::from_fn(|i| x[v + i]))
+            .collect(),
     }
 }
 
 /// Numbering of an interval's local parameters inside [`WinDual`] gradients: the duration,
-/// the base dofs' control points, the betas and the trunk joints' points form the dense head;
-/// the limbs' joints follow in depth-first order, so a body's gradients span the head and its
-/// own chain only (see [`DofOrder`]). `local` below is the natural order `4 d + s`, `4 nv`,
-/// then the betas.
+/// the base dofs' control points, the betas, the trunk joints' points and the separating
+/// planes form the dense head (the planes last, so only clearance rows carry them); the
+/// limbs' joints follow in depth-first order, so a body's gradients span the head and its own
+/// chain only (see [`DofOrder`]). `local` below is the natural order `4 d + s`, `4 nv`, the
+/// betas, then the planes' variables.
 #[derive(Clone, Debug)]
 pub(crate) struct Seeding {
     /// Internal index of control point 0 of each dof.
     dof: Vec<usize>,
     /// Internal index of beta 0.
     beta: usize,
+    /// Internal index of the first plane variable.
+    plane: usize,
     /// Number of parameters.
     n: usize,
     /// Head length.
@@ -96,15 +103,19 @@ pub(crate) struct Seeding {
 }
 
 impl Seeding {
-    pub(crate) fn new(model: &mcmotion_core::Model, nbetas: usize) -> Seeding {
+    pub(crate) fn new(model: &mcmotion_core::Model, nbetas: usize, nplanes: usize) -> Seeding {
         let nv = model.nv();
         let order = DofOrder::new(model);
-        let n = 4 * nv + 1 + nbetas;
+        let np = 6 * nplanes;
+        let n = 4 * nv + 1 + nbetas + np;
+        let head_dofs = order.head_dofs();
         let mut dof = vec![0; nv];
         for (p, &d) in order.order.iter().enumerate() {
-            dof[d] = 1 + 4 * p + if p < order.base { 0 } else { nbetas };
+            let after = if p < order.base { 0 } else { nbetas };
+            dof[d] = 1 + 4 * p + after + if p < head_dofs { 0 } else { np };
         }
         let beta = 1 + 4 * order.base;
+        let plane = 1 + nbetas + 4 * head_dofs;
         let mut natural = vec![0; n];
         natural[0] = 4 * nv;
         for (d, &i) in dof.iter().enumerate() {
@@ -115,11 +126,15 @@ impl Seeding {
         for b in 0..nbetas {
             natural[beta + b] = 4 * nv + 1 + b;
         }
+        for i in 0..np {
+            natural[plane + i] = 4 * nv + 1 + nbetas + i;
+        }
         Seeding {
             dof,
             beta,
+            plane,
             n,
-            head: 1 + nbetas + 4 * order.head_dofs(),
+            head: plane + np,
             natural,
         }
     }
@@ -131,7 +146,7 @@ impl Seeding {
     }
 }
 
-/// Local parameters as duals: 4 control points per dof, the duration, then the betas.
+/// Local parameters as duals: 4 control points per dof, the duration, the betas, the planes.
 fn dual_input(v: &IntervalInput<f64>, seeding: &Seeding) -> IntervalInput<WinDual> {
     let (n, head) = (seeding.n, seeding.head);
     IntervalInput {
@@ -147,6 +162,16 @@ fn dual_input(v: &IntervalInput<f64>, seeding: &Seeding) -> IntervalInput<WinDua
             .iter()
             .enumerate()
             .map(|(i, b)| WinDual::variable(*b, n, head, seeding.beta + i))
+            .collect(),
+        planes: v
+            .planes
+            .iter()
+            .enumerate()
+            .map(|(p, plane)| {
+                std::array::from_fn(|i| {
+                    WinDual::variable(plane[i], n, head, seeding.plane + 6 * p + i)
+                })
+            })
             .collect(),
     }
 }
@@ -172,6 +197,12 @@ fn chain(ip: &IntervalPlan, cv: &CtrlValues, local: &[f64], out: &mut [f64]) {
     for (i, b) in ip.beta_pos.iter().enumerate() {
         if let Some(p) = b {
             out[*p] += local[4 * nv + 1 + i];
+        }
+    }
+    let first = 4 * nv + 1 + ip.beta_pos.len();
+    for (p, pos) in ip.plane_pos.iter().enumerate() {
+        for (i, at) in pos.iter().enumerate() {
+            out[*at] += local[first + 6 * p + i];
         }
     }
 }

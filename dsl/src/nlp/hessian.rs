@@ -292,6 +292,10 @@ fn interval_block(
                 .iter()
                 .map(|b| b.map_or(TVar::constant(1.0), var))
                 .collect(),
+            planes: layout.planes[j][k]
+                .iter()
+                .map(|&v| std::array::from_fn(|i| var(v + i)))
+                .collect(),
         };
         interval_rows(r, layout, j, k, &plan.span_matrices[j][k], &input)
     })

@@ -1,8 +1,11 @@
 //! One interval, generic over the scalar `S` under the jets: `S = f64` gives values, `S` a
 //! dual gives the exact gradient of every row with respect to the interval's local
-//! parameters (4 control points per dof, the phase duration, the phase's betas).
+//! parameters (4 control points per dof, the phase duration, the phase's betas, the interval's
+//! separating planes).
 
-use crate::constraints::{contact_rows, continuous, discrete_rows, enclosed, Row};
+use crate::constraints::{
+    contact_rows, continuous, discrete_rows, enclosed, plane_rows, BoxMeasure, Row,
+};
 use crate::interval::cost::interval_cost;
 use crate::interval::quantities::{quantities, EvalFailure};
 use crate::layout::Layout;
@@ -19,6 +22,9 @@ pub struct IntervalInput<S> {
     pub duration: S,
     /// Force-distribution weight of each active contact.
     pub betas: Vec<S>,
+    /// The separating planes `[n+; n-]` of the interval, in the order of
+    /// `Clearances::plane_pairs` (see `Layout::planes`).
+    pub planes: Vec<[S; 6]>,
 }
 
 /// The rows and cost of one interval.
@@ -72,9 +78,14 @@ pub fn evaluate<S: Scalar, const K: usize>(
         .map(|b| Jet::constant(b.clone()))
         .collect();
     let qty = quantities(r, j, &q, &qd, &qdd, &betas)?;
+    let planes: Vec<[Jet<S, K>; 6]> = input
+        .planes
+        .iter()
+        .map(|p| p.clone().map(Jet::constant))
+        .collect();
 
     let mut rows = Vec::new();
-    for c in continuous(r, j, &qty) {
+    for c in continuous(r, j, &qty, BoxMeasure::Planes(&planes)) {
         enclosed(r.options.enclosure, &c, &w, (j, k), &mut rows);
     }
     contact_rows(r, layout, (j, k), &qty, &w, &mut rows);
@@ -85,6 +96,7 @@ pub fn evaluate<S: Scalar, const K: usize>(
             discrete_rows(r, (j, k), at_end, &qs, &qds, &mut rows);
         }
     }
+    plane_rows(r, (j, k), &input.planes, &mut rows);
     let cost = interval_cost(r, &h, &w, &qty.tau, &jerk);
     Ok(IntervalRows { rows, cost })
 }

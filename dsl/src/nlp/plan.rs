@@ -25,6 +25,8 @@ pub struct IntervalPlan {
     pub t_pos: Option<usize>,
     /// Position in `deps` of each active contact's beta variable.
     pub beta_pos: Vec<Option<usize>>,
+    /// Positions in `deps` of the 6 variables of each of the interval's separating planes.
+    pub plane_pos: Vec<[usize; 6]>,
     /// First row.
     pub row_start: usize,
     /// Rows (origin and bounds).
@@ -84,7 +86,8 @@ impl Plan {
             seedings: layout
                 .beta
                 .iter()
-                .map(|b| Seeding::new(&r.model, b.len()))
+                .zip(&layout.planes)
+                .map(|(b, p)| Seeding::new(&r.model, b.len(), p.first().map_or(0, Vec::len)))
                 .collect(),
         };
         for j in 0..layout.spans.len() {
@@ -99,6 +102,9 @@ impl Plan {
                 deps.extend(layout.beta[j].iter().flatten());
                 for &st in &r.stance_of[j] {
                     deps.extend(layout.floating[st].iter().flatten());
+                }
+                for &v in &layout.planes[j][k] {
+                    deps.extend(v..v + 6);
                 }
                 deps.sort_unstable();
                 deps.dedup();
@@ -117,6 +123,10 @@ impl Plan {
                     .iter()
                     .map(|b| b.map(|v| position(&deps, v)))
                     .collect();
+                let plane_pos = layout.planes[j][k]
+                    .iter()
+                    .map(|&v| std::array::from_fn(|i| position(&deps, v + i)))
+                    .collect();
                 let info = interval_structure(r, layout, j, k);
                 let floating = info
                     .iter()
@@ -131,6 +141,7 @@ impl Plan {
                     ctrl_pos,
                     t_pos,
                     beta_pos,
+                    plane_pos,
                     info,
                     floating,
                 });

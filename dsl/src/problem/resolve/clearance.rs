@@ -1,6 +1,7 @@
 //! Clearance constraints resolved to the pairs of balls (self-collision) and of a ball and a
 //! box (environment) they are made of: one term per pair, each its own continuous quantity
-//! (see [`mcmotion_core::collision`]).
+//! (see [`mcmotion_core::collision`]); a link against a box also gets one separating plane per
+//! interval, shared by its balls.
 
 use super::{invalid, unknown};
 use crate::problem::{finite, CollisionShape, Problem, ProblemError};
@@ -25,6 +26,9 @@ pub struct ClearancePair {
     pub min: f64,
     /// Phase indices it covers.
     pub phases: Vec<usize>,
+    /// A link against a box: its balls' rows use one separating plane per interval (6
+    /// variables, [`mcmotion_core::collision::ball_plane`]); `false` between two links.
+    pub plane: bool,
 }
 
 /// What a robot ball must stay clear of.
@@ -62,6 +66,14 @@ pub struct Clearances {
 }
 
 impl Clearances {
+    /// The pairs with a separating plane (a link against a box) covering phase `j`, in order:
+    /// the planes of every interval of that phase.
+    pub fn plane_pairs(&self, j: usize) -> Vec<usize> {
+        (0..self.pairs.len())
+            .filter(|&p| self.pairs[p].plane && self.pairs[p].phases.contains(&j))
+            .collect()
+    }
+
     /// How reports name term `i`: `l_foot / platform, ball 3` or `l_shin / r_shin, balls 1-2`.
     pub fn label(&self, i: usize) -> String {
         let t = &self.terms[i];
@@ -271,7 +283,7 @@ impl Clearances {
         let min = clearance(&format!("avoid {label}"), min)?;
         let lb = shapes.get(p, link)?;
         let b = obstruction(p, with)?;
-        let pair = self.push_pair(label, min, phases);
+        let pair = self.push_pair(label, min, phases, true);
         for (i, ball) in lb.balls.iter().enumerate() {
             self.terms.push(ClearanceTerm {
                 pair,
@@ -326,7 +338,7 @@ impl Clearances {
                     "avoid self: `{a}` and `{b}` are on one rigid body, their distance cannot change"
                 )));
             }
-            let pair = self.push_pair(format!("{a} / {b}"), min, phases.clone());
+            let pair = self.push_pair(format!("{a} / {b}"), min, phases.clone(), false);
             for (i, ba) in la.balls.iter().enumerate() {
                 for (k, bb) in lb.balls.iter().enumerate() {
                     self.terms.push(ClearanceTerm {
@@ -342,8 +354,13 @@ impl Clearances {
         self.capped()
     }
 
-    fn push_pair(&mut self, label: String, min: f64, phases: Vec<usize>) -> usize {
-        self.pairs.push(ClearancePair { label, min, phases });
+    fn push_pair(&mut self, label: String, min: f64, phases: Vec<usize>, plane: bool) -> usize {
+        self.pairs.push(ClearancePair {
+            label,
+            min,
+            phases,
+            plane,
+        });
         self.pairs.len() - 1
     }
 
