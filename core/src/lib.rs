@@ -8,7 +8,8 @@
 //! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //! - [`tape`]: [`TVar`], a recording scalar for exact Hessians (forward-over-reverse);
-//! - [`collision`]: balls covering link shapes, boxes, smooth distances for clearance;
+//! - [`collision`]: balls covering link shapes, boxes, ball-ball distances and
+//!   separating-plane rows for clearance, the exact ball-box distance;
 //! - [`caps`] and [`vocabulary`]: sizes, names and option rules shared with `motion!`;
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on

@@ -104,9 +104,13 @@ impl fmt::Display for SolutionTable<'_> {
                 c.at.as_ref()
                     .map(|w| format!(" at {} t={:.3}s ({})", w.phase, w.t, w.item))
                     .unwrap_or_default();
+            let row = c
+                .row
+                .map(|v| format!(", smallest row {v:.4} m"))
+                .unwrap_or_default();
             write!(
                 out,
-                "\n  clearance {}: smallest distance {:.4} m (min {}){at}",
+                "\n  clearance {}: smallest distance {:.4} m (min {}){row}{at}",
                 c.pair, c.distance, c.min
             )?;
         }

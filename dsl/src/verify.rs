@@ -67,6 +67,11 @@ pub struct ClearanceReport {
     pub distance: f64,
     /// Where (the item names the ball pair).
     pub at: Option<Where>,
+    /// The smallest of the pair's rows at the point (m; what the optimiser held above `min`:
+    /// enclosure coefficients or samples of the separating-plane or ball-ball rows), when the
+    /// point evaluates; its gap to `distance` is what the formulation gave away.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub row: Option<f64>,
 }
 
 /// The verifier's findings.
@@ -210,9 +215,11 @@ pub fn verify_trajectory(
                 min: p.min,
                 distance: f64::INFINITY,
                 at: None,
+                row: None,
             })
             .collect(),
     };
+    smallest_rows(t, x, &mut acc.pairs);
     let mut drift: Vec<DriftReport> = Vec::new();
     let mut balance: f64 = 0.0;
     let cw = r.options.cost;
@@ -272,6 +279,23 @@ pub fn verify_trajectory(
         cost,
         clearance: acc.pairs,
         working_set: None,
+    }
+}
+
+/// Each clearance pair's smallest row at `x` (left `None` if `x` does not evaluate).
+fn smallest_rows(t: &Transcription, x: &[f64], pairs: &mut [ClearanceReport]) {
+    let r = &t.resolved;
+    if pairs.is_empty() {
+        return;
+    }
+    let Ok(e) = t.evaluate(x, false) else {
+        return;
+    };
+    for (row, v) in t.plan.rows().iter().zip(&e.g) {
+        if row.family == Family::Clearance {
+            let p = &mut pairs[r.clearance.terms[row.item].pair];
+            p.row = Some(p.row.map_or(*v, |m| m.min(*v)));
+        }
     }
 }
 

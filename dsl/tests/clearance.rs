@@ -182,14 +182,21 @@ fn a_bernstein_solve_clears_the_beam_and_a_grid_solve_goes_through_it() {
         let s = solve(&pendulum_under_a_beam(mode, 12), &settings).unwrap();
         assert!(s.succeeded(), "{mode:?}: {:?} {:?}", s.status, s.worst_rows);
         let (d, top) = (min_distance(&s, 0.01), link_top_in_beam(&s));
+        let row = s.report.clearance[0].row.expect("the rows evaluate");
         eprintln!(
-            "{mode:?}: {} rows, {} iterations, swing {:.3} s, smallest distance {d:.4} m \
-             (balls), {top:.4} m (top of the link's box, exact)",
+            "{mode:?}: {} rows, {} iterations, swing {:.3} s, smallest distance {d:.5} m \
+             (balls), {top:.5} m (top of the link's box, exact), smallest row {row:.5} m",
             s.transcription.plan.m,
             s.iterations,
             s.trajectory.duration()
         );
         out.push((mode, d, s.trajectory.duration(), s.report.worst(), top));
+        if mode == Enclosure::Bernstein {
+            // The rows hold, and bound the sampled distance from below: the plane is exact
+            // facing the beam, so what is left between them is the enclosure's (a few mm).
+            assert!(row >= 0.01 - 1e-6 && row <= d, "row {row}, distance {d}");
+            assert!(d - row < 5e-3, "row {row}, distance {d}");
+        }
     }
     let (_, db, tb, worst, top) = out[0];
     assert!(

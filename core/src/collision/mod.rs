@@ -1,7 +1,8 @@
 //! Collision geometry for clearance rows: every robot shape as a set of balls, every obstacle
-//! as a box, and distances between them generic over [`Scalar`](crate::Scalar), so one
-//! formula runs on `f64` (the verifier), on duals (gradients), on jets (a whole interval) and
-//! on the recording scalar (Hessians).
+//! as a box, and the rows between them generic over [`Scalar`](crate::Scalar), so one formula
+//! runs on duals (gradients), on jets (a whole interval) and on the recording scalar
+//! (Hessians); the verifier samples the same ball-ball distance and the exact ball-box
+//! distance in `f64`.
 //!
 //! ## Formulation
 //!
@@ -32,9 +33,11 @@
 //! `g(t) = n . p(t) - sum_i (n+_i + n-_i) e_i - R >= min` ([`ball_plane`]), with the norm row
 //! `|n+ - n-|^2 <= 1` ([`plane_norm`]) and bounds `0 <= n+, n- <= 1`, implies
 //! `d(p(t)) - R >= min` at every `t` where it holds: no smoothing, nothing lost. Conversely, a
-//! motion with clearance `min` admits such variables whenever one fixed plane separates the
-//! balls from the box over the whole interval: the only conservatism is a path that wraps
-//! around an edge or corner of the box within one interval (a shorter interval then helps).
+//! motion with clearance `min` admits such variables whenever one fixed plane has every ball
+//! on its far side, `min` clear of it, over the whole interval (the planes are per interval,
+//! so they turn from one interval to the next): the only conservatism is a path that wraps
+//! around an edge or corner of the box within one interval, or a cover whose balls no single
+//! plane separates from the box (a shorter interval helps the first).
 //! The row is linear in the ball centre, so its Taylor series in time converges as far as the
 //! kinematics' does (no feature switch inside it), and bilinear in (plane, centre): analytic,
 //! with exact gradients and Hessians. One plane (its 6 variables) is shared by every ball of
