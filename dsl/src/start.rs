@@ -3,7 +3,7 @@
 //! inverse kinematics, or a warm start), betas at 1, durations and floating components at
 //! their initial values; owned control points carry the joints' position limits; separating
 //! planes in `[0, 1]`, started from the motion of the initial guess (see
-//! [`Layout::start_planes`]).
+//! `Layout::start_planes`).
 
 use crate::ctrl::{self, CtrlDeps};
 use crate::layout::Layout;
