@@ -3,7 +3,7 @@
 //! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
 //! recomputed, and the worst violation of each family is reported with where it happens.
 
-use crate::constraints::{continuous, Continuous, Family};
+use crate::constraints::{continuous, BoxMeasure, Continuous, Family};
 use crate::interval::quantities::{quantities, Quantities};
 use crate::nlp::Transcription;
 use crate::problem::{Component, DiscreteKind, Resolved};
@@ -61,11 +61,17 @@ pub struct ClearanceReport {
     pub pair: String,
     /// Its clearance `min` (m).
     pub min: f64,
-    /// The smallest distance found (m; the lower bound of the formulation, see
-    /// [`mcmotion_core::collision`]); below `min` is a violation, below 0 a penetration.
+    /// The smallest distance found (m; between the robot's covering balls and the box, exact,
+    /// or between two robot balls, see [`mcmotion_core::collision`]); below `min` is a
+    /// violation, below 0 a penetration.
     pub distance: f64,
     /// Where (the item names the ball pair).
     pub at: Option<Where>,
+    /// The smallest of the pair's rows at the point (m; what the optimiser held above `min`:
+    /// enclosure coefficients or samples of the separating-plane or ball-ball rows), when the
+    /// point evaluates; its gap to `distance` is what the formulation gave away.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub row: Option<f64>,
 }
 
 /// The verifier's findings.
@@ -209,9 +215,11 @@ pub fn verify_trajectory(
                 min: p.min,
                 distance: f64::INFINITY,
                 at: None,
+                row: None,
             })
             .collect(),
     };
+    smallest_rows(t, x, &mut acc.pairs);
     let mut drift: Vec<DriftReport> = Vec::new();
     let mut balance: f64 = 0.0;
     let cw = r.options.cost;
@@ -274,6 +282,23 @@ pub fn verify_trajectory(
     }
 }
 
+/// Each clearance pair's smallest row at `x` (left `None` if `x` does not evaluate).
+fn smallest_rows(t: &Transcription, x: &[f64], pairs: &mut [ClearanceReport]) {
+    let r = &t.resolved;
+    if pairs.is_empty() {
+        return;
+    }
+    let Ok(e) = t.evaluate(x, false) else {
+        return;
+    };
+    for (row, v) in t.plan.rows().iter().zip(&e.g) {
+        if row.family == Family::Clearance {
+            let p = &mut pairs[r.clearance.terms[row.item].pair];
+            p.row = Some(p.row.map_or(*v, |m| m.min(*v)));
+        }
+    }
+}
+
 /// The URDF position and velocity limits at one sample.
 fn joint_limits_at(
     acc: &mut Acc,
@@ -308,7 +333,8 @@ fn continuous_at(
     names: &[String],
     at: &dyn Fn(String) -> Where,
 ) {
-    for Continuous { spec: c, value } in continuous(r, j, qty) {
+    // Against boxes the exact distance, not the planes: the proof is about the geometry.
+    for Continuous { spec: c, value } in continuous(r, j, qty, BoxMeasure::Exact) {
         let (label, scale) = match c.family {
             Family::Torque => (names[c.item].clone(), 1.0),
             Family::FrictionCone => {
