@@ -1,6 +1,7 @@
 //! Initial guess from keyframes: a static posture at every phase boundary, found by inverse
 //! kinematics, and each phase moving between its two keyframes with zero velocity at both
-//! ends (a smoothstep on the control points).
+//! ends, and zero acceleration too in phases of three or more spans (a smoothstep on the
+//! control points).
 //!
 //! A keyframe satisfies the contacts of both phases it joins (a contact made at a boundary
 //! is already at its target there), the frame and posture constraints stated at that
@@ -417,8 +418,9 @@ fn fit_controls(
 /// phase's first keyframe to its last: a smoothstep `3 g^2 - 2 g^3`, with the first three
 /// and the last three control points on the keyframes where the phase has six or more, so
 /// the phase starts and ends at rest with zero acceleration. Then the C2 junction asks
-/// nothing of the next phase and the fitted control points are these targets exactly; with
-/// an end acceleration, the junction pushed the next phase's first posture off its contacts.
+/// nothing of the next phase (the least-squares fit still moves the targets near a phase of
+/// two spans, which cannot hold three); with an end acceleration, the junction pushed
+/// `sit`'s `seated` posture 0.035 rad past a joint limit.
 fn progress(i: usize, n: usize, g: f64) -> f64 {
     let held = if n >= 6 { 3 } else { 2 };
     if i < held {
