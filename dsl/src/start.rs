@@ -12,7 +12,7 @@ use crate::problem::{
 };
 use mcmotion_core::bspline::{span_poly_centred, ClampedCubic};
 use mcmotion_core::collision::initial_plane;
-use mcmotion_core::dynamics::forward_kinematics;
+use mcmotion_core::dynamics::{forward_kinematics, Kinematics};
 use nalgebra::Vector3;
 
 /// Instants of an interval (in half-widths from its middle) where a plane's start is chosen.
@@ -165,29 +165,35 @@ impl Layout {
                     })
                     .collect();
                 for (&pair, &v) in pairs.iter().zip(planes) {
-                    let terms = r.clearance.terms.iter().filter(|t| t.pair == pair);
-                    let mut balls = Vec::new();
-                    let mut mid = Vec::new();
-                    let mut cuboid = None;
-                    for t in terms {
-                        let Obstruction::Box(b) = t.other else {
-                            continue;
-                        };
-                        cuboid = Some(b);
-                        for (i, kin) in kins.iter().enumerate() {
-                            let c = kin.point(t.body, &t.ball.center).re();
-                            balls.push((c, t.ball.radius));
-                            if PLANE_SAMPLES[i] == 0.0 {
-                                mid.push(c);
-                            }
-                        }
-                    }
-                    if let Some(b) = cuboid {
-                        let centroid = mid.iter().sum::<Vector3<f64>>() / mid.len() as f64;
-                        x[v..v + 6].copy_from_slice(&initial_plane(&balls, &[centroid], &b));
+                    if let Some(plane) = start_plane(r, pair, &kins) {
+                        x[v..v + 6].copy_from_slice(&plane);
                     }
                 }
             }
         }
     }
+}
+
+/// The start of `pair`'s plane on one interval from the kinematics at [`PLANE_SAMPLES`]
+/// (`None` unless the pair is a link against a box).
+fn start_plane(r: &Resolved, pair: usize, kins: &[Kinematics<f64>]) -> Option<[f64; 6]> {
+    let mut balls = Vec::new();
+    let mut mid = Vec::new();
+    let mut cuboid = None;
+    for t in r.clearance.terms.iter().filter(|t| t.pair == pair) {
+        let Obstruction::Box(b) = t.other else {
+            continue;
+        };
+        cuboid = Some(b);
+        for (i, kin) in kins.iter().enumerate() {
+            let c = kin.point(t.body, &t.ball.center).re();
+            balls.push((c, t.ball.radius));
+            if PLANE_SAMPLES[i] == 0.0 {
+                mid.push(c);
+            }
+        }
+    }
+    let b = cuboid?;
+    let centroid = mid.iter().sum::<Vector3<f64>>() / mid.len() as f64;
+    Some(initial_plane(&balls, &[centroid], &b))
 }
