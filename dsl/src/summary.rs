@@ -99,11 +99,18 @@ fn header(w: &mut String, t: &Transcription) {
             "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
             o.order, o.ne, o.ne, o.contact_tolerance
         ),
-        ContactRows::Knots { band } => writeln!(
-            w,
-            "Taylor order {}, contact rows at the knots (exact equalities), band {band}",
-            o.order
-        ),
+        ContactRows::Knots { band } => {
+            let left_out = match t.resolved.dependent_knots.len() {
+                0 => String::new(),
+                n => format!("; {n} left out, imposed by the others at the start"),
+            };
+            writeln!(
+                w,
+                "Taylor order {}, contact rows at the knots (within +-{:e}{left_out}), band {band}",
+                o.order,
+                crate::constraints::KNOT_SLACK,
+            )
+        }
     };
     let _ = writeln!(w, "enclosure: {}", enclosure_name(o.enclosure, o.order));
     let on = |b: bool| if b { "on" } else { "off" };
@@ -271,7 +278,8 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
                     o.ne, o.contact_tolerance
                 ),
                 ContactRows::Knots { band } => format!(
-                    "equalities at the stance's knots and ends, band +-{band}: {}",
+                    "at the stance's knots and ends within +-{:e}, band +-{band}: {}",
+                    crate::constraints::KNOT_SLACK,
                     enclosure_name(o.enclosure, o.order)
                 ),
             },

@@ -14,9 +14,10 @@ use std::collections::HashMap;
 
 const INTERVALS: usize = 3;
 
-/// The Jacobian of the contact rows selected by `keep` at a perturbed start point, and
-/// its numerical rank (singular values above 1e-9 of the largest).
-fn contact_jacobian(p: &Problem, keep: impl Fn(usize) -> bool) -> (usize, usize) {
+/// The number of contact rows selected by `keep`, the numerical rank of their Jacobian at a
+/// perturbed start point (singular values above 1e-9 of the largest), and the number of knot
+/// rows left out as dependent (`nlp::dependent`).
+fn contact_jacobian(p: &Problem, keep: impl Fn(usize) -> bool) -> (usize, usize, usize) {
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
     let x = common::perturbed(&t.start.x, 5);
     let rows: Vec<usize> = t
@@ -40,27 +41,29 @@ fn contact_jacobian(p: &Problem, keep: impl Fn(usize) -> bool) -> (usize, usize)
     let s = m.singular_values();
     let top = s.max();
     let rank = s.iter().filter(|&&v| v > 1e-9 * top).count();
-    (rows.len(), rank)
+    (rows.len(), rank, t.resolved.dependent_knots.len())
 }
 
 #[test]
 fn knot_equalities_are_independent_and_counted_per_stance() {
-    let mut p = common::biped_all_families(INTERVALS);
-    p.options.contact_rows = ContactRows::KNOTS;
-    let (rows, rank) =
+    let p = common::biped_all_families(INTERVALS);
+    let (rows, rank, dependent) =
         contact_jacobian(&p, |index| !matches!(KnotRow::of(index), KnotRow::Band(_)));
     // Two stances (a foot each) over both phases: per component the pose at the 2 * 3 + 1
-    // knots; both velocity rows are left out, `rest` holds at the start and at the end.
-    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 1));
+    // knots; both velocity rows are left out, `rest` holds at the start and at the end. The
+    // legs have no yaw joint: one foot's yaw at each knot is the other's, left out.
+    assert_eq!(dependent, 2 * INTERVALS + 1);
+    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 1) - dependent);
     assert_eq!(rank, rows, "knot rows must be independent");
 }
 
 #[test]
 fn the_papers_coefficient_equalities_are_rank_deficient() {
     let mut p = common::biped_all_families(INTERVALS);
-    assert_eq!(p.options.contact_rows, ContactRows::Coefficients);
+    assert_eq!(p.options.contact_rows, ContactRows::KNOTS, "the default");
+    p.options.contact_rows = ContactRows::Coefficients;
     p.options.contact_tolerance = 0.0;
-    let (rows, rank) = contact_jacobian(&p, |_| true);
+    let (rows, rank, _) = contact_jacobian(&p, |_| true);
     assert_eq!(rows, 2 * 6 * 3 * (2 * INTERVALS));
     assert!(rank < rows, "rank {rank} of {rows} rows");
 }
@@ -70,12 +73,11 @@ fn a_velocity_row_is_kept_where_no_rest_pins_it() {
     // Without the rest at the end, each component gains its velocity row at the stance's
     // last instant, still independent of the rest.
     let mut p = common::biped_all_families(INTERVALS);
-    p.options.contact_rows = ContactRows::KNOTS;
     p.constraints
         .retain(|c| !matches!(c, mcmotion::problem::ConstraintSpec::Rest { at } if matches!(at, mcmotion::problem::At::End(_))));
-    let (rows, rank) =
+    let (rows, rank, dependent) =
         contact_jacobian(&p, |index| !matches!(KnotRow::of(index), KnotRow::Band(_)));
-    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 2));
+    assert_eq!(rows, 2 * 6 * (2 * INTERVALS + 2) - dependent);
     assert_eq!(rank, rows);
 }
 

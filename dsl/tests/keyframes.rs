@@ -5,7 +5,7 @@
 #[path = "../../examples/common/mod.rs"]
 mod examples;
 
-use mcmotion::constraints::Family;
+use mcmotion::constraints::{Family, KnotRow, RowInfo};
 use mcmotion::interval::quantities::contact_pose_of;
 use mcmotion::nlp::{MotionNlp, Transcription};
 use mcmotion::problem::{Component, DiscreteKind, InitialGuess, Problem};
@@ -14,24 +14,31 @@ use mcmotion_core::dynamics::{center_of_mass, forward_kinematics};
 
 /// Worst violation of the program's kinematic rows (contact poses, floating contacts, frame
 /// and posture targets) at its start point: what keyframes are for.
+/// Worst violation of the contact and discrete rows at the start point; of the contact rows
+/// the poses at the knots only (the velocity rows at a stance's ends and the band measure how
+/// the guess moves between keyframes, which neither guess is built for).
 fn start_infeasibility(p: &Problem) -> f64 {
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
     let x = t.start.x.clone();
     let mut nlp = MotionNlp::new(t);
     let mut g = vec![0.0; nlp.m()];
     nlp.constraints(&x, true, &mut g).unwrap();
-    let kinematic = |f: Family| {
-        matches!(
-            f,
-            Family::ContactGeometry | Family::FloatingContact | Family::Discrete
-        )
+    let counted = |row: &RowInfo| match row.family {
+        Family::ContactGeometry | Family::FloatingContact => {
+            matches!(
+                KnotRow::of(row.index),
+                KnotRow::StartPose | KnotRow::EndPose
+            )
+        }
+        Family::Discrete => true,
+        _ => false,
     };
     nlp.t
         .plan
         .rows()
         .iter()
         .zip(&g)
-        .filter(|(row, _)| kinematic(row.family))
+        .filter(|(row, _)| counted(row))
         .map(|(row, v)| (v - row.upper).max(row.lower - v).max(0.0))
         .fold(0.0, f64::max)
 }

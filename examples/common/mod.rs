@@ -68,12 +68,9 @@ pub struct Args {
     /// `--cone`: the paper's quadratic friction cone instead of the default pyramid, writing
     /// to `out/<name>_cone/`.
     pub cone: bool,
-    /// `--knots`: contact rows at the knots with a guaranteed band (`ContactRows::KNOTS`)
-    /// instead of the paper's Taylor coefficients, writing to `out/<name>_knots/`.
-    pub knots: bool,
     /// `--coefficients`: the paper's Taylor-coefficient contact rows
-    /// (`ContactRows::Coefficients`) even where the spec states knots, writing to
-    /// `out/<name>_coef/`.
+    /// (`ContactRows::Coefficients`) instead of the default knot rows with their band,
+    /// writing to `out/<name>_coef/`.
     pub coefficients: bool,
     /// `--stall-stop`: accept a feasible point whose objective stopped moving (see
     /// `mcmotion::solve::with_stall_stop`).
@@ -122,7 +119,6 @@ pub fn args() -> Args {
             "--grid" => a.grid = true,
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
-            "--knots" => a.knots = true,
             "--coefficients" => a.coefficients = true,
             "--clear" => a.clear = true,
             "--working-set" => a.working_set = true,
@@ -151,7 +147,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --knots, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
+        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
     );
     std::process::exit(2)
 }
@@ -171,10 +167,6 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.cone {
         p.options.friction = mcmotion::problem::Friction::Cone;
         name.push_str("_cone");
-    }
-    if args.knots {
-        p.options.contact_rows = mcmotion::problem::ContactRows::KNOTS;
-        name.push_str("_knots");
     }
     if args.coefficients {
         p.options.contact_rows = mcmotion::problem::ContactRows::Coefficients;

@@ -174,8 +174,6 @@ pub fn sit() -> Problem {
         constraint rest at start of reach;
         constraint rest at end of seated;
         cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
-        // Five contacts at once: the coefficient rows' multipliers run away (README).
-        options { contact_rows: knots };
     };
     p.initial_keyframes(q0);
     p

@@ -6,14 +6,17 @@
 //! ([`ContactRows`](crate::problem::ContactRows)):
 //!
 //! - **Knots** (default): per stance and component, `X` at every knot of the stance and
-//!   `w X'` at the stance's first and last instant, exact equalities. A cubic spline over
-//!   `n` spans has `n + 3` coefficients and these are its `n + 3` complete-interpolation
-//!   conditions, so the rows are independent by construction (a contact limb's joints,
-//!   through its Jacobian, carry them). Knot values come from the interval to the right of
-//!   the knot (the stance's last knot from the interval to its left), so no knot is
-//!   constrained twice across intervals or phases. A velocity row is left out where a `rest`
-//!   constraint holds at that instant: zero joint velocities already give `X' = 0`, and the
-//!   row would duplicate them.
+//!   `w X'` at the stance's first and last instant, each within `+-KNOT_SLACK` (1e-8). A
+//!   cubic spline over `n` spans has `n + 3` coefficients and these are its `n + 3`
+//!   complete-interpolation conditions, so the rows are independent within a stance (a
+//!   contact limb's joints, through its Jacobian, carry them); across stances they need not
+//!   be (legs without a yaw joint give both soles the base's yaw), and the rows the others
+//!   impose at the start point are left out at transcription (`nlp::dependent`). Knot values
+//!   come from the interval to the right of the knot (the stance's last knot from the
+//!   interval to its left), so no knot is constrained twice across intervals or phases. A
+//!   velocity row is left out where a `rest` constraint holds at that instant: zero joint
+//!   velocities already give `X' = 0`, and the row would duplicate them. On every interval
+//!   the band's enclosure rows bound `|X(t) - X^e|` in between.
 //! - **Coefficients** (the paper's): Taylor coefficients `0..=Ne` of `X_k(t) - X^e_k` on
 //!   every interval, each row `a_i w^i` (in metres or radians) within
 //!   `+-Options::contact_tolerance`. Exact equalities (tolerance 0) are the paper's form, but
@@ -24,8 +27,8 @@
 //!   bands are active on nearly dependent rows (measured on `sit`: smallest normalised
 //!   singular value 1.5e-8), which is what slowed Ipopt's convergence.
 //!
-//! Either way the rows pin `X` at finitely many points; the verifier reports the drift in
-//! between.
+//! Coefficient rows pin `X` at finitely many points and leave the drift in between to the
+//! verifier's report; knot rows bound it by the band, and the verifier reports it too.
 
 use super::{enclosed_at_scale, enclosure_bounds, ContinuousSpec, Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
@@ -52,6 +55,15 @@ pub enum KnotRow {
 /// of the band): its curvature, `1 / (0.1 tol)`, would be 1e7 for a 1e-4 band smoothed at
 /// the other families' relative width, and it enters the Hessian of the Lagrangian.
 const BAND_MARGIN_SCALE: f64 = 100.0;
+
+/// Half-width (m or rad) of a knot row: `|X(knot) - X^e| <= KNOT_SLACK` rather than an
+/// equality. Ipopt gives a two-sided row a slack, whose barrier term keeps the row's block of
+/// the KKT matrix regular where an equality's is zero; measured (README, "Contact rows"): the
+/// test biped's weight shift in 16 iterations instead of 25, `sit` in 80 instead of 128. Ipopt
+/// relaxes the bounds of inequalities by 1e-8 anyway (`bound_relax_factor`), so a smaller
+/// value would not be tighter; it is far below `constr_viol_tol` (1e-6), the tolerance Ipopt
+/// holds an equality to.
+pub const KNOT_SLACK: f64 = 1e-8;
 
 /// Row index of the first band row (the four knot rows come first).
 const BAND: usize = 4;
@@ -163,8 +175,13 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
                             let (lo, hi) = band_rows[*e];
                             push(kind.index(), lo, hi, true);
                         }
-                        KnotRow::StartPose | KnotRow::EndPose => push(kind.index(), 0.0, 0.0, true),
-                        _ => push(kind.index(), 0.0, 0.0, false),
+                        _ if r
+                            .dependent_knots
+                            .contains(&(j, k, slot * 6 + comp, kind.index())) => {}
+                        KnotRow::StartPose | KnotRow::EndPose => {
+                            push(kind.index(), -KNOT_SLACK, KNOT_SLACK, true)
+                        }
+                        _ => push(kind.index(), -KNOT_SLACK, KNOT_SLACK, false),
                     }
                 }
             } else {

@@ -1,11 +1,13 @@
 //! The motion problem as a nonlinear program for the solver backend ([`crate::solver::Nlp`]).
 
+mod dependent;
 mod describe;
 mod eval;
 mod hessian;
 pub mod interval;
 mod plan;
 
+pub use dependent::{dependent_knot_rows, knot_key, DependentKnots, DEPENDENT};
 pub use describe::describe;
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
@@ -47,11 +49,18 @@ pub struct Transcription {
 
 impl Transcription {
     /// Lays out and structures a resolved problem.
-    pub fn new(resolved: Resolved) -> Result<Self, ProblemError> {
+    pub fn new(mut resolved: Resolved) -> Result<Self, ProblemError> {
         let layout = Layout::new(&resolved);
         let start = layout.initial(&resolved)?;
-        let plan = Plan::new(&resolved, &layout);
+        let mut plan = Plan::new(&resolved, &layout);
         check_start(&resolved, &layout, &plan, &start)?;
+        if resolved.options.contact_rows.band().is_some() && resolved.dependent_knots.is_empty() {
+            // Derivatives that fail here fail Ipopt's first call too, which reports them.
+            if let Ok(d) = dependent_knot_rows(&resolved, &layout, &plan, &start) {
+                resolved.dependent_knots = d.left_out;
+                plan = Plan::new(&resolved, &layout);
+            }
+        }
         let hessian = (resolved.options.hessian == Hessian::Exact)
             .then(|| HessianPlan::new(&resolved, &layout, &plan));
         Ok(Transcription {

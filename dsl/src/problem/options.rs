@@ -63,23 +63,29 @@ pub enum Friction {
     Pyramid,
 }
 
-/// How the contact equalities (paper Eq. 3-5) become rows.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// How the contact equalities (paper Eq. 3-5) become rows (default [`ContactRows::KNOTS`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ContactRows {
     /// The paper's form: Taylor coefficients `0..=ne` of every interval within
     /// `+-contact_tolerance` (those of neighbouring intervals are nearly dependent, and the
     /// pose between them is not bounded: the verifier reports the drift).
-    #[default]
     Coefficients,
-    /// Per stance and pose component, exact equalities on the pose at every knot of the
-    /// stance and on its velocity at the stance's first and last instant (left out where a
-    /// `rest` constraint already pins every velocity), as many as a cubic spline has
-    /// coefficients, so independent by construction; and on every interval the enclosure of
-    /// `|X(t) - X^e| <= band` (m or rad), so the drift is bounded over the whole stance.
+    /// Per stance and pose component, the pose at every knot of the stance and its velocity
+    /// at the stance's first and last instant within `+-KNOT_SLACK` (1e-8; left out where a
+    /// `rest` constraint already pins every velocity, or where the other rows impose them),
+    /// as many as a cubic spline has coefficients, so independent within a stance; and on
+    /// every interval the enclosure of `|X(t) - X^e| <= band` (m or rad), so the drift is
+    /// bounded over the whole stance.
     Knots {
         /// Half-width of the band (m or rad, > 0).
         band: f64,
     },
+}
+
+impl Default for ContactRows {
+    fn default() -> Self {
+        ContactRows::KNOTS
+    }
 }
 
 impl ContactRows {
@@ -118,7 +124,7 @@ pub const WORKING_SET_ROUNDS: usize = 10;
 pub struct Options {
     /// Order of the per-interval Taylor series (default 4; 3 to 8).
     pub order: usize,
-    /// How the contact equalities become rows (default the paper's coefficients).
+    /// How the contact equalities become rows (default knots with a 1e-3 band).
     pub contact_rows: ContactRows,
     /// With [`ContactRows::Coefficients`]: contact equalities hold on Taylor coefficients
     /// `0..=ne` (default 2).
@@ -156,7 +162,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             order: 4,
-            contact_rows: ContactRows::Coefficients,
+            contact_rows: ContactRows::KNOTS,
             ne: 2,
             contact_tolerance: 1e-4,
             enclosure: Enclosure::Bernstein,

@@ -126,6 +126,10 @@ pub enum DiscreteKind {
     FrameAt(usize, [Option<f64>; 3]),
 }
 
+/// A knot contact row: phase, interval, item (`slot * 6 + component`), row index
+/// (`constraints::KnotRow::index`).
+pub type KnotKey = (usize, usize, usize, usize);
+
 /// A validated problem: every name resolved, every number checked.
 #[derive(Clone, Debug)]
 pub struct Resolved {
@@ -159,6 +163,9 @@ pub struct Resolved {
     pub options: Options,
     /// Initial guess.
     pub initial: InitialGuess,
+    /// Knot contact rows left out because the other rows impose them (set at transcription,
+    /// `nlp::dependent_knot_rows`).
+    pub dependent_knots: std::collections::BTreeSet<KnotKey>,
 }
 
 fn unknown(what: &'static str, name: &str, names: &[&str]) -> ProblemError {
@@ -245,6 +252,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         clearance: c.clearance,
         options: p.options.clone(),
         initial: p.initial.clone(),
+        dependent_knots: Default::default(),
     })
 }
 
