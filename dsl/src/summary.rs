@@ -48,7 +48,9 @@ fn range(lo: f64, hi: f64) -> String {
 fn enclosure_name(e: Enclosure, order: usize) -> String {
     let n = count(e, order);
     match e {
-        Enclosure::Bernstein => format!("Bernstein ({n} coefficients per finite side)"),
+        Enclosure::Bernstein => {
+            format!("Bernstein ({n} coefficients; two bounds: a row each and a margin row)")
+        }
         Enclosure::Extrema => format!("extrema ({n} values)"),
         Enclosure::Grid(k) => format!("grid ({k} samples, not guaranteed)"),
     }

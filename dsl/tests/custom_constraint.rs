@@ -140,8 +140,11 @@ fn jacobian_of_custom_rows_matches_finite_differences() {
     let custom: Vec<usize> = (0..t.plan.m)
         .filter(|&r| rows[r].family == Family::Custom)
         .collect();
-    // 2 intervals x 2 constraints x 2 x (order + 1) Bernstein coefficients (both bounds finite).
-    assert_eq!(custom.len(), 2 * 2 * 2 * (t.resolved.options.order + 1));
+    // 2 intervals x: `everything` in [-100, 100], a row per Bernstein coefficient and a margin
+    // row; `right_knee` in [0, 0.15], whose margin floor (1e-3) exceeds 1e-2 of its half-width,
+    // a row per coefficient and side (`constraints::enclosed`).
+    let order = t.resolved.options.order;
+    assert_eq!(custom.len(), 2 * ((order + 2) + 2 * (order + 1)));
     assert!(custom.iter().any(|&r| rows[r].item == 0) && custom.iter().any(|&r| rows[r].item == 1));
     let n = t.layout.n;
     let mut dense = vec![vec![0.0; n]; t.plan.m];
@@ -186,7 +189,7 @@ fn every_taylor_order_evaluates_custom_constraints() {
         let custom: Vec<usize> = (0..t.plan.m)
             .filter(|&r| rows[r].family == Family::Custom)
             .collect();
-        assert_eq!(custom.len(), 2 * (order + 1), "order {order}");
+        assert_eq!(custom.len(), order + 2, "order {order}");
         assert!(custom.iter().all(|&r| e.g[r].is_finite()));
     }
 }

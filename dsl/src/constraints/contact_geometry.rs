@@ -120,7 +120,13 @@ fn rest_at(r: &Resolved, j: usize, end: bool) -> bool {
 pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
     let band = r.options.contact_rows.band();
     let (knots, tol) = (band.is_some(), band.unwrap_or(r.options.contact_tolerance));
-    let band_rows = enclosure_bounds(r.options.enclosure, r.options.order, -tol, tol);
+    let band_rows = enclosure_bounds(
+        r.options.enclosure,
+        r.options.order,
+        -tol,
+        tol,
+        BAND_MARGIN_SCALE * tol,
+    );
     let last = k + 1 == layout.spans[j];
     let mut out = Vec::new();
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
