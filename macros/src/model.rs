@@ -303,7 +303,8 @@ pub enum Friction {
 /// `contact_rows: knots [(band)] | coefficients`.
 #[derive(Clone, Debug)]
 pub enum ContactRows {
-    /// Equalities at the knots plus a band over every interval (default band if absent).
+    /// Rows at the knots (within 1e-8) plus a band over every interval (default band if
+    /// absent); the default.
     Knots(Option<Num>),
     /// The paper's Taylor-coefficient rows.
     Coefficients,
