@@ -39,6 +39,13 @@ impl Default for SolveSettings {
 /// reach 1e3, much steeper than contact rows; 1 made the UR5's Extrema solve fail), and the constraint multipliers start at zero
 /// (`constr_mult_init_max 0`) rather than at a least-squares estimate, which at an infeasible
 /// start is large and makes the first Hessians of the Lagrangian strongly indefinite.
+///
+/// MUMPS's pivot tolerance is 1e-8 (`mumps_pivtol`; Ipopt's default 1e-6): rows held at a
+/// value (the knot contact rows) give the KKT matrix near-zero diagonal entries whose pivots
+/// MUMPS otherwise delays, factorising ever larger fronts with unblocked kernels (`perf`).
+/// Measured alone, same iterations and optimum: `table_lean` 43.2 -> 29.6 s, `sit` 163.2 ->
+/// 80.2 s (README). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
+/// solve comes out inaccurate.
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
@@ -48,6 +55,7 @@ pub fn default_solver() -> IpoptSolver {
         .max_iter(500)
         .option_num("nlp_scaling_max_gradient", 3.0)
         .option_num("constr_mult_init_max", 0.0)
+        .option_num("mumps_pivtol", 1e-8)
 }
 
 /// `solver` with a stall-based acceptable stop (opt-in): a feasible point whose objective has
