@@ -33,7 +33,7 @@
 use super::{enclosed_at_scale, enclosure_bounds, ContinuousSpec, Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
 use crate::layout::Layout;
-use crate::problem::{Component, DiscreteKind, Resolved};
+use crate::problem::{Component, DiscreteKind, KnotKey, Resolved};
 use mcmotion_core::{Jet, Scalar};
 
 /// What a knot-mode contact row pins ([`RowInfo::index`] of its rows).
@@ -101,6 +101,18 @@ impl KnotRow {
             KnotRow::Band(e) => format!("band, enclosure row {e}"),
         }
     }
+}
+
+/// The key of a knot equality row (a pose or velocity row, not the band).
+pub fn knot_key(r: &Resolved, info: &RowInfo) -> Option<KnotKey> {
+    r.options.contact_rows.band()?;
+    let contact = matches!(
+        info.family,
+        Family::ContactGeometry | Family::FloatingContact
+    );
+    let k = info.interval?;
+    (contact && !matches!(KnotRow::of(info.index), KnotRow::Band(_)))
+        .then_some((info.phase, k, info.item, info.index))
 }
 
 /// Whether a `rest` constraint holds at the start (`end == false`) or end of phase `j`.
@@ -181,9 +193,6 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
                             let (lo, hi) = band_rows[*e];
                             push(kind.index(), lo, hi, true);
                         }
-                        _ if r
-                            .dependent_knots
-                            .contains(&(j, k, slot * 6 + comp, kind.index())) => {}
                         KnotRow::StartPose | KnotRow::EndPose => {
                             push(kind.index(), -KNOT_SLACK, KNOT_SLACK, true)
                         }
@@ -196,6 +205,10 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
                 }
             }
         }
+    }
+    // Knot rows the other rows impose (`nlp::dependent`) are not rows of the program.
+    if !r.dependent_knots.is_empty() {
+        out.retain(|i| knot_key(r, i).is_none_or(|key| !r.dependent_knots.contains(&key)));
     }
     out
 }

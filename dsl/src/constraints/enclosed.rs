@@ -49,10 +49,13 @@ const MARGIN_SHARE: f64 = 0.9;
 const FLOOR_SHARE: f64 = 1e-2;
 
 /// Half-width `r` of two finite bounds where the Bernstein pair is one row per coefficient and
-/// a margin row (module doc): `hi > lo` and a margin floor `SMOOTHING * scale <= 1e-2 r`.
-fn two_sided(lo: f64, hi: f64, scale: f64) -> Option<f64> {
+/// a margin row (module doc): Bernstein mode, `hi > lo` and a margin floor
+/// `SMOOTHING * scale <= 1e-2 r`.
+fn two_sided(mode: Enclosure, lo: f64, hi: f64, scale: f64) -> Option<f64> {
     let r = 0.5 * (hi - lo);
-    (lo.is_finite() && hi.is_finite() && SMOOTHING * scale <= FLOOR_SHARE * r).then_some(r)
+    let bernstein = matches!(mode, Enclosure::Bernstein);
+    (bernstein && lo.is_finite() && hi.is_finite() && SMOOTHING * scale <= FLOOR_SHARE * r)
+        .then_some(r)
 }
 
 /// The scale a quantity's margin is smoothed at: its largest finite bound, at least 1.
@@ -79,13 +82,12 @@ pub fn enclosure_bounds(
     if !lo.is_finite() && !hi.is_finite() {
         return Vec::new();
     }
+    if let Some(r) = two_sided(mode, lo, hi, scale) {
+        let mut out = vec![(-r, r); per];
+        out.push((f64::NEG_INFINITY, MARGIN_SHARE * r));
+        return out;
+    }
     match mode {
-        Enclosure::Bernstein if two_sided(lo, hi, scale).is_some() => {
-            let r = two_sided(lo, hi, scale).expect("checked");
-            let mut out = vec![(-r, r); per];
-            out.push((f64::NEG_INFINITY, MARGIN_SHARE * r));
-            out
-        }
         Enclosure::Bernstein => {
             let mut out = Vec::with_capacity(2 * per);
             if hi.is_finite() {
@@ -165,9 +167,8 @@ pub fn enclosed_at_scale<S: Scalar, const K: usize>(
     let coeffs: Vec<S> = c.value.iter().cloned().collect();
     let mut vals = Vec::with_capacity(K + 1);
     enclosure_values(mode, &coeffs, w, &mut vals);
-    let values: Vec<S> = match mode {
-        Enclosure::Bernstein if two_sided(lo, hi, scale).is_some() => {
-            let r = two_sided(lo, hi, scale).expect("checked");
+    let values: Vec<S> = match (mode, two_sided(mode, lo, hi, scale)) {
+        (_, Some(r)) => {
             let centre = 0.5 * (hi + lo);
             let mu = margin(&c.value, w, scale);
             let slope = S::from_f64(r) / (S::from_f64(r) - &mu);
@@ -175,7 +176,7 @@ pub fn enclosed_at_scale<S: Scalar, const K: usize>(
             values.push(mu);
             values
         }
-        Enclosure::Bernstein => {
+        (Enclosure::Bernstein, None) => {
             let mu = margin(&c.value, w, scale);
             let mut values = Vec::with_capacity(infos.len());
             if hi.is_finite() {
@@ -186,7 +187,7 @@ pub fn enclosed_at_scale<S: Scalar, const K: usize>(
             }
             values
         }
-        Enclosure::Extrema | Enclosure::Grid(_) => vals,
+        (Enclosure::Extrema | Enclosure::Grid(_), None) => vals,
     };
     out.extend(
         values
@@ -207,7 +208,7 @@ mod tests {
         let a: Vec<f64> = g.iter().copied().collect();
         let mut b = Vec::new();
         enclosure_values(Enclosure::Bernstein, &a, &w, &mut b);
-        let m = margin(g, &w, hi.abs().max(lo.abs()).max(1.0));
+        let m = margin(g, &w, bound_scale(lo, hi));
         (b.iter().all(|v| v + m <= hi && v - m >= lo), m)
     }
 

@@ -20,7 +20,7 @@ mod torque_limits;
 pub use clearance::{
     clearance_specs, clearances, plane_rows, plane_specs, term_distance, BoxMeasure,
 };
-pub use contact_geometry::{contact_rows, contact_specs, KnotRow, KNOT_SLACK};
+pub use contact_geometry::{contact_rows, contact_specs, knot_key, KnotRow, KNOT_SLACK};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
 pub use enclosed::{

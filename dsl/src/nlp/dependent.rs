@@ -13,7 +13,7 @@
 //! pin at one knot that the kept rows give up to second order.
 
 use super::{evaluate, Plan};
-use crate::constraints::{Family, KnotRow, RowInfo};
+use crate::constraints::{knot_key, RowInfo};
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::problem::{KnotKey, Resolved};
@@ -25,18 +25,6 @@ use std::collections::BTreeSet;
 /// is symmetric; 1.5e-6 to 1.5e-5 at later iterates); the smallest residual of any knot row
 /// on the HRP-2 examples 1.2e-2 (`sit`), 3.7e-2 (`table_lean`), above 5e-2 on the others.
 pub const DEPENDENT: f64 = 1e-3;
-
-/// The key of a knot equality row (a pose or velocity row, not the band).
-pub fn knot_key(r: &Resolved, info: &RowInfo) -> Option<KnotKey> {
-    r.options.contact_rows.band()?;
-    let contact = matches!(
-        info.family,
-        Family::ContactGeometry | Family::FloatingContact
-    );
-    let k = info.interval?;
-    (contact && !matches!(KnotRow::of(info.index), KnotRow::Band(_)))
-        .then_some((info.phase, k, info.item, info.index))
-}
 
 /// What [`dependent_knot_rows`] found.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -7,7 +7,8 @@ mod hessian;
 pub mod interval;
 mod plan;
 
-pub use dependent::{dependent_knot_rows, knot_key, DependentKnots, DEPENDENT};
+pub use crate::constraints::knot_key;
+pub use dependent::{dependent_knot_rows, DependentKnots, DEPENDENT};
 pub use describe::describe;
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
