@@ -7,8 +7,8 @@
 //! contact per phase except the first of each phase (the forces are invariant to scaling all
 //! betas, so one is fixed at 1 to remove that direction). One duration per free-duration
 //! phase. One variable per floating component per stance. Six variables (`[n+; n-]`, see
-//! [`mcmotion_core::collision::ball_plane`]) per separating plane: one per link-box clearance
-//! pair per interval of the phases it covers.
+//! [`mcmotion_core::collision::ball_plane`]) per separating plane: one per shape of a link-box
+//! clearance pair per interval of the phases it covers.
 
 use crate::problem::{Beta, Duration, Resolved};
 
@@ -41,7 +41,7 @@ pub struct Layout {
     /// `floating[stance][component]`: variable of a floating component.
     pub floating: Vec<[Option<usize>; 6]>,
     /// `planes[phase][interval][p]`: first of the 6 variables of the separating plane of the
-    /// `p`-th pair of `Clearances::plane_pairs(phase)` on that interval.
+    /// `p`-th plane of `Clearances::planes_in(phase)` on that interval.
     pub planes: Vec<Vec<Vec<usize>>>,
     /// The blocks, in order.
     pub blocks: Vec<Block>,
@@ -130,7 +130,7 @@ impl Layout {
         let start = n;
         let planes = (0..r.phases.len())
             .map(|j| {
-                let count = r.clearance.plane_pairs(j).len();
+                let count = r.clearance.planes_in(j).len();
                 (0..spans[j])
                     .map(|_| {
                         (0..count)

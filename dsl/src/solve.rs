@@ -6,6 +6,7 @@ use crate::constraints::RowInfo;
 pub use crate::nlp::describe;
 use crate::nlp::{CallbackTime, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
+use crate::separating_planes::{plane_values, PlaneValue};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
 use crate::verify::{verify_trajectory, VerifierReport};
@@ -155,6 +156,8 @@ pub struct Solution {
     pub trajectory: Trajectory,
     /// Floating contact components.
     pub floating: Vec<FloatingValue>,
+    /// The separating planes of clearance against boxes, per interval.
+    pub planes: Vec<PlaneValue>,
     /// The dense verifier's report.
     pub report: VerifierReport,
     /// The worst violated rows at the returned point (empty when all hold).
@@ -279,6 +282,7 @@ pub fn solve_transcription(
             }
         }
     }
+    let planes = plane_values(&t, &x);
     let trajectory = Trajectory::from_x(&t, &x);
     let mut report = verify_trajectory(&t, &x, &trajectory, r.options.verifier_samples);
     report.working_set = exchange;
@@ -291,6 +295,7 @@ pub fn solve_transcription(
         objective: result.objective,
         trajectory,
         floating,
+        planes,
         report,
         worst_rows: worst,
         callback_error: result.callback_error,

@@ -138,7 +138,7 @@ impl Layout {
     }
 
     /// Each separating plane at the motion that `x` encodes (its control points and
-    /// durations): the direction that [`initial_plane`] picks for the link's balls at
+    /// durations): the direction that [`initial_plane`] picks for the shape's balls at
     /// [`PLANE_SAMPLES`] of the interval, towards their centroid at its middle.
     fn start_planes(&self, r: &Resolved, x: &mut [f64]) {
         let warm = matches!(r.initial, InitialGuess::Warm(_));
@@ -148,7 +148,7 @@ impl Layout {
         let fixed: Vec<f64> = r.phases.iter().map(|p| p.duration.initial()).collect();
         let cv = ctrl::evaluate(self, &CtrlDeps::new(self), &fixed, x);
         for (j, spans) in self.planes.iter().enumerate() {
-            let pairs = r.clearance.plane_pairs(j);
+            let ids = r.clearance.planes_in(j);
             let matrices = ClampedCubic::new(self.spans[j]).centred_span_matrices();
             let h = cv.durations[j] / self.spans[j] as f64;
             for (k, planes) in spans.iter().enumerate() {
@@ -164,8 +164,8 @@ impl Layout {
                         forward_kinematics(&r.model, &q)
                     })
                     .collect();
-                for (&pair, &v) in pairs.iter().zip(planes) {
-                    if let Some(plane) = start_plane(r, pair, &kins) {
+                for (&id, &v) in ids.iter().zip(planes) {
+                    if let Some(plane) = start_plane(r, id, &kins) {
                         x[v..v + 6].copy_from_slice(&plane);
                     }
                 }
@@ -174,13 +174,13 @@ impl Layout {
     }
 }
 
-/// The start of `pair`'s plane on one interval from the kinematics at [`PLANE_SAMPLES`]
-/// (`None` unless the pair is a link against a box).
-fn start_plane(r: &Resolved, pair: usize, kins: &[Kinematics<f64>]) -> Option<[f64; 6]> {
+/// The start of plane `id` (in `Clearances::planes`) on one interval from the kinematics at
+/// [`PLANE_SAMPLES`], from its shape's balls.
+fn start_plane(r: &Resolved, id: usize, kins: &[Kinematics<f64>]) -> Option<[f64; 6]> {
     let mut balls = Vec::new();
     let mut mid = Vec::new();
     let mut cuboid = None;
-    for t in r.clearance.terms.iter().filter(|t| t.pair == pair) {
+    for t in r.clearance.terms.iter().filter(|t| t.plane == Some(id)) {
         let Obstruction::Box(b) = t.other else {
             continue;
         };

@@ -286,7 +286,9 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
                 ),
             },
             Family::Discrete => "at an instant".to_string(),
-            Family::SeparatingPlane => "|n|^2 <= 1, one per link, box and interval".to_string(),
+            Family::SeparatingPlane => {
+                "|n|^2 <= 1, one per link shape, box and interval".to_string()
+            }
             Family::FrictionCone => {
                 let model = match o.friction {
                     Friction::Cone => "quadratic cone",

@@ -468,4 +468,112 @@ fn obstacles_are_written_with_the_surfaces_for_the_viewer() {
     // Its top face's centre, the box below it.
     assert_eq!(beam.translation, [0.0, 0.0, 0.35]);
     assert_eq!(beam.extent, Some([0.3, 0.04, 0.06]));
+    // The separating planes, one per interval (link2's one URDF box), named, in the JSON.
+    assert_eq!(rec.planes.len(), 4);
+    let json = serde_json::to_value(&rec).unwrap();
+    let planes = json["planes"].as_array().unwrap();
+    assert_eq!(planes[3]["name"], "link2 / beam, shape 0");
+    assert_eq!(planes[3]["interval"], 3);
+    assert_eq!(planes[3]["phase"], "swing");
+}
+
+/// The pendulum held still with `link2` a fork round a post: two prongs (spheres of 1 cm,
+/// 8 cm apart along the joint axis, declared as two shapes) 2 cm from either side of a 2 cm
+/// box between them, clear by at least 5 mm.
+fn fork_round_a_post() -> (Problem, [f64; 3]) {
+    use mcmotion::problem::{Duration, Phase};
+    let mut p = without_avoid(pendulum_under_a_beam(Enclosure::Bernstein, 4));
+    p.constraints.retain(|c| {
+        !matches!(
+            c,
+            ConstraintSpec::Posture { .. } | ConstraintSpec::Rest { .. }
+        )
+    });
+    p.obstacles.clear();
+    p.phases.clear();
+    p.phase(Phase::new("hold", Duration::Fixed(0.5), 3, &[]));
+    let q = [0.3, 0.5];
+    common::rest_to_rest(&mut p, "hold", &["joint1", "joint2"], &q, &q);
+    let m = &p.model;
+    let f = &m.frames[m.frame_id("link2").unwrap()];
+    let kin = mcmotion::core::dynamics::forward_kinematics(m, &q);
+    let local = nalgebra::Vector3::new(0.0, 0.0, 0.1);
+    let post = kin
+        .point(f.body, &(f.placement.rot * local + f.placement.trans))
+        .re();
+    for x in [-0.04, 0.04] {
+        p.collision(CollisionShape::sphere("link2", 0.01, [x, 0.0, 0.1]));
+    }
+    p.obstacle(Obstacle::new(
+        "post",
+        [post.x, post.y, post.z],
+        [0.0; 3],
+        [0.02; 3],
+    ))
+    .constrain(avoid("link2", "post", 0.005));
+    (p, [post.x, post.y, post.z])
+}
+
+#[test]
+fn each_shape_of_a_link_has_its_own_plane_so_a_fork_clears_a_post_between_its_prongs() {
+    use mcmotion::solve::{solve, SolveSettings};
+    let (p, post) = fork_round_a_post();
+    let t = transcription(&p);
+    let c = &t.resolved.clearance;
+    assert_eq!(c.planes.len(), 2, "{:?}", c.planes);
+    assert!(t.layout.planes[0].iter().all(|k| k.len() == 2));
+    // The start planes, one per prong, already make every row hold: 2 cm against 5 mm (less
+    // the Bernstein margin's floor of 1 mm, the series being constant).
+    let start = worst_clearance_row(&t, &t.start.x);
+    assert!(start > 0.013 && start <= 0.015 + 1e-12, "{start}");
+    // One plane for both prongs could not: its rows for the two sum to -2 (h + r) < 0.
+    let prongs: Vec<(nalgebra::Vector3<f64>, f64)> = [-0.04, 0.04]
+        .map(|x| (nalgebra::Vector3::new(post[0] + x, post[1], post[2]), 0.01))
+        .to_vec();
+    let b = mcmotion::core::collision::Cuboid {
+        pose: mcmotion::core::Placement::from_xyz_rpy(post, [0.0; 3]),
+        half: [0.01; 3],
+    };
+    let one = mcmotion::core::collision::initial_plane(&prongs, &[], &b);
+    let rows: Vec<f64> = prongs
+        .iter()
+        .map(|(c, r)| {
+            mcmotion::core::collision::ball_plane(
+                &mcmotion::core::spatial::Vec3::from_f64(c),
+                *r,
+                &b,
+                &one,
+            )
+        })
+        .collect();
+    assert!(
+        rows.iter().any(|r| *r < 0.0),
+        "one plane separates both: {rows:?}"
+    );
+
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(s.succeeded(), "{:?} {:?}", s.status, s.worst_rows);
+    let pair = &s.report.clearance[0];
+    assert!((pair.distance - 0.02).abs() < 1e-6, "{pair:?}");
+    // The planes as written: two per interval, named by shape, facing their prong along the
+    // joint axis, the post on one side and the prong's ball its radius and the clearance
+    // beyond the other.
+    assert_eq!(s.planes.len(), 2 * 3);
+    let dot = |n: &[f64; 3], p: &[f64; 3]| (0..3).map(|i| n[i] * p[i]).sum::<f64>();
+    for v in &s.planes {
+        assert!(v.name.starts_with("link2 / post, shape "), "{}", v.name);
+        let x = if v.name.ends_with("shape 0") {
+            -1.0
+        } else {
+            1.0
+        };
+        assert!((v.normal[0] - x).abs() < 1e-3, "{v:?}");
+        let prong = [post[0] + 0.04 * x, post[1], post[2]];
+        assert!(dot(&v.normal, &prong) - v.offset >= 0.015 - 1e-9, "{v:?}");
+        for i in 0..8 {
+            let corner: [f64; 3] =
+                std::array::from_fn(|k| post[k] + if i >> k & 1 == 1 { 0.01 } else { -0.01 });
+            assert!(dot(&v.normal, &corner) <= v.offset + 1e-12, "{v:?}");
+        }
+    }
 }

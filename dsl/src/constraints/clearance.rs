@@ -2,8 +2,8 @@
 //! another robot ball (self-collision) is at least `min` for every t of every interval of the
 //! phases it covers. Each ball pair of [`crate::problem::Clearances`] is one quantity, enclosed
 //! like every other family (Bernstein, Extrema, Grid). Between balls it is their distance;
-//! against a box, the optimiser's quantity is the separating-plane row of the link's plane on
-//! that interval (its 6 variables are interval parameters) and the norm row `|n|^2 <= 1` of
+//! against a box, the optimiser's quantity is the separating-plane row of the plane of the
+//! ball's shape on that interval (its 6 variables are interval parameters) and the norm row `|n|^2 <= 1` of
 //! each plane is a row of the interval too ([`plane_specs`]); the verifier's is the exact
 //! distance. See [`mcmotion_core::collision`]: analytic rows, so jets, gradients and Hessians
 //! are exact.
@@ -38,7 +38,7 @@ pub enum BoxMeasure<'a, T> {
     /// The exact distance (the verifier, in `f64`).
     Exact,
     /// The separating-plane rows, with the planes of the phase's
-    /// `Clearances::plane_pairs` on this interval (the optimiser).
+    /// `Clearances::planes_in` on this interval (the optimiser).
     Planes(&'a [[T; 6]]),
 }
 
@@ -70,24 +70,25 @@ pub fn clearances<T: Scalar>(
     boxes: BoxMeasure<'_, T>,
     out: &mut Vec<Continuous<T>>,
 ) {
-    let pairs = r.clearance.plane_pairs(j);
+    let ids = r.clearance.planes_in(j);
     for s in clearance_specs(r, j) {
         let t = &r.clearance.terms[s.item];
         let plane = match boxes {
             BoxMeasure::Exact => None,
-            BoxMeasure::Planes(planes) => {
-                pairs.iter().position(|&p| p == t.pair).map(|p| &planes[p])
-            }
+            BoxMeasure::Planes(planes) => t
+                .plane
+                .and_then(|id| ids.iter().position(|&p| p == id))
+                .map(|p| &planes[p]),
         };
         out.push(s.with(term_distance(&q.kin, t, plane)));
     }
 }
 
 /// The norm rows `|n+ - n-|^2 <= 1` of the separating planes of interval `k` of phase `j`
-/// (item: the pair's index in `Resolved::clearance.pairs`).
+/// (item: the plane's index in `Resolved::clearance.planes`).
 pub fn plane_specs(r: &Resolved, j: usize, k: usize) -> Vec<RowInfo> {
     r.clearance
-        .plane_pairs(j)
+        .planes_in(j)
         .into_iter()
         .map(|item| RowInfo {
             family: Family::SeparatingPlane,

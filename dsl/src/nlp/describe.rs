@@ -37,7 +37,7 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         Family::Discrete => r.discrete[row.item].label.clone(),
         Family::Custom => r.customs[row.item].label.clone(),
         Family::Clearance => r.clearance.label(row.item),
-        Family::SeparatingPlane => r.clearance.pairs[row.item].label.clone(),
+        Family::SeparatingPlane => r.clearance.plane_label(row.item),
     };
     format!("{}: {at}, {item}", row.family.name())
 }

@@ -23,7 +23,7 @@ pub struct IntervalInput<S> {
     /// Force-distribution weight of each active contact.
     pub betas: Vec<S>,
     /// The separating planes `[n+; n-]` of the interval, in the order of
-    /// `Clearances::plane_pairs` (see `Layout::planes`).
+    /// `Clearances::planes_in` (see `Layout::planes`).
     pub planes: Vec<[S; 6]>,
 }
 

@@ -27,6 +27,7 @@ use mcmotion_report::record::Motion;
 use mcmotion_report::ReportError;
 
 use crate::problem::ProblemError;
+use crate::separating_planes::PlaneValue;
 use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
 use crate::verify::{sample, VerifierReport};
 use serde::Serialize;
@@ -71,6 +72,8 @@ pub struct MotionRecord {
     pub surfaces: Vec<SurfaceRecord>,
     /// Floating contact components.
     pub floating: Vec<FloatingValue>,
+    /// Separating planes of clearance against boxes (world frame, per interval).
+    pub planes: Vec<PlaneValue>,
     /// Verifier report.
     pub verifier: VerifierReport,
     /// Worst violated rows at the returned point.
@@ -216,6 +219,7 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
             }))
             .collect(),
         floating: sol.floating.clone(),
+        planes: sol.planes.clone(),
         verifier: sol.report.clone(),
         worst_rows: sol.worst_rows.clone(),
         samples,

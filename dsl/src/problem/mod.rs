@@ -29,8 +29,9 @@ pub use options::{
 };
 pub use phase::{Duration, Phase};
 pub use resolve::{
-    ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, Resolved,
-    ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity, Stance,
+    ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, PlaneOwner,
+    Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity,
+    Stance,
 };
 
 use mcmotion_core::{BaseKind, Model};

@@ -306,6 +306,7 @@ pub fn synthetic_record(
         contacts: Vec::new(),
         surfaces: Vec::new(),
         floating: Vec::new(),
+        planes: Vec::new(),
         verifier: mcmotion::verify::VerifierReport {
             samples_per_interval: 0,
             families: Vec::new(),

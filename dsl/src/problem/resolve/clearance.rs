@@ -1,7 +1,9 @@
 //! Clearance constraints resolved to the pairs of balls (self-collision) and of a ball and a
 //! box (environment) they are made of: one term per pair, each its own continuous quantity
-//! (see [`mcmotion_core::collision`]); a link against a box also gets one separating plane per
-//! interval, shared by its balls.
+//! (see [`mcmotion_core::collision`]); each shape of a link against a box also gets one
+//! separating plane per interval, shared by that shape's balls: a plane per shape rather than
+//! per link, since a link's shapes together need not be convex (a fork around a post has no
+//! plane between it and the post, each prong has one).
 
 use super::{invalid, unknown};
 use crate::problem::{finite, CollisionShape, Problem, ProblemError};
@@ -26,9 +28,17 @@ pub struct ClearancePair {
     pub min: f64,
     /// Phase indices it covers.
     pub phases: Vec<usize>,
-    /// A link against a box: its balls' rows use one separating plane per interval (6
-    /// variables, [`mcmotion_core::collision::ball_plane`]); `false` between two links.
-    pub plane: bool,
+}
+
+/// The separating plane of one shape of a link against a box: 6 variables on every interval
+/// of its pair's phases ([`mcmotion_core::collision::ball_plane`]), shared by the shape's balls.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlaneOwner {
+    /// Index in [`Clearances::pairs`].
+    pub pair: usize,
+    /// The shape's index among its link's covered shapes (the declared ones, else the URDF's
+    /// primitives, in order; meshes are not covered).
+    pub shape: usize,
 }
 
 /// What a robot ball must stay clear of.
@@ -54,6 +64,8 @@ pub struct ClearanceTerm {
     pub other: Obstruction,
     /// Index of `ball` in its link's cover, and of the other ball in its own (for names).
     pub balls: (usize, Option<usize>),
+    /// Against a box: the index of the plane in [`Clearances::planes`] (the ball's shape's).
+    pub plane: Option<usize>,
 }
 
 /// Every clearance constraint of a problem.
@@ -63,15 +75,23 @@ pub struct Clearances {
     pub pairs: Vec<ClearancePair>,
     /// Their ball pairs.
     pub terms: Vec<ClearanceTerm>,
+    /// The separating planes: one per shape of a link against a box.
+    pub planes: Vec<PlaneOwner>,
 }
 
 impl Clearances {
-    /// The pairs with a separating plane (a link against a box) covering phase `j`, in order:
+    /// The planes (indices in [`Clearances::planes`]) whose pair covers phase `j`, in order:
     /// the planes of every interval of that phase.
-    pub fn plane_pairs(&self, j: usize) -> Vec<usize> {
-        (0..self.pairs.len())
-            .filter(|&p| self.pairs[p].plane && self.pairs[p].phases.contains(&j))
+    pub fn planes_in(&self, j: usize) -> Vec<usize> {
+        (0..self.planes.len())
+            .filter(|&p| self.pairs[self.planes[p].pair].phases.contains(&j))
             .collect()
+    }
+
+    /// How reports name plane `p`: `l_foot / platform, shape 0`.
+    pub fn plane_label(&self, p: usize) -> String {
+        let o = &self.planes[p];
+        format!("{}, shape {}", self.pairs[o.pair].label, o.shape)
     }
 
     /// How reports name term `i`: `l_foot / platform, ball 3` or `l_shin / r_shin, balls 1-2`.
@@ -85,11 +105,34 @@ impl Clearances {
     }
 }
 
-/// A link's balls in its body's frame.
+/// A link's balls in its body's frame, and the shape each covers (index among the link's).
 #[derive(Clone, Debug)]
 pub(super) struct LinkBalls {
     body: usize,
     balls: Vec<Ball>,
+    shape: Vec<usize>,
+}
+
+impl LinkBalls {
+    fn new(body: usize) -> LinkBalls {
+        LinkBalls {
+            body,
+            balls: vec![],
+            shape: vec![],
+        }
+    }
+
+    /// Appends the balls of the link's next shape.
+    fn push_shape(&mut self, balls: Vec<Ball>) {
+        let shape = self.shapes();
+        self.shape.extend(std::iter::repeat_n(shape, balls.len()));
+        self.balls.extend(balls);
+    }
+
+    /// How many shapes have balls.
+    fn shapes(&self) -> usize {
+        self.shape.last().map_or(0, |s| s + 1)
+    }
 }
 
 /// The links that have a cover: declared shapes first (they replace the URDF's), else the
@@ -111,12 +154,8 @@ impl Shapes {
             })?;
             links
                 .entry(s.link.clone())
-                .or_insert(LinkBalls {
-                    body,
-                    balls: vec![],
-                })
-                .balls
-                .extend(balls);
+                .or_insert(LinkBalls::new(body))
+                .push_shape(balls);
         }
         let mut meshes_only = Vec::new();
         let mut urdf: BTreeMap<String, LinkBalls> = BTreeMap::new();
@@ -132,12 +171,11 @@ impl Shapes {
                 continue;
             };
             let frame = &model.frames[f];
-            let entry = urdf.entry(s.link.clone()).or_insert(LinkBalls {
-                body: frame.body,
-                balls: vec![],
-            });
+            let entry = urdf
+                .entry(s.link.clone())
+                .or_insert(LinkBalls::new(frame.body));
             if let Some(b) = cover(&s.geometry, &frame.placement.compose(&s.origin)) {
-                entry.balls.extend(b);
+                entry.push_shape(b);
             }
         }
         for (name, lb) in urdf {
@@ -283,7 +321,10 @@ impl Clearances {
         let min = clearance(&format!("avoid {label}"), min)?;
         let lb = shapes.get(p, link)?;
         let b = obstruction(p, with)?;
-        let pair = self.push_pair(label, min, phases, true);
+        let pair = self.push_pair(label, min, phases);
+        let first = self.planes.len();
+        self.planes
+            .extend((0..lb.shapes()).map(|shape| PlaneOwner { pair, shape }));
         for (i, ball) in lb.balls.iter().enumerate() {
             self.terms.push(ClearanceTerm {
                 pair,
@@ -291,6 +332,7 @@ impl Clearances {
                 ball: *ball,
                 other: Obstruction::Box(b),
                 balls: (i, None),
+                plane: Some(first + lb.shape[i]),
             });
         }
         self.capped()
@@ -338,7 +380,7 @@ impl Clearances {
                     "avoid self: `{a}` and `{b}` are on one rigid body, their distance cannot change"
                 )));
             }
-            let pair = self.push_pair(format!("{a} / {b}"), min, phases.clone(), false);
+            let pair = self.push_pair(format!("{a} / {b}"), min, phases.clone());
             for (i, ba) in la.balls.iter().enumerate() {
                 for (k, bb) in lb.balls.iter().enumerate() {
                     self.terms.push(ClearanceTerm {
@@ -347,6 +389,7 @@ impl Clearances {
                         ball: *ba,
                         other: Obstruction::Ball(lb.body, *bb),
                         balls: (i, Some(k)),
+                        plane: None,
                     });
                 }
             }
@@ -354,13 +397,8 @@ impl Clearances {
         self.capped()
     }
 
-    fn push_pair(&mut self, label: String, min: f64, phases: Vec<usize>, plane: bool) -> usize {
-        self.pairs.push(ClearancePair {
-            label,
-            min,
-            phases,
-            plane,
-        });
+    fn push_pair(&mut self, label: String, min: f64, phases: Vec<usize>) -> usize {
+        self.pairs.push(ClearancePair { label, min, phases });
         self.pairs.len() - 1
     }
 

@@ -4,7 +4,7 @@ mod clearance;
 mod constraints;
 mod contacts;
 
-pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction};
+pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction, PlaneOwner};
 
 use super::{
     finite, Beta, Component, ContactRows, InitialGuess, Options, Phase, Problem, ProblemError,
