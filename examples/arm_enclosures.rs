@@ -52,6 +52,8 @@ fn main() {
         Enclosure::Grid(1),
     ] {
         let mut p = common::arm(mode);
+        // What each mode's rows alone let through: no refinement rounds.
+        p.options.refine = 0;
         if lbfgs {
             p.options.hessian = Hessian::LimitedMemory;
         }

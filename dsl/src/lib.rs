@@ -20,6 +20,7 @@ pub mod layout;
 pub mod nlp;
 pub mod output;
 pub mod problem;
+pub mod refine;
 pub mod separating_planes;
 /// Plots and the viewer (the `mcmotion-report` crate).
 pub use mcmotion_report as report;

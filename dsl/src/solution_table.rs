@@ -52,6 +52,19 @@ impl fmt::Display for SolutionTable<'_> {
             sol.solve_time,
             sol.objective
         )?;
+        for (i, r) in sol.refinements.iter().enumerate() {
+            writeln!(
+                out,
+                "refinement {}: {} (worst verified {:.3e}) to {:?} intervals: {} after {} iterations, {:.1} s",
+                i + 1,
+                r.phases.join(", "),
+                r.worst_before,
+                r.intervals,
+                r.status,
+                r.iterations,
+                r.seconds
+            )?;
+        }
         if sol.timing.lock_wait > 0.05 {
             writeln!(
                 out,

@@ -3,9 +3,11 @@
 //! violated constraints at the last iterate.
 
 use crate::constraints::RowInfo;
+use crate::enclosure::Enclosure;
 pub use crate::nlp::describe;
 use crate::nlp::{CallbackTime, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
+use crate::refine::{phases_to_refine, refined, Refinement};
 use crate::separating_planes::{plane_values, PlaneValue};
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
@@ -130,6 +132,14 @@ impl SolveTiming {
             pct(self.ipopt),
         )
     }
+
+    /// Adds another solve's times (refinement rounds report totals).
+    pub fn add(&mut self, o: &SolveTiming) {
+        self.total += o.total;
+        self.ipopt += o.ipopt;
+        self.lock_wait += o.lock_wait;
+        self.callbacks.add(&o.callbacks);
+    }
 }
 
 /// Everything a solve produces.
@@ -158,6 +168,9 @@ pub struct Solution {
     pub floating: Vec<FloatingValue>,
     /// The separating planes of clearance against boxes, per interval.
     pub planes: Vec<PlaneValue>,
+    /// Refinement rounds after the first solve (empty when none was needed or allowed);
+    /// `iterations`, `solve_time` and `timing` are totals over every solve.
+    pub refinements: Vec<Refinement>,
     /// The dense verifier's report.
     pub report: VerifierReport,
     /// The worst violated rows at the returned point (empty when all hold).
@@ -202,10 +215,105 @@ pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<V
         .collect()
 }
 
-/// Validates, transcribes and solves `problem`, then verifies the result.
+/// Validates, transcribes and solves `problem`, then verifies the result; where the verifier
+/// finds a Taylor-enclosed bound broken after Ipopt's success, refines those phases and
+/// solves again from the same motion, up to `Options::refine` rounds ([`crate::refine`];
+/// Bernstein and Extrema enclosures, not the Grid baseline).
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, ProblemError> {
     let t = Transcription::new(problem.resolve()?)?;
-    solve_transcription(t, settings)
+    let sol = solve_transcription(t, settings)?;
+    refine_while_violated(problem, sol, settings)
+}
+
+/// The refinement rounds after the first solve `sol` of `problem`.
+fn refine_while_violated(
+    problem: &Problem,
+    mut sol: Solution,
+    settings: &SolveSettings,
+) -> Result<Solution, ProblemError> {
+    let mut current = problem.clone();
+    let mut rounds = Vec::new();
+    // The grid is the sampled baseline: what it lets through between samples is its result.
+    let guaranteed = !matches!(problem.options.enclosure, Enclosure::Grid(_));
+    while guaranteed && rounds.len() < problem.options.refine && sol.succeeded() && !sol.interrupted
+    {
+        let phases = phases_to_refine(&sol.transcription, &sol.report);
+        if phases.is_empty() {
+            break;
+        }
+        let worst_before = sol
+            .report
+            .violations
+            .iter()
+            .map(|v| v.worst)
+            .fold(0.0, f64::max);
+        let names = phases
+            .iter()
+            .map(|&j| current.phases[j].name.clone())
+            .collect();
+        let next = refined(&current, &sol.transcription, &sol.x, &phases)
+            .and_then(|p| Ok((Transcription::new(p.resolve()?)?, p)));
+        let (t, next) = match next {
+            Ok(n) => n,
+            // The refined problem is refused (past the interval caps): the solve stands, and
+            // the round says why.
+            Err(e) => {
+                rounds.push(Refinement {
+                    phases: names,
+                    intervals: current.phases.iter().map(|p| p.intervals).collect(),
+                    worst_before,
+                    status: format!("not solved: {e}"),
+                    iterations: 0,
+                    seconds: 0.0,
+                });
+                break;
+            }
+        };
+        let s = solve_transcription(t, &refine_settings(settings))?;
+        rounds.push(Refinement {
+            phases: names,
+            intervals: next.phases.iter().map(|p| p.intervals).collect(),
+            worst_before,
+            status: format!("{:?}", s.status),
+            iterations: s.iterations,
+            seconds: s.solve_time,
+        });
+        let (iterations, time, timing) = (sol.iterations, sol.solve_time, sol.timing);
+        // A refined solve that fails leaves the converged one: reported, not replaced.
+        if !(s.succeeded() || s.interrupted) {
+            sol.iterations += s.iterations;
+            sol.solve_time += s.solve_time;
+            sol.timing.add(&s.timing);
+            break;
+        }
+        sol = s;
+        sol.iterations += iterations;
+        sol.solve_time += time;
+        sol.timing.add(&timing);
+        current = next;
+    }
+    sol.refinements = rounds;
+    Ok(sol)
+}
+
+/// Ipopt options of a solve from a refined start unless `settings` sets them: a small
+/// barrier parameter and small pushes off the bounds keep Ipopt at the motion it starts from
+/// (its defaults, `mu_init 0.1` and pushes of 1e-2, would move it back to the centre).
+fn refine_settings(settings: &SolveSettings) -> SolveSettings {
+    const REFINED: [(&str, f64); 5] = [
+        ("mu_init", 1e-4),
+        ("bound_push", 1e-6),
+        ("bound_frac", 1e-6),
+        ("slack_bound_push", 1e-6),
+        ("slack_bound_frac", 1e-6),
+    ];
+    let mut s = settings.clone();
+    for (name, v) in REFINED {
+        if !settings.solver.options().iter().any(|(n, _)| n == name) {
+            s.solver = s.solver.option_num(name, v);
+        }
+    }
+    s
 }
 
 /// Solves an existing transcription.
@@ -296,6 +404,7 @@ pub fn solve_transcription(
         trajectory,
         floating,
         planes,
+        refinements: Vec::new(),
         report,
         worst_rows: worst,
         callback_error: result.callback_error,

@@ -136,7 +136,17 @@ fn header(w: &mut String, t: &Transcription) {
         "cost: {} * total duration + {} * sum_joints int tau^2 dt + {} * sum_dofs int jerk^2 dt",
         o.cost.a, o.cost.b, o.cost.c
     );
-    let _ = writeln!(w, "verifier: {} samples per interval", o.verifier_samples);
+    let grid = matches!(o.enclosure, crate::enclosure::Enclosure::Grid(_));
+    let _ = match o.refine {
+        _ if grid => writeln!(w, "verifier: {} samples per interval", o.verifier_samples),
+        0 => writeln!(w, "verifier: {} samples per interval", o.verifier_samples),
+        n => writeln!(
+            w,
+            "verifier: {} samples per interval; phases it finds violated are refined and \
+             solved again, up to {n} rounds",
+            o.verifier_samples
+        ),
+    };
 }
 
 /// Surfaces and contacts.

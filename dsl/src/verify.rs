@@ -94,6 +94,23 @@ pub struct VerifierReport {
     /// check of the others at the returned point (`None` when every row was sent).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub working_set: Option<crate::working_set::WorkingSetReport>,
+    /// Every interval where a Taylor-enclosed family (torque, friction, bounds, custom,
+    /// clearance) is violated, with its worst (what refinement acts on, [`crate::refine`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub violations: Vec<IntervalViolation>,
+}
+
+/// The worst violation of the Taylor-enclosed families on one interval.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct IntervalViolation {
+    /// Phase name.
+    pub phase: String,
+    /// Interval index in the phase.
+    pub interval: usize,
+    /// Worst relative violation (> 0) and where.
+    pub worst: f64,
+    /// Its family.
+    pub family: String,
 }
 
 impl VerifierReport {
@@ -117,6 +134,7 @@ impl VerifierReport {
 struct Acc {
     fams: Vec<FamilyReport>,
     pairs: Vec<ClearanceReport>,
+    violations: Vec<IntervalViolation>,
 }
 
 impl Acc {
@@ -128,7 +146,7 @@ impl Acc {
         hi: f64,
         scale: f64,
         at: impl FnOnce() -> Where,
-    ) {
+    ) -> f64 {
         let (rel, abs) = {
             let side = |excess: f64, bound: f64| {
                 if bound.is_finite() {
@@ -164,6 +182,25 @@ impl Acc {
             r.worst = rel;
             r.worst_abs = abs;
             r.at = Some(at());
+        }
+        rel
+    }
+
+    /// Keeps the worst violation `rel > 0` of `family` on the interval of `at`.
+    fn violated(&mut self, family: Family, rel: f64, at: Where) {
+        let last = self
+            .violations
+            .last_mut()
+            .filter(|v| v.phase == at.phase && v.interval == at.interval);
+        match last {
+            Some(v) if v.worst >= rel => {}
+            Some(v) => (v.worst, v.family) = (rel, family.name().into()),
+            None => self.violations.push(IntervalViolation {
+                phase: at.phase,
+                interval: at.interval,
+                worst: rel,
+                family: family.name().into(),
+            }),
         }
     }
 }
@@ -209,6 +246,7 @@ pub fn verify_trajectory(
     let base = r.model.base.ndof();
     let mut acc = Acc {
         fams: Vec::new(),
+        violations: Vec::new(),
         pairs: (r.clearance.pairs.iter())
             .map(|p| ClearanceReport {
                 pair: p.label.clone(),
@@ -279,6 +317,7 @@ pub fn verify_trajectory(
         cost,
         clearance: acc.pairs,
         working_set: None,
+        violations: acc.violations,
     }
 }
 
@@ -377,7 +416,10 @@ fn continuous_at(
                 pair.at = Some(at(label.clone()));
             }
         }
-        acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
+        let rel = acc.record(c.family, v, c.lower, c.upper, scale, || at(label));
+        if rel > 0.0 {
+            acc.violated(c.family, rel, at(String::new()));
+        }
     }
 }
 

@@ -242,6 +242,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             ("order", o.order),
             ("ne", o.ne),
             ("verifier_samples", o.verifier_samples),
+            ("refine", o.refine),
         ] {
             if let Some((v, _)) = v {
                 let name = Ident::new(name, Span::call_site());

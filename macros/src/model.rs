@@ -357,6 +357,8 @@ pub struct Options {
     pub contact_rows: Option<ContactRows>,
     /// Working-set solve.
     pub working_set: Option<WorkingSet>,
+    /// Refinement rounds.
+    pub refine: Option<(usize, Span)>,
 }
 
 /// A solver option value.

@@ -44,6 +44,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "friction",
     "contact_rows",
     "working_set",
+    "refine",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -673,6 +674,7 @@ fn options(input: ParseStream) -> Result<Options> {
             "ne" => o.ne = Some(count(v, "the number of contact coefficients")?),
             "contact_tolerance" => o.contact_tolerance = Some(num(v)?),
             "verifier_samples" => o.verifier_samples = Some(count(v, "the number of samples")?),
+            "refine" => o.refine = Some(count(v, "the number of refinement rounds")?),
             "position_limits" => o.position_limits = Some(boolean(v)?),
             "velocity_limits" => o.velocity_limits = Some(boolean(v)?),
             "torque_limits" => o.torque_limits = Some(boolean(v)?),

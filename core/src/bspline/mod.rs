@@ -26,6 +26,7 @@
 mod basis;
 mod derivative;
 mod junction;
+mod refine;
 mod span;
 
 #[cfg(test)]

@@ -532,3 +532,32 @@ fn velocity_ctrl_generic_over_duals() {
         assert!((dual_gradient(d, 1)[0] + p / t_end).abs() < 1e-12);
     }
 }
+
+#[test]
+fn refinement_keeps_the_curve_and_its_derivatives() {
+    let mut rng = Rng(41);
+    let duration = 1.7;
+    for &n in &SPAN_COUNTS {
+        let (coarse, fine) = (ClampedCubic::new(n), ClampedCubic::new(2 * n));
+        let ctrl = rng.ctrl(coarse.n_ctrl());
+        let refined = coarse.refined(&ctrl);
+        assert_eq!(refined.len(), fine.n_ctrl());
+        // The end points are kept (clamped), the rest moves.
+        assert_eq!((refined[0], refined[2 * n + 2]), (ctrl[0], ctrl[n + 2]));
+        for i in 0..=400 {
+            let t = duration * i as f64 / 400.0;
+            for d in 0..=3 {
+                let a = coarse.eval_deriv(&ctrl, duration, t, d);
+                let b = fine.eval_deriv(&refined, duration, t, d);
+                // Jerk is piecewise constant: compare it inside the coarse spans only.
+                if d == 3 && (t / (duration / n as f64)).fract().abs() < 1e-9 {
+                    continue;
+                }
+                assert!(
+                    (a - b).abs() <= 1e-9 * (1.0 + a.abs()),
+                    "n {n}, t {t}, derivative {d}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}

@@ -128,6 +128,16 @@ impl CallbackTime {
     pub fn total(&self) -> f64 {
         self.intervals + self.assembly + self.hessian
     }
+
+    /// Adds another solve's counts and times.
+    pub fn add(&mut self, o: &CallbackTime) {
+        self.value_evaluations += o.value_evaluations;
+        self.derivative_evaluations += o.derivative_evaluations;
+        self.hessian_evaluations += o.hessian_evaluations;
+        self.intervals += o.intervals;
+        self.hessian += o.hessian;
+        self.assembly += o.assembly;
+    }
 }
 
 /// [`Nlp`] over a [`Transcription`], caching the last evaluation.

@@ -27,6 +27,7 @@ use mcmotion_report::record::Motion;
 use mcmotion_report::ReportError;
 
 use crate::problem::ProblemError;
+use crate::refine::Refinement;
 use crate::separating_planes::PlaneValue;
 use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
 use crate::verify::{sample, VerifierReport};
@@ -74,6 +75,8 @@ pub struct MotionRecord {
     pub floating: Vec<FloatingValue>,
     /// Separating planes of clearance against boxes (world frame, per interval).
     pub planes: Vec<PlaneValue>,
+    /// Refinement rounds after the first solve (`iterations` and `solve_time` are totals).
+    pub refinements: Vec<Refinement>,
     /// Verifier report.
     pub verifier: VerifierReport,
     /// Worst violated rows at the returned point.
@@ -220,6 +223,7 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
             .collect(),
         floating: sol.floating.clone(),
         planes: sol.planes.clone(),
+        refinements: sol.refinements.clone(),
         verifier: sol.report.clone(),
         worst_rows: sol.worst_rows.clone(),
         samples,

@@ -25,7 +25,8 @@ pub use environment::Surface;
 pub(crate) use error::finite;
 pub use error::ProblemError;
 pub use options::{
-    Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, WORKING_SET_ROUNDS,
+    Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, REFINE_ROUNDS,
+    WORKING_SET_ROUNDS,
 };
 pub use phase::{Duration, Phase};
 pub use resolve::{

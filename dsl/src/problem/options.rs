@@ -156,7 +156,16 @@ pub struct Options {
     /// With the working set on: exchange rounds before a last round that sends every row
     /// (default [`WORKING_SET_ROUNDS`]; at least 1).
     pub working_set_rounds: usize,
+    /// Refinement rounds after a solve that passes Ipopt's test but not the verifier: the
+    /// phases with violations get twice their intervals and are solved again from the same
+    /// motion ([`crate::refine`]; default [`REFINE_ROUNDS`], 0 turns it off; not in Grid
+    /// mode).
+    pub refine: usize,
 }
+
+/// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
+/// so two rounds allow four times the truncation-limited interval count.
+pub const REFINE_ROUNDS: usize = 2;
 
 impl Default for Options {
     fn default() -> Self {
@@ -179,6 +188,7 @@ impl Default for Options {
             friction: Friction::Pyramid,
             working_set: WorkingSet::Off,
             working_set_rounds: WORKING_SET_ROUNDS,
+            refine: REFINE_ROUNDS,
         }
     }
 }

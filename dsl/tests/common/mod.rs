@@ -307,6 +307,7 @@ pub fn synthetic_record(
         surfaces: Vec::new(),
         floating: Vec::new(),
         planes: Vec::new(),
+        refinements: Vec::new(),
         verifier: mcmotion::verify::VerifierReport {
             samples_per_interval: 0,
             families: Vec::new(),
@@ -315,6 +316,7 @@ pub fn synthetic_record(
             cost: 0.0,
             clearance: Vec::new(),
             working_set: None,
+            violations: Vec::new(),
         },
         worst_rows: Vec::new(),
         samples,

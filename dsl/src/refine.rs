@@ -1,0 +1,125 @@
+//! Refinement: the same motion on shorter intervals, where the verifier finds a bound broken
+//! that Ipopt's rows say holds.
+//!
+//! A row encloses the order-`K` Taylor polynomial of its quantity on an interval, plus a
+//! margin for the truncation estimated from the last coefficient (`|a_K| w^K`). Where the
+//! motion is fast for its interval (a joint turning 4 rad/s on a 0.3 s interval), the terms
+//! `a_i w^i` do not decay, the estimate falls short (measured on `platform_walk`: by a factor
+//! of up to 1400), and the polynomial at an interval's ends misses the quantity by more than
+//! the margin. The dense verifier, which evaluates the motion itself, sees it. Halving every
+//! interval of such a phase divides the truncation by about `2^(K+1)`.
+//!
+//! So after a solve that passes Ipopt's test, the phases with a verified violation of a
+//! Taylor-enclosed family (torque, friction, bounds, custom, clearance; above [`VIOLATION`],
+//! relative) get twice their intervals: every span's midpoint is inserted as a knot
+//! ([`ClampedCubic::refined`]), so the start of the next solve is exactly the motion found
+//! (durations, force weights, floating components the same; each separating plane shared by
+//! the two halves of its interval), and Ipopt solves again from there. At most
+//! `Options::refine` rounds; every round is reported (`Solution::refinements`). A refined
+//! solve that fails leaves the converged one, its round reported. Bernstein and Extrema
+//! enclosures only: the Grid baseline promises nothing between its samples, and what it lets
+//! through there is what it is compared for.
+
+use crate::ctrl::{self, CtrlDeps};
+use crate::layout::Layout;
+use crate::nlp::Transcription;
+use crate::problem::{Problem, ProblemError};
+use crate::verify::VerifierReport;
+use mcmotion_core::bspline::ClampedCubic;
+use serde::Serialize;
+
+/// A verified violation above this (relative, as the verifier reports it) marks its phase
+/// for refinement: what Ipopt's own feasibility tolerance can leave is far below it.
+pub const VIOLATION: f64 = 1e-6;
+
+/// One refinement round: what was refined and how the solve from there went.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Refinement {
+    /// The phases whose intervals were doubled.
+    pub phases: Vec<String>,
+    /// Intervals of every phase after it.
+    pub intervals: Vec<usize>,
+    /// The worst verified violation that called for it (relative).
+    pub worst_before: f64,
+    /// Ipopt's status of the solve from the refined start.
+    pub status: String,
+    /// Its iterations.
+    pub iterations: usize,
+    /// Its wall time (s).
+    pub seconds: f64,
+}
+
+/// The phases (indices) with a verified violation of a Taylor-enclosed family, in order.
+pub fn phases_to_refine(t: &Transcription, report: &VerifierReport) -> Vec<usize> {
+    let mut out: Vec<usize> = report
+        .violations
+        .iter()
+        .filter(|v| v.worst > VIOLATION)
+        .filter_map(|v| t.resolved.phases.iter().position(|p| p.name == v.phase))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// `problem` with the intervals of `phases` doubled, starting from the motion that `x`
+/// encodes in `t` (the transcription of `problem`), exactly.
+pub fn refined(
+    problem: &Problem,
+    t: &Transcription,
+    x: &[f64],
+    phases: &[usize],
+) -> Result<Problem, ProblemError> {
+    let mut p = problem.clone();
+    for &j in phases {
+        p.phases[j].intervals *= 2;
+    }
+    let fine = Layout::new(&p.resolve()?);
+    let coarse = &t.layout;
+    let fixed: Vec<f64> = t
+        .resolved
+        .phases
+        .iter()
+        .map(|p| p.duration.initial())
+        .collect();
+    let cv = ctrl::evaluate(coarse, &CtrlDeps::new(coarse), &fixed, x);
+    let mut y = vec![0.0; fine.n];
+    for j in 0..coarse.spans.len() {
+        let split = phases.contains(&j);
+        for d in 0..coarse.nv {
+            let old = &cv.value[d][j];
+            let new = match split {
+                true => ClampedCubic::new(coarse.spans[j]).refined(old),
+                false => old.clone(),
+            };
+            for (i, v) in new.iter().enumerate() {
+                if let Some(var) = fine.ctrl_var(j, d, i) {
+                    y[var] = *v;
+                }
+            }
+        }
+        for (b, c) in fine.beta[j].iter().zip(&coarse.beta[j]) {
+            if let (Some(b), Some(c)) = (b, c) {
+                y[*b] = x[*c];
+            }
+        }
+        if let (Some(f), Some(c)) = (fine.duration[j], coarse.duration[j]) {
+            y[f] = x[c];
+        }
+        for (k, planes) in fine.planes[j].iter().enumerate() {
+            let from = &coarse.planes[j][if split { k / 2 } else { k }];
+            for (f, c) in planes.iter().zip(from) {
+                y[*f..*f + 6].copy_from_slice(&x[*c..*c + 6]);
+            }
+        }
+    }
+    for (f, c) in fine.floating.iter().zip(&coarse.floating) {
+        for (f, c) in f.iter().zip(c) {
+            if let (Some(f), Some(c)) = (f, c) {
+                y[*f] = x[*c];
+            }
+        }
+    }
+    p.warm_start(y);
+    Ok(p)
+}

@@ -1,0 +1,120 @@
+//! Refinement (`Options::refine`): the intervals of the phases where the verifier finds a
+//! bound broken after Ipopt's success are halved by knot insertion, which keeps the motion
+//! exactly, and the problem is solved again from it.
+
+mod common;
+
+use common::{biped_all_families, pendulum_under_a_beam};
+use mcmotion::enclosure::Enclosure;
+use mcmotion::nlp::Transcription;
+use mcmotion::refine::{phases_to_refine, refined};
+use mcmotion::solve::{solve, SolveSettings};
+use mcmotion::trajectory::Trajectory;
+
+/// Largest difference of q, q', q'' between the motions of `(t, x)` and `(u, y)` over 600
+/// instants.
+fn motion_gap(t: &Transcription, x: &[f64], u: &Transcription, y: &[f64]) -> f64 {
+    let (a, b) = (Trajectory::from_x(t, x), Trajectory::from_x(u, y));
+    assert!((a.duration() - b.duration()).abs() < 1e-15);
+    let mut gap = 0.0f64;
+    for i in 0..=600 {
+        let time = a.duration() * i as f64 / 600.0;
+        let (s, r) = (a.state(time), b.state(time));
+        for (v, w) in [(&s.q, &r.q), (&s.qd, &r.qd), (&s.qdd, &r.qdd)] {
+            for (v, w) in v.iter().zip(w.iter()) {
+                gap = gap.max((v - w).abs() / (1.0 + v.abs()));
+            }
+        }
+    }
+    gap
+}
+
+#[test]
+fn refining_keeps_the_motion_exactly() {
+    // Two phases joined C2 (the second's first control points computed), a floating
+    // component, free durations and force weights.
+    let p = biped_all_families(2);
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let x = common::perturbed(&t.start.x, 7);
+    for phases in [vec![0], vec![1], vec![0, 1]] {
+        let q = refined(&p, &t, &x, &phases).unwrap();
+        for (j, ph) in q.phases.iter().enumerate() {
+            let k = if phases.contains(&j) { 4 } else { 2 };
+            assert_eq!(ph.intervals, k, "{phases:?}");
+        }
+        let u = Transcription::new(q.resolve().unwrap()).unwrap();
+        let y = &u.start.x;
+        assert_eq!(y.len(), u.layout.n);
+        let gap = motion_gap(&t, &x, &u, y);
+        assert!(gap < 1e-9, "{phases:?}: {gap}");
+        // Durations, force weights and the floating component carried over.
+        let at = |l: &mcmotion::layout::Layout, v: &[f64]| -> Vec<f64> {
+            (l.duration.iter().flatten())
+                .chain(l.beta.iter().flatten().flatten())
+                .chain(l.floating.iter().flatten().flatten())
+                .map(|&i| v[i])
+                .collect()
+        };
+        assert_eq!(at(&t.layout, &x), at(&u.layout, y));
+    }
+}
+
+#[test]
+fn each_half_of_a_refined_interval_starts_with_its_separating_plane() {
+    let p = pendulum_under_a_beam(Enclosure::Bernstein, 4);
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let x = &t.start.x;
+    let q = refined(&p, &t, x, &[0]).unwrap();
+    let u = Transcription::new(q.resolve().unwrap()).unwrap();
+    assert_eq!(u.layout.planes[0].len(), 8);
+    for (k, planes) in u.layout.planes[0].iter().enumerate() {
+        let (v, w) = (planes[0], t.layout.planes[0][k / 2][0]);
+        assert_eq!(u.start.x[v..v + 6], x[w..w + 6], "interval {k}");
+    }
+    assert!(motion_gap(&t, x, &u, &u.start.x) < 1e-9);
+}
+
+#[test]
+fn a_solve_that_passes_ipopt_but_not_the_verifier_is_refined_until_it_holds() {
+    // Extrema rows of order 3 on 2 intervals: the link's swing under the beam is a series
+    // whose truncation the rows do not cover; the verifier finds it 7.6 mm inside the
+    // clearance.
+    let mut p = pendulum_under_a_beam(Enclosure::Extrema, 2);
+    p.options.order = 3;
+    p.options.refine = 0;
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(s.succeeded() && s.refinements.is_empty());
+    let coarse = s.report.clearance[0].distance;
+    assert!(coarse < 0.005, "{coarse}");
+    assert_eq!(phases_to_refine(&s.transcription, &s.report), vec![0]);
+    assert!(s.report.violations.iter().all(|v| v.family == "clearance"));
+
+    // Two rounds (the default): 4 intervals, then 8; each from the motion before it.
+    p.options.refine = 2;
+    let r = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(r.succeeded(), "{:?}", r.status);
+    let rounds: Vec<_> = r.refinements.iter().map(|x| x.intervals.clone()).collect();
+    assert_eq!(rounds, vec![vec![4], vec![8]]);
+    assert!(r.refinements.iter().all(|x| x.phases == ["swing"]));
+    assert_eq!(r.transcription.layout.spans, vec![8]);
+    let total: usize = s.iterations + r.refinements.iter().map(|x| x.iterations).sum::<usize>();
+    assert_eq!(r.iterations, total);
+    // Each round starts from what the verifier found of the one before.
+    assert!((r.refinements[0].worst_before - s.report.worst()).abs() < 1e-12);
+    assert!(r.refinements[1].worst_before < 0.1 * r.refinements[0].worst_before);
+    // Now it holds: the link clears the beam by the clearance.
+    assert!(r.report.violations.is_empty(), "{:?}", r.report.violations);
+    let fine = r.report.clearance[0].distance;
+    assert!(fine >= 0.01, "{coarse} -> {fine}");
+}
+
+#[test]
+fn the_grid_baseline_is_not_refined() {
+    // Grid(5) on 4 intervals lets the link through the beam between its samples.
+    let p = pendulum_under_a_beam(Enclosure::Grid(5), 4);
+    assert_eq!(p.options.refine, mcmotion::problem::REFINE_ROUNDS);
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(s.succeeded());
+    assert!(s.report.clearance[0].distance < -0.01);
+    assert!(!s.report.violations.is_empty() && s.refinements.is_empty());
+}
