@@ -307,13 +307,10 @@ fn refine_settings(settings: &SolveSettings) -> SolveSettings {
         ("slack_bound_push", 1e-6),
         ("slack_bound_frac", 1e-6),
     ];
-    let mut s = settings.clone();
-    for (name, v) in REFINED {
-        if !settings.solver.options().iter().any(|(n, _)| n == name) {
-            s.solver = s.solver.option_num(name, v);
-        }
+    SolveSettings {
+        solver: settings.solver.clone().with_defaults(&REFINED),
+        ..settings.clone()
     }
-    s
 }
 
 /// Solves an existing transcription.

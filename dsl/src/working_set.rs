@@ -325,12 +325,7 @@ pub(crate) fn solve(
             _ => None,
         })
         .unwrap_or(3000);
-    let mut warm_solver = solver.clone();
-    for (name, v) in WARM_OPTIONS {
-        if !solver.options().iter().any(|(n, _)| n == name) {
-            warm_solver = warm_solver.option_num(name, v);
-        }
-    }
+    let warm_solver = solver.clone().with_defaults(&WARM_OPTIONS);
     let mut x = x_start;
     // Multipliers over the full rows (zero outside the set), bound multipliers.
     let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;

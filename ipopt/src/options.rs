@@ -106,6 +106,16 @@ impl IpoptSolver {
         self.option(name, OptionValue::Num(value))
     }
 
+    /// Sets each numeric option of `defaults` that is not set yet (the caller's choice wins).
+    pub fn with_defaults(mut self, defaults: &[(&str, f64)]) -> Self {
+        for &(name, value) in defaults {
+            if !self.options.iter().any(|(n, _)| n == name) {
+                self = self.option_num(name, value);
+            }
+        }
+        self
+    }
+
     /// Sets an option of any type.
     pub fn option(mut self, name: &str, value: OptionValue) -> Self {
         match self.options.iter_mut().find(|(n, _)| n == name) {
