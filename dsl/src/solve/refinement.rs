@@ -1,0 +1,97 @@
+//! The refinement rounds of [`super::solve`]: while the verifier finds a Taylor-enclosed
+//! bound broken after Ipopt's success, the failing phases are refined ([`crate::refine`])
+//! and solved again from the same motion.
+
+use super::{solve_transcription, Solution, SolveSettings};
+use crate::enclosure::Enclosure;
+use crate::nlp::Transcription;
+use crate::problem::{Problem, ProblemError};
+use crate::refine::{phases_to_refine, refined, Refinement};
+
+/// The refinement rounds after the first solve `sol` of `problem`.
+pub(super) fn refine_while_violated(
+    problem: &Problem,
+    mut sol: Solution,
+    settings: &SolveSettings,
+) -> Result<Solution, ProblemError> {
+    let mut current = problem.clone();
+    let mut rounds = Vec::new();
+    // The grid is the sampled baseline: what it lets through between samples is its result.
+    let guaranteed = !matches!(problem.options.enclosure, Enclosure::Grid(_));
+    while guaranteed && rounds.len() < problem.options.refine && sol.succeeded() && !sol.interrupted
+    {
+        let phases = phases_to_refine(&sol.transcription, &sol.report);
+        if phases.is_empty() {
+            break;
+        }
+        let worst_before = sol
+            .report
+            .violations
+            .iter()
+            .map(|v| v.worst)
+            .fold(0.0, f64::max);
+        let names = phases
+            .iter()
+            .map(|&j| current.phases[j].name.clone())
+            .collect();
+        let next = refined(&current, &sol.transcription, &sol.x, &phases)
+            .and_then(|p| Ok((Transcription::new(p.resolve()?)?, p)));
+        let (t, next) = match next {
+            Ok(n) => n,
+            // The refined problem is refused (past the interval caps): the solve stands, and
+            // the round says why.
+            Err(e) => {
+                rounds.push(Refinement {
+                    phases: names,
+                    intervals: current.phases.iter().map(|p| p.intervals).collect(),
+                    worst_before,
+                    status: format!("not solved: {e}"),
+                    iterations: 0,
+                    seconds: 0.0,
+                });
+                break;
+            }
+        };
+        let s = solve_transcription(t, &refine_settings(settings))?;
+        rounds.push(Refinement {
+            phases: names,
+            intervals: next.phases.iter().map(|p| p.intervals).collect(),
+            worst_before,
+            status: format!("{:?}", s.status),
+            iterations: s.iterations,
+            seconds: s.solve_time,
+        });
+        let (iterations, time, timing) = (sol.iterations, sol.solve_time, sol.timing);
+        // A refined solve that fails leaves the converged one: reported, not replaced.
+        if !(s.succeeded() || s.interrupted) {
+            sol.iterations += s.iterations;
+            sol.solve_time += s.solve_time;
+            sol.timing.add(&s.timing);
+            break;
+        }
+        sol = s;
+        sol.iterations += iterations;
+        sol.solve_time += time;
+        sol.timing.add(&timing);
+        current = next;
+    }
+    sol.refinements = rounds;
+    Ok(sol)
+}
+
+/// Ipopt options of a solve from a refined start unless `settings` sets them: a small
+/// barrier parameter and small pushes off the bounds keep Ipopt at the motion it starts from
+/// (its defaults, `mu_init 0.1` and pushes of 1e-2, would move it back to the centre).
+fn refine_settings(settings: &SolveSettings) -> SolveSettings {
+    const REFINED: [(&str, f64); 5] = [
+        ("mu_init", 1e-4),
+        ("bound_push", 1e-6),
+        ("bound_frac", 1e-6),
+        ("slack_bound_push", 1e-6),
+        ("slack_bound_frac", 1e-6),
+    ];
+    SolveSettings {
+        solver: settings.solver.clone().with_defaults(&REFINED),
+        ..settings.clone()
+    }
+}
