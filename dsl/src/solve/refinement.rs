@@ -34,12 +34,14 @@ pub(super) fn refine_while_violated(
             .iter()
             .map(|&j| current.phases[j].name.clone())
             .collect();
-        let next = refined(&current, &sol.transcription, &sol.x, &phases)
-            .and_then(|p| Ok((Transcription::new(p.resolve()?)?, p)));
-        let (t, next) = match next {
+        let next = refined(&current, &sol.transcription, &sol.x, &phases).and_then(|p| {
+            let t = Transcription::new(p.resolve()?)?;
+            Ok((solve_transcription(t, &refine_settings(settings))?, p))
+        });
+        let (s, next) = match next {
             Ok(n) => n,
-            // The refined problem is refused (past the interval caps): the solve stands, and
-            // the round says why.
+            // The refined problem is refused (past the interval caps) or its solve could not
+            // run: the converged solve stands, and the round says why.
             Err(e) => {
                 rounds.push(Refinement {
                     phases: names,
@@ -52,7 +54,6 @@ pub(super) fn refine_while_violated(
                 break;
             }
         };
-        let s = solve_transcription(t, &refine_settings(settings))?;
         rounds.push(Refinement {
             phases: names,
             intervals: next.phases.iter().map(|p| p.intervals).collect(),
