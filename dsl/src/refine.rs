@@ -20,7 +20,7 @@
 //! enclosures only: the Grid baseline promises nothing between its samples, and what it lets
 //! through there is what it is compared for.
 
-use crate::ctrl::{self, CtrlDeps};
+use crate::ctrl;
 use crate::layout::Layout;
 use crate::nlp::Transcription;
 use crate::problem::{Problem, ProblemError};
@@ -76,13 +76,7 @@ pub fn refined(
     }
     let fine = Layout::new(&p.resolve()?);
     let coarse = &t.layout;
-    let fixed: Vec<f64> = t
-        .resolved
-        .phases
-        .iter()
-        .map(|p| p.duration.initial())
-        .collect();
-    let cv = ctrl::evaluate(coarse, &CtrlDeps::new(coarse), &fixed, x);
+    let cv = ctrl::evaluate(coarse, &t.plan.ctrl_deps, &t.plan.fixed_durations, x);
     let mut y = vec![0.0; fine.n];
     for j in 0..coarse.spans.len() {
         let split = phases.contains(&j);

@@ -3,7 +3,6 @@
 //! on the side `normal . x <= offset`, the shape's balls at least `min` beyond it).
 
 use crate::nlp::Transcription;
-use crate::problem::Obstruction;
 use serde::Serialize;
 
 /// One separating plane on one interval, as optimised.
@@ -34,17 +33,7 @@ pub fn plane_values(t: &Transcription, x: &[f64]) -> Vec<PlaneValue> {
         let ids = c.planes_in(j);
         for (k, starts) in spans.iter().enumerate() {
             for (&id, &v) in ids.iter().zip(starts) {
-                let Some(b) = c
-                    .terms
-                    .iter()
-                    .filter(|tm| tm.plane == Some(id))
-                    .find_map(|tm| match tm.other {
-                        Obstruction::Box(b) => Some(b),
-                        Obstruction::Ball(..) => None,
-                    })
-                else {
-                    continue;
-                };
+                let b = &c.planes[id].cuboid;
                 let p = &x[v..v + 6];
                 let n = nalgebra::Vector3::from_fn(|i, _| p[i] - p[i + 3]);
                 let norm = n.norm();

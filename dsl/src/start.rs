@@ -7,9 +7,7 @@
 
 use crate::ctrl::{self, CtrlDeps};
 use crate::layout::Layout;
-use crate::problem::{
-    Beta, Component, Duration, InitialGuess, Obstruction, ProblemError, Resolved,
-};
+use crate::problem::{Beta, Component, Duration, InitialGuess, ProblemError, Resolved};
 use mcmotion_core::bspline::{span_poly_centred, ClampedCubic};
 use mcmotion_core::collision::initial_plane;
 use mcmotion_core::dynamics::{forward_kinematics, Kinematics};
@@ -179,12 +177,7 @@ impl Layout {
 fn start_plane(r: &Resolved, id: usize, kins: &[Kinematics<f64>]) -> Option<[f64; 6]> {
     let mut balls = Vec::new();
     let mut mid = Vec::new();
-    let mut cuboid = None;
     for t in r.clearance.terms.iter().filter(|t| t.plane == Some(id)) {
-        let Obstruction::Box(b) = t.other else {
-            continue;
-        };
-        cuboid = Some(b);
         for (i, kin) in kins.iter().enumerate() {
             let c = kin.point(t.body, &t.ball.center).re();
             balls.push((c, t.ball.radius));
@@ -193,7 +186,13 @@ fn start_plane(r: &Resolved, id: usize, kins: &[Kinematics<f64>]) -> Option<[f64
             }
         }
     }
-    let b = cuboid?;
+    if mid.is_empty() {
+        return None;
+    }
     let centroid = mid.iter().sum::<Vector3<f64>>() / mid.len() as f64;
-    Some(initial_plane(&balls, &[centroid], &b))
+    Some(initial_plane(
+        &balls,
+        &[centroid],
+        &r.clearance.planes[id].cuboid,
+    ))
 }

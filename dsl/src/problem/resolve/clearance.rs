@@ -39,6 +39,8 @@ pub struct PlaneOwner {
     /// The shape's index among its link's covered shapes (the declared ones, else the URDF's
     /// primitives, in order; meshes are not covered).
     pub shape: usize,
+    /// The box it separates the shape from.
+    pub cuboid: Cuboid,
 }
 
 /// What a robot ball must stay clear of.
@@ -323,8 +325,11 @@ impl Clearances {
         let b = obstruction(p, with)?;
         let pair = self.push_pair(label, min, phases);
         let first = self.planes.len();
-        self.planes
-            .extend((0..lb.shapes()).map(|shape| PlaneOwner { pair, shape }));
+        self.planes.extend((0..lb.shapes()).map(|shape| PlaneOwner {
+            pair,
+            shape,
+            cuboid: b,
+        }));
         for (i, ball) in lb.balls.iter().enumerate() {
             self.terms.push(ClearanceTerm {
                 pair,
