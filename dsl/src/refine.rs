@@ -20,13 +20,15 @@
 //! enclosures only: the Grid baseline promises nothing between its samples, and what it lets
 //! through there is what it is compared for.
 
+use crate::constraints::{Family, RowInfo};
 use crate::ctrl;
 use crate::layout::Layout;
-use crate::nlp::Transcription;
+use crate::nlp::{Duals, Transcription};
 use crate::problem::{Problem, ProblemError};
 use crate::verify::VerifierReport;
 use mcmotion_core::bspline::ClampedCubic;
 use serde::Serialize;
+use std::collections::HashMap;
 
 /// A verified violation above this (relative, as the verifier reports it) marks its phase
 /// for refinement: what Ipopt's own feasibility tolerance can leave is far below it.
@@ -92,28 +94,101 @@ pub fn refined(
                 }
             }
         }
+    }
+    for (f, c) in copied_vars(coarse, &fine, phases).iter().enumerate() {
+        if let Some(c) = c {
+            y[f] = x[*c];
+        }
+    }
+    p.warm_start(y);
+    Ok(p)
+}
+
+/// For each variable of `fine` that is one of `coarse`'s carried over: force weights,
+/// durations, separating planes (each shared by its interval's halves), floating components,
+/// and the control points of the phases not refined.
+fn copied_vars(coarse: &Layout, fine: &Layout, phases: &[usize]) -> Vec<Option<usize>> {
+    let mut from = vec![None; fine.n];
+    for j in 0..coarse.spans.len() {
+        let split = phases.contains(&j);
+        for d in (0..coarse.nv).filter(|_| !split) {
+            for i in 0..coarse.n_ctrl(j) {
+                if let (Some(f), Some(c)) = (fine.ctrl_var(j, d, i), coarse.ctrl_var(j, d, i)) {
+                    from[f] = Some(c);
+                }
+            }
+        }
         for (b, c) in fine.beta[j].iter().zip(&coarse.beta[j]) {
             if let (Some(b), Some(c)) = (b, c) {
-                y[*b] = x[*c];
+                from[*b] = Some(*c);
             }
         }
         if let (Some(f), Some(c)) = (fine.duration[j], coarse.duration[j]) {
-            y[f] = x[c];
+            from[f] = Some(c);
         }
         for (k, planes) in fine.planes[j].iter().enumerate() {
-            let from = &coarse.planes[j][if split { k / 2 } else { k }];
-            for (f, c) in planes.iter().zip(from) {
-                y[*f..*f + 6].copy_from_slice(&x[*c..*c + 6]);
+            let parent = &coarse.planes[j][if split { k / 2 } else { k }];
+            for (f, c) in planes.iter().zip(parent) {
+                for o in 0..6 {
+                    from[f + o] = Some(c + o);
+                }
             }
         }
     }
     for (f, c) in fine.floating.iter().zip(&coarse.floating) {
         for (f, c) in f.iter().zip(c) {
             if let (Some(f), Some(c)) = (f, c) {
-                y[*f] = x[*c];
+                from[*f] = Some(*c);
             }
         }
     }
-    p.warm_start(y);
-    Ok(p)
+    from
+}
+
+/// Starting multipliers for `fine`, the refinement of `coarse` on `phases`, from `coarse`'s
+/// multipliers `duals`. A row of a refined phase's interval takes its parent's multiplier
+/// (same family, item and index on the interval it halves), shared equally among the rows
+/// that take it, so the pair pulls on the motion as the parent did; a row of another phase
+/// takes its own. Bound multipliers follow [`copied_vars`]; rows and variables with no
+/// parent (the refined phases' control points and their rows) start at zero.
+pub fn refined_duals(
+    coarse: &Transcription,
+    duals: &Duals,
+    fine: &Transcription,
+    phases: &[usize],
+) -> Duals {
+    type Key = (Family, usize, Option<usize>, usize, usize);
+    let key = |r: &RowInfo, interval: Option<usize>| (r.family, r.phase, interval, r.item, r.index);
+    let parents: HashMap<Key, usize> = coarse
+        .plan
+        .rows()
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (key(r, r.interval), i))
+        .collect();
+    let parent: Vec<Option<usize>> = fine
+        .plan
+        .rows()
+        .iter()
+        .map(|r| match (phases.contains(&r.phase), r.interval) {
+            (false, k) => parents.get(&key(r, k)).copied(),
+            (true, Some(k)) => parents.get(&key(r, Some(k / 2))).copied(),
+            (true, None) => None,
+        })
+        .collect();
+    let mut shares = vec![0usize; duals.g.len()];
+    for p in parent.iter().flatten() {
+        shares[*p] += 1;
+    }
+    let g = parent
+        .iter()
+        .map(|p| p.map_or(0.0, |p| duals.g[p] / shares[p] as f64))
+        .collect();
+    let from = copied_vars(&coarse.layout, &fine.layout, phases);
+    let bound = |v: &[f64]| from.iter().map(|c| c.map_or(0.0, |c| v[c])).collect();
+    Duals {
+        g,
+        x_l: bound(&duals.x_l),
+        x_u: bound(&duals.x_u),
+    }
 }

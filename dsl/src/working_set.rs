@@ -328,7 +328,12 @@ pub(crate) fn solve(
     let warm_solver = solver.clone().with_defaults(&WARM_OPTIONS);
     let mut x = x_start;
     // Multipliers over the full rows (zero outside the set), bound multipliers.
-    let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+    // The caller's starting multipliers (a refined solve's) seed the first round.
+    let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = nlp
+        .warm
+        .take()
+        .filter(|d| d.g.len() == m && d.x_l.len() == nlp.n() && d.x_u.len() == nlp.n())
+        .map(|d| (d.g, d.x_l, d.x_u));
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut lock_wait = Duration::ZERO;

@@ -7,7 +7,7 @@ mod common;
 use common::{biped_all_families, pendulum_under_a_beam};
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
-use mcmotion::refine::{phases_to_refine, refined};
+use mcmotion::refine::{self, phases_to_refine, refined};
 use mcmotion::solve::{solve, SolveSettings};
 use mcmotion::trajectory::Trajectory;
 
@@ -117,4 +117,71 @@ fn the_grid_baseline_is_not_refined() {
     assert!(s.succeeded());
     assert!(s.report.clearance[0].distance < -0.01);
     assert!(!s.report.violations.is_empty() && s.refinements.is_empty());
+}
+
+/// Deterministic multipliers of every row and bound of `t`, none zero.
+fn some_duals(t: &Transcription) -> mcmotion::nlp::Duals {
+    let n = t.layout.n;
+    let wave = |k: usize, s: f64| {
+        (0..k)
+            .map(|i| s * (1.0 + (i as f64 * 0.37).sin().abs()))
+            .collect()
+    };
+    mcmotion::nlp::Duals {
+        g: wave(t.plan.m, -2.0),
+        x_l: wave(n, 0.5),
+        x_u: wave(n, 0.25),
+    }
+}
+
+#[test]
+fn multipliers_carry_over_to_the_refined_problem() {
+    let p = biped_all_families(2);
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let d = some_duals(&t);
+    // Nothing refined: every row and bound finds itself.
+    let same = refine::refined_duals(&t, &d, &t, &[]);
+    assert_eq!(same, d);
+
+    let q = refined(&p, &t, &t.start.x, &[0]).unwrap();
+    let u = Transcription::new(q.resolve().unwrap()).unwrap();
+    let e = refine::refined_duals(&t, &d, &u, &[0]);
+    assert_eq!((e.g.len(), e.x_l.len()), (u.plan.m, u.layout.n));
+    // Phase 1's rows keep their own multipliers; a row of phase 0's intervals shares its
+    // parent's with its sibling, so each parent's rows sum to the parent's multiplier.
+    let (coarse, fine) = (t.plan.rows(), u.plan.rows());
+    let mut sums = std::collections::HashMap::new();
+    for (r, l) in fine.iter().zip(&e.g) {
+        if let (0, Some(k)) = (r.phase, r.interval) {
+            *sums
+                .entry((r.family, k / 2, r.item, r.index))
+                .or_insert(0.0) += l;
+        }
+    }
+    let mut parents = 0;
+    for (r, l) in coarse.iter().zip(&d.g) {
+        if let (0, Some(k)) = (r.phase, r.interval) {
+            let s = sums[&(r.family, k, r.item, r.index)];
+            assert!((s - l).abs() < 1e-12 * l.abs(), "{r:?}: {s} against {l}");
+            parents += 1;
+        }
+    }
+    assert!(parents > 100, "{parents}");
+    let own = |rows: &[mcmotion::constraints::RowInfo], g: &[f64]| -> Vec<f64> {
+        rows.iter()
+            .zip(g)
+            .filter(|(r, _)| r.phase == 1)
+            .map(|(_, l)| *l)
+            .collect()
+    };
+    assert_eq!(own(&coarse, &d.g), own(&fine, &e.g));
+    // Durations and the floating component keep their bound multipliers.
+    let at = |l: &mcmotion::layout::Layout, v: &[f64]| -> Vec<f64> {
+        (l.duration.iter().flatten())
+            .chain(l.floating.iter().flatten().flatten())
+            .map(|&i| v[i])
+            .collect()
+    };
+    assert_eq!(at(&t.layout, &d.x_l), at(&u.layout, &e.x_l));
+    assert_eq!(at(&t.layout, &d.x_u), at(&u.layout, &e.x_u));
 }

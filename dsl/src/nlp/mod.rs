@@ -140,6 +140,18 @@ impl CallbackTime {
     }
 }
 
+/// Multipliers of a solve in Ipopt's sign convention: one per row (`g`, length `m`), one per
+/// variable bound (`x_l`, `x_u`, length `n` each, `>= 0`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Duals {
+    /// Row multipliers.
+    pub g: Vec<f64>,
+    /// Lower-bound multipliers.
+    pub x_l: Vec<f64>,
+    /// Upper-bound multipliers.
+    pub x_u: Vec<f64>,
+}
+
 /// [`Nlp`] over a [`Transcription`], caching the last evaluation.
 #[derive(Debug)]
 pub struct MotionNlp {
@@ -148,6 +160,8 @@ pub struct MotionNlp {
     cache: Option<(Vec<f64>, Evaluation)>,
     /// Where the callbacks spent their time so far.
     pub time: CallbackTime,
+    /// Starting multipliers (a warm start, e.g. a refined solve's); `None`: Ipopt's own.
+    pub warm: Option<Duals>,
 }
 
 impl MotionNlp {
@@ -157,6 +171,7 @@ impl MotionNlp {
             t,
             cache: None,
             time: CallbackTime::default(),
+            warm: None,
         }
     }
 
@@ -213,6 +228,17 @@ impl Nlp for MotionNlp {
     }
     fn initial_point(&self, x: &mut [f64]) {
         x.copy_from_slice(&self.t.start.x);
+    }
+    fn initial_multipliers(&self, g: &mut [f64], l: &mut [f64], u: &mut [f64]) -> bool {
+        match &self.warm {
+            Some(d) if d.g.len() == g.len() && d.x_l.len() == l.len() && d.x_u.len() == u.len() => {
+                g.copy_from_slice(&d.g);
+                l.copy_from_slice(&d.x_l);
+                u.copy_from_slice(&d.x_u);
+                true
+            }
+            _ => false,
+        }
     }
     fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, EvalError> {
         self.timed(|s| Ok(s.eval(x, false)?.objective))

@@ -6,7 +6,7 @@ mod refinement;
 
 use crate::constraints::RowInfo;
 pub use crate::nlp::describe;
-use crate::nlp::{CallbackTime, MotionNlp, Transcription};
+use crate::nlp::{CallbackTime, Duals, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
 use crate::refine::Refinement;
 use crate::separating_planes::{plane_values, PlaneValue};
@@ -49,7 +49,11 @@ impl Default for SolveSettings {
 /// MUMPS otherwise delays, factorising ever larger fronts with unblocked kernels (`perf`).
 /// Measured alone, same iterations and optimum: `table_lean` 43.2 -> 29.6 s, `sit` 163.2 ->
 /// 80.2 s (README). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
-/// solve comes out inaccurate.
+/// solve comes out inaccurate. MUMPS's row permutation and scaling are off
+/// (`mumps_permuting_scaling 0`; Ipopt's default 7 lets MUMPS choose them): on these KKT
+/// matrices the choice costs more factorisation time than it saves. Measured alone, one after the other:
+/// Ipopt's own time on `table_lean` 25.1 -> 14.5 s, `sit` 71.8 -> 32.3 s, `kick` 252.2 ->
+/// 87.8 s (README).
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
@@ -60,6 +64,7 @@ pub fn default_solver() -> IpoptSolver {
         .option_num("nlp_scaling_max_gradient", 3.0)
         .option_num("constr_mult_init_max", 0.0)
         .option_num("mumps_pivtol", 1e-8)
+        .option_int("mumps_permuting_scaling", 0)
 }
 
 /// `solver` with a stall-based acceptable stop (opt-in): a feasible point whose objective has
@@ -163,6 +168,8 @@ pub struct Solution {
     pub objective: f64,
     /// Decision vector (usable as a warm start).
     pub x: Vec<f64>,
+    /// Ipopt's multipliers at `x` (with the working set, zero for rows outside it).
+    pub duals: Duals,
     /// The motion.
     pub trajectory: Trajectory,
     /// Floating contact components.
@@ -231,7 +238,17 @@ pub fn solve_transcription(
     t: Transcription,
     settings: &SolveSettings,
 ) -> Result<Solution, ProblemError> {
+    solve_from(t, settings, None)
+}
+
+/// Solves `t`, Ipopt starting from the multipliers `duals` when given (lengths `m`, `n`).
+pub(crate) fn solve_from(
+    t: Transcription,
+    settings: &SolveSettings,
+    duals: Option<Duals>,
+) -> Result<Solution, ProblemError> {
     let mut nlp = MotionNlp::new(t);
+    nlp.warm = duals;
     let print = settings.progress;
     let mut progress = |p: &Progress| {
         if print {
@@ -272,6 +289,11 @@ pub fn solve_transcription(
     };
     let t = nlp.t;
     let x = result.x.clone();
+    let duals = Duals {
+        g: result.mult_g.clone(),
+        x_l: result.mult_x_l.clone(),
+        x_u: result.mult_x_u.clone(),
+    };
     let g = t
         .evaluate(&x, false)
         .map(|e| e.g)
@@ -319,6 +341,7 @@ pub fn solve_transcription(
         worst_rows: worst,
         callback_error: result.callback_error,
         x,
+        duals,
         transcription: t,
     })
 }

@@ -2,11 +2,11 @@
 //! bound broken after Ipopt's success, the failing phases are refined ([`crate::refine`])
 //! and solved again from the same motion.
 
-use super::{solve_transcription, Solution, SolveSettings};
+use super::{solve_from, Solution, SolveSettings};
 use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
 use crate::problem::{Problem, ProblemError};
-use crate::refine::{phases_to_refine, refined, Refinement};
+use crate::refine::{phases_to_refine, refined, refined_duals, Refinement};
 
 /// The refinement rounds after the first solve `sol` of `problem`.
 pub(super) fn refine_while_violated(
@@ -36,7 +36,8 @@ pub(super) fn refine_while_violated(
             .collect();
         let next = refined(&current, &sol.transcription, &sol.x, &phases).and_then(|p| {
             let t = Transcription::new(p.resolve()?)?;
-            Ok((solve_transcription(t, &refine_settings(settings))?, p))
+            let duals = refined_duals(&sol.transcription, &sol.duals, &t, &phases);
+            Ok((solve_from(t, &refine_settings(settings), Some(duals))?, p))
         });
         let (s, next) = match next {
             Ok(n) => n,
@@ -81,15 +82,24 @@ pub(super) fn refine_while_violated(
 }
 
 /// Ipopt options of a solve from a refined start unless `settings` sets them: a small
-/// barrier parameter and small pushes off the bounds keep Ipopt at the motion it starts from
-/// (its defaults, `mu_init 0.1` and pushes of 1e-2, would move it back to the centre).
+/// barrier parameter and small pushes off the bounds keep Ipopt at the motion and the
+/// multipliers it starts from (its defaults, `mu_init 0.1` and pushes of 1e-2 or 1e-3, would
+/// move it back to the centre). The multipliers of inactive rows, zero at the converged
+/// point, start at 1e-2: on the beam pendulum's refined rounds (`dsl/tests/refine.rs`, three
+/// set-ups) that took 55 iterations in all, against 73 with 1e-6 and 66 without multipliers. `warm_start_init_point no` (in `settings`) starts Ipopt's
+/// multipliers afresh instead.
 fn refine_settings(settings: &SolveSettings) -> SolveSettings {
-    const REFINED: [(&str, f64); 5] = [
+    const REFINED: [(&str, f64); 10] = [
         ("mu_init", 1e-4),
         ("bound_push", 1e-6),
         ("bound_frac", 1e-6),
         ("slack_bound_push", 1e-6),
         ("slack_bound_frac", 1e-6),
+        ("warm_start_bound_push", 1e-6),
+        ("warm_start_bound_frac", 1e-6),
+        ("warm_start_slack_bound_push", 1e-6),
+        ("warm_start_slack_bound_frac", 1e-6),
+        ("warm_start_mult_bound_push", 1e-2),
     ];
     SolveSettings {
         solver: settings.solver.clone().with_defaults(&REFINED),
