@@ -2,13 +2,16 @@
 //! left, solved without and with the left hand leaning on a table (its x and y floating).
 //!
 //! `cargo run --release --example kick` writes `out/kick/` and `out/kick_hand/` (flags
-//! after `--`: `--quiet`, `--grid`, `--max-iter N`).
+//! after `--`: `--quiet`, `--grid`, `--max-iter N`; `--only kick_hand` solves that one only).
 
 mod common;
 
 fn main() {
     let args = common::args();
     for (hand, name) in [(false, "kick"), (true, "kick_hand")] {
+        if !args.wanted(name) {
+            continue;
+        }
         let (p, name) = common::mode(common::kick(hand), name, &args);
         let (sol, _) = common::run(&p, &name, &args);
         let m = &sol.transcription.resolved.model;

@@ -6,7 +6,8 @@
 //! `cargo run --release --example platform_walk` writes `out/platform_walk/` and
 //! `out/platform_walk_band/` (flags after `--`: `--quiet`, `--grid`, `--max-iter N`; `--clear`
 //! for the variant without via points, the feet kept clear of the platform by clearance rows,
-//! into `out/platform_walk_clear/` and `out/platform_walk_band_clear/`).
+//! into `out/platform_walk_clear/` and `out/platform_walk_band_clear/`; `--only NAME` solves
+//! one of the two).
 
 mod common;
 
@@ -17,6 +18,9 @@ fn main() {
         (None, "platform_walk"),
         (Some((560.0, 580.0)), "platform_walk_band"),
     ] {
+        if !args.wanted(name) {
+            continue;
+        }
         let (spec, name) = match args.clear {
             true => (
                 common::clear_specs::platform_walk_clear(band),

@@ -3,8 +3,9 @@
 //! optimiser chooses where to lean.
 //!
 //! `cargo run --release --example table_lean` (flags after `--`: `--quiet` drops the
-//! progress lines, `--grid` solves in Grid mode into `out/table_lean_grid/`, `--clear` keeps
-//! the reaching arm clear of the desk, into `out/table_lean_clear/`).
+//! progress lines, `--grid` solves in Grid mode into `out/table_lean_grid/`, `--grid-warm`
+//! likewise from the Bernstein optimum, `--clear` keeps the reaching arm clear of the desk,
+//! into `out/table_lean_clear/`).
 
 mod common;
 

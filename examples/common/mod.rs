@@ -10,7 +10,9 @@ pub use specs::*;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::output::{MotionRecord, OutputDir};
 use mcmotion::problem::Problem;
-use mcmotion::solve::{default_solver, solve, with_stall_stop, Solution, SolveSettings};
+use mcmotion::solve::{
+    default_solver, solve, with_stall_stop, Solution, SolveSettings, STAY_AT_START,
+};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::{BaseKind, Model};
 use std::path::{Path, PathBuf};
@@ -91,6 +93,10 @@ pub struct Args {
     pub clear: bool,
     /// `--only NAME` (repeatable): the examples a multi-example run solves (all by default).
     pub only: Vec<String>,
+    /// `--grid-warm`: `--grid`, started from the Bernstein solve's optimum (solved first, in
+    /// the same run, not written) with a small barrier parameter: what the grid then lets
+    /// through between samples, from a motion that holds everywhere.
+    pub grid_warm: bool,
 }
 
 /// Every paper example with its output name, in the order the tables list them; those
@@ -105,8 +111,15 @@ pub fn paper_examples(args: &Args) -> Vec<(&'static str, Problem)> {
         ("sit", sit()),
     ];
     all.into_iter()
-        .filter(|(name, _)| args.only.is_empty() || args.only.iter().any(|o| o == name))
+        .filter(|(name, _)| args.wanted(name))
         .collect()
+}
+
+impl Args {
+    /// Whether a run of several motions solves `name`: all when no `--only` is given.
+    pub fn wanted(&self, name: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|o| o == name)
+    }
 }
 
 /// Parses the flags of [`Args`]; exits with a message on anything else.
@@ -117,6 +130,7 @@ pub fn args() -> Args {
         match flag.as_str() {
             "--quiet" => a.quiet = true,
             "--grid" => a.grid = true,
+            "--grid-warm" => (a.grid, a.grid_warm) = (true, true),
             "--lbfgs" => a.lbfgs = true,
             "--cone" => a.cone = true,
             "--coefficients" => a.coefficients = true,
@@ -147,7 +161,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
+        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
     );
     std::process::exit(2)
 }
@@ -234,6 +248,25 @@ pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
                 } else {
                     p.initial = mcmotion::problem::InitialGuess::Warm(s.x);
                 }
+            }
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                std::process::exit(2);
+            }
+        }
+    }
+    let mut settings = settings;
+    if args.grid_warm {
+        let mut first = p.clone();
+        first.options.enclosure = Enclosure::Bernstein;
+        match solve(&first, &settings) {
+            Ok(s) => {
+                println!(
+                    "{name}: Bernstein stage {:?} after {} iterations, {:.1} s, objective {:.6}, verifier worst {:.3e}",
+                    s.status, s.iterations, s.solve_time, s.objective, s.report.worst()
+                );
+                p.initial = mcmotion::problem::InitialGuess::Warm(s.x);
+                settings.solver = settings.solver.clone().with_defaults(&STAY_AT_START);
             }
             Err(e) => {
                 eprintln!("{name}: {e}");

@@ -49,11 +49,10 @@ impl Default for SolveSettings {
 /// MUMPS otherwise delays, factorising ever larger fronts with unblocked kernels (`perf`).
 /// Measured alone, same iterations and optimum: `table_lean` 43.2 -> 29.6 s, `sit` 163.2 ->
 /// 80.2 s (README). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
-/// solve comes out inaccurate. MUMPS's row permutation and scaling are off
-/// (`mumps_permuting_scaling 0`; Ipopt's default 7 lets MUMPS choose them): on these KKT
-/// matrices the choice costs more factorisation time than it saves. Measured alone, one after the other:
-/// Ipopt's own time on `table_lean` 25.1 -> 14.5 s, `sit` 71.8 -> 32.3 s, `kick` 252.2 ->
-/// 87.8 s (README).
+/// solve comes out inaccurate. MUMPS's row permutation and scaling keep Ipopt's default
+/// (`mumps_permuting_scaling 7`): turning them off (0) cut Ipopt's own time on `table_lean`,
+/// `sit` and `kick` by 1.7-2.9x, but on `kick_hand`'s first refined solve an iteration took
+/// 32 s instead of about 7 (README, "Solver defaults, measured").
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
@@ -64,8 +63,19 @@ pub fn default_solver() -> IpoptSolver {
         .option_num("nlp_scaling_max_gradient", 3.0)
         .option_num("constr_mult_init_max", 0.0)
         .option_num("mumps_pivtol", 1e-8)
-        .option_int("mumps_permuting_scaling", 0)
 }
+
+/// Ipopt options that keep a solve at the point it starts from (a converged motion, refined
+/// or solved again under other rows): a small barrier parameter and pushes of 1e-6 off the
+/// bounds, where Ipopt's defaults (`mu_init 0.1`, pushes of 1e-2) would move it back to the
+/// centre. Meant for [`IpoptSolver::with_defaults`], so the caller's own settings win.
+pub const STAY_AT_START: [(&str, f64); 5] = [
+    ("mu_init", 1e-4),
+    ("bound_push", 1e-6),
+    ("bound_frac", 1e-6),
+    ("slack_bound_push", 1e-6),
+    ("slack_bound_frac", 1e-6),
+];
 
 /// `solver` with a stall-based acceptable stop (opt-in): a feasible point whose objective has
 /// not moved by more than 1e-6 (relative) for 10 iterations ends the solve with

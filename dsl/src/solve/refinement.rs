@@ -2,7 +2,7 @@
 //! bound broken after Ipopt's success, the failing phases are refined ([`crate::refine`])
 //! and solved again from the same motion.
 
-use super::{solve_from, Solution, SolveSettings};
+use super::{solve_from, Solution, SolveSettings, STAY_AT_START};
 use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
 use crate::problem::{Problem, ProblemError};
@@ -81,28 +81,24 @@ pub(super) fn refine_while_violated(
     Ok(sol)
 }
 
-/// Ipopt options of a solve from a refined start unless `settings` sets them: a small
-/// barrier parameter and small pushes off the bounds keep Ipopt at the motion and the
-/// multipliers it starts from (its defaults, `mu_init 0.1` and pushes of 1e-2 or 1e-3, would
-/// move it back to the centre). The multipliers of inactive rows, zero at the converged
-/// point, start at 1e-2: on the beam pendulum's refined rounds (`dsl/tests/refine.rs`, three
-/// set-ups) that took 55 iterations in all, against 73 with 1e-6 and 66 without multipliers. `warm_start_init_point no` (in `settings`) starts Ipopt's
-/// multipliers afresh instead.
+/// Ipopt options of a solve from a refined start unless `settings` sets them:
+/// [`STAY_AT_START`], and the same small pushes for the multipliers' warm start. The
+/// multipliers of inactive rows, zero at the converged point, start at 1e-2: on the beam
+/// pendulum of `dsl/tests/refine.rs` (Extrema order 3 on 2 intervals, order 4 on 2, order 3
+/// on 3; a throwaway probe) the refined rounds took 55 iterations in all with it, against 73
+/// with 1e-6 and 66 without multipliers. `warm_start_init_point no` (in `settings`) starts
+/// Ipopt's multipliers afresh instead.
 fn refine_settings(settings: &SolveSettings) -> SolveSettings {
-    const REFINED: [(&str, f64); 10] = [
-        ("mu_init", 1e-4),
-        ("bound_push", 1e-6),
-        ("bound_frac", 1e-6),
-        ("slack_bound_push", 1e-6),
-        ("slack_bound_frac", 1e-6),
+    const WARM: [(&str, f64); 5] = [
         ("warm_start_bound_push", 1e-6),
         ("warm_start_bound_frac", 1e-6),
         ("warm_start_slack_bound_push", 1e-6),
         ("warm_start_slack_bound_frac", 1e-6),
         ("warm_start_mult_bound_push", 1e-2),
     ];
+    let solver = settings.solver.clone().with_defaults(&STAY_AT_START);
     SolveSettings {
-        solver: settings.solver.clone().with_defaults(&REFINED),
+        solver: solver.with_defaults(&WARM),
         ..settings.clone()
     }
 }
