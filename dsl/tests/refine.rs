@@ -185,3 +185,32 @@ fn multipliers_carry_over_to_the_refined_problem() {
     assert_eq!(at(&t.layout, &d.x_l), at(&u.layout, &e.x_l));
     assert_eq!(at(&t.layout, &d.x_u), at(&u.layout, &e.x_u));
 }
+
+#[test]
+fn refined_rounds_start_from_the_converged_multipliers() {
+    // The three set-ups of the beam pendulum that need refinement, with and without the
+    // multipliers carried over (`warm_start_init_point no` starts them afresh).
+    let rounds = |cold: bool| -> Vec<usize> {
+        let mut its = Vec::new();
+        for (order, intervals) in [(3, 2), (4, 2), (3, 3)] {
+            let mut p = pendulum_under_a_beam(Enclosure::Extrema, intervals);
+            p.options.order = order;
+            let mut st = SolveSettings::default();
+            if cold {
+                st.solver = st.solver.option_str("warm_start_init_point", "no");
+            }
+            let r = solve(&p, &st).unwrap();
+            assert!(
+                r.succeeded() && !r.refinements.is_empty(),
+                "{order} {intervals}"
+            );
+            assert!(r.report.violations.is_empty(), "{order} {intervals}");
+            its.extend(r.refinements.iter().map(|x| x.iterations));
+        }
+        its
+    };
+    let (warm, cold) = (rounds(false), rounds(true));
+    eprintln!("refined rounds' iterations: warm {warm:?}, cold {cold:?}");
+    let sum = |v: &[usize]| v.iter().sum::<usize>();
+    assert!(sum(&warm) < sum(&cold), "{warm:?} against {cold:?}");
+}
