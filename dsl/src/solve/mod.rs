@@ -51,8 +51,9 @@ impl Default for SolveSettings {
 /// 80.2 s (README). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
 /// solve comes out inaccurate. MUMPS's row permutation and scaling keep Ipopt's default
 /// (`mumps_permuting_scaling 7`): turning them off (0) cut Ipopt's own time on `table_lean`,
-/// `sit` and `kick` by 1.7-2.9x, but on `kick_hand`'s first refined solve an iteration took
-/// 32 s instead of about 7 (README, "Solver defaults, measured").
+/// `sit` and `kick` by 1.7-2.9x, but an iteration of `kick_hand`'s first refined solve took
+/// 32 s, where the whole solve with the default averages 7 s (README, "Solver defaults,
+/// measured").
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
         .print_level(0)
