@@ -149,8 +149,9 @@ fn copied_vars(coarse: &Layout, fine: &Layout, phases: &[usize]) -> Vec<Option<u
 /// multipliers `duals`. A row of a refined phase's interval takes its parent's multiplier
 /// (same family, item and index on the interval it halves), shared equally among the rows
 /// that take it, so the pair pulls on the motion as the parent did; a row of another phase
-/// takes its own. Bound multipliers follow [`copied_vars`]; rows and variables with no
-/// parent (the refined phases' control points and their rows) start at zero.
+/// takes its own. Bound multipliers follow the variables [`refined`] carries over; rows and
+/// variables with no parent (the refined phases' control points and their rows) start at
+/// zero.
 pub fn refined_duals(
     coarse: &Transcription,
     duals: &Duals,
