@@ -160,9 +160,8 @@ pub fn refined_duals(
 ) -> Duals {
     type Key = (Family, usize, Option<usize>, usize, usize);
     let key = |r: &RowInfo, interval: Option<usize>| (r.family, r.phase, interval, r.item, r.index);
-    let parents: HashMap<Key, usize> = coarse
-        .plan
-        .rows()
+    let coarse_rows = coarse.plan.rows();
+    let parents: HashMap<Key, usize> = coarse_rows
         .iter()
         .enumerate()
         .map(|(i, r)| (key(r, r.interval), i))
@@ -177,16 +176,18 @@ pub fn refined_duals(
             (true, None) => None,
         })
         .collect();
-    let mut shares = vec![0usize; duals.g.len()];
+    let mut shares = vec![0usize; coarse_rows.len()];
     for p in parent.iter().flatten() {
         shares[*p] += 1;
     }
+    // Multipliers of another length (not `coarse`'s) give zeros rather than a panic.
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
     let g = parent
         .iter()
-        .map(|p| p.map_or(0.0, |p| duals.g[p] / shares[p] as f64))
+        .map(|p| p.map_or(0.0, |p| at(&duals.g, p) / shares[p] as f64))
         .collect();
     let from = copied_vars(&coarse.layout, &fine.layout, phases);
-    let bound = |v: &[f64]| from.iter().map(|c| c.map_or(0.0, |c| v[c])).collect();
+    let bound = |v: &[f64]| from.iter().map(|c| c.map_or(0.0, |c| at(v, c))).collect();
     Duals {
         g,
         x_l: bound(&duals.x_l),

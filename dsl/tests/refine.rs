@@ -184,6 +184,13 @@ fn multipliers_carry_over_to_the_refined_problem() {
     };
     assert_eq!(at(&t.layout, &d.x_l), at(&u.layout, &e.x_l));
     assert_eq!(at(&t.layout, &d.x_u), at(&u.layout, &e.x_u));
+    // Multipliers that are not the coarse problem's (here none) give zeros, not a panic.
+    let z = refine::refined_duals(&t, &mcmotion::nlp::Duals::default(), &u, &[0]);
+    assert_eq!(
+        (z.g.len(), z.x_l.len(), z.x_u.len()),
+        (u.plan.m, u.layout.n, u.layout.n)
+    );
+    assert!(z.g.iter().chain(&z.x_l).all(|&v| v == 0.0));
 }
 
 #[test]
