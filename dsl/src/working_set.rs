@@ -56,17 +56,21 @@ pub const PATIENT_ROUND_ITERATIONS: usize = 100;
 /// iterates are in transit and a left-out row they cross says little about the solution.
 pub const PRIMAL_SETTLED: f64 = 1e-2;
 
-/// Options set on the warm-started rounds unless the solver already sets them: a small
-/// barrier parameter and small pushes keep Ipopt near the point and multipliers it starts
-/// from (its defaults, `mu_init 0.1` and pushes of 1e-3, would move it back to the centre).
-const WARM_OPTIONS: [(&str, f64); 6] = [
-    ("mu_init", 1e-5),
+/// Ipopt's warm-start pushes of the point and the slacks off their bounds, 1e-6 each (its
+/// defaults, 1e-3, would move a warm start back towards the centre); the multipliers' push
+/// is each caller's choice.
+pub const WARM_START_PUSHES: [(&str, f64); 4] = [
     ("warm_start_bound_push", 1e-6),
     ("warm_start_bound_frac", 1e-6),
     ("warm_start_slack_bound_push", 1e-6),
     ("warm_start_slack_bound_frac", 1e-6),
-    ("warm_start_mult_bound_push", 1e-6),
 ];
+
+/// Options set on the warm-started rounds, with [`WARM_START_PUSHES`], unless the solver
+/// already sets them: a small barrier parameter and small pushes keep Ipopt near the point
+/// and multipliers it starts from (its default `mu_init 0.1` would move it back to the
+/// centre).
+const WARM_OPTIONS: [(&str, f64); 2] = [("mu_init", 1e-5), ("warm_start_mult_bound_push", 1e-6)];
 
 /// Whether a row may be left out of the working set: an inequality enclosure row of a
 /// continuous family (torque, friction, bound, custom, clearance) on an interval, or with
@@ -325,14 +329,17 @@ pub(crate) fn solve(
             _ => None,
         })
         .unwrap_or(3000);
-    let warm_solver = solver.clone().with_defaults(&WARM_OPTIONS);
+    let warm_solver = solver
+        .clone()
+        .with_defaults(&WARM_OPTIONS)
+        .with_defaults(&WARM_START_PUSHES);
     let mut x = x_start;
     // Multipliers over the full rows (zero outside the set), bound multipliers.
     // The caller's starting multipliers (a refined solve's) seed the first round.
     let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = nlp
         .warm
         .take()
-        .filter(|d| d.g.len() == m && d.x_l.len() == nlp.n() && d.x_u.len() == nlp.n())
+        .filter(|d| d.fits(m, nlp.n()))
         .map(|d| (d.g, d.x_l, d.x_u));
     let mut rounds = Vec::new();
     let mut iterations = 0;

@@ -152,6 +152,13 @@ pub struct Duals {
     pub x_u: Vec<f64>,
 }
 
+impl Duals {
+    /// Whether these are multipliers of a program with `m` rows and `n` variables.
+    pub fn fits(&self, m: usize, n: usize) -> bool {
+        self.g.len() == m && self.x_l.len() == n && self.x_u.len() == n
+    }
+}
+
 /// [`Nlp`] over a [`Transcription`], caching the last evaluation.
 #[derive(Debug)]
 pub struct MotionNlp {
@@ -231,7 +238,7 @@ impl Nlp for MotionNlp {
     }
     fn initial_multipliers(&self, g: &mut [f64], l: &mut [f64], u: &mut [f64]) -> bool {
         match &self.warm {
-            Some(d) if d.g.len() == g.len() && d.x_l.len() == l.len() && d.x_u.len() == u.len() => {
+            Some(d) if d.fits(g.len(), l.len()) && u.len() == l.len() => {
                 g.copy_from_slice(&d.g);
                 l.copy_from_slice(&d.x_l);
                 u.copy_from_slice(&d.x_u);

@@ -274,7 +274,7 @@ pub(crate) fn solve_from(
         }
         true
     };
-    let (result, iterations, solve_time, lock_wait, exchange) =
+    let (mut result, iterations, solve_time, lock_wait, exchange) =
         if nlp.t.resolved.options.working_set == crate::problem::WorkingSet::On {
             let o = crate::working_set::solve(&mut nlp, &settings.solver, &mut progress)?;
             (
@@ -301,9 +301,9 @@ pub(crate) fn solve_from(
     let t = nlp.t;
     let x = result.x.clone();
     let duals = Duals {
-        g: result.mult_g.clone(),
-        x_l: result.mult_x_l.clone(),
-        x_u: result.mult_x_u.clone(),
+        g: std::mem::take(&mut result.mult_g),
+        x_l: std::mem::take(&mut result.mult_x_l),
+        x_u: std::mem::take(&mut result.mult_x_u),
     };
     let g = t
         .evaluate(&x, false)

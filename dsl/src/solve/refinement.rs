@@ -7,6 +7,7 @@ use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
 use crate::problem::{Problem, ProblemError};
 use crate::refine::{phases_to_refine, refined, refined_duals, Refinement};
+use crate::working_set::WARM_START_PUSHES;
 
 /// The refinement rounds after the first solve `sol` of `problem`.
 pub(super) fn refine_while_violated(
@@ -82,23 +83,20 @@ pub(super) fn refine_while_violated(
 }
 
 /// Ipopt options of a solve from a refined start unless `settings` sets them:
-/// [`STAY_AT_START`], and the same small pushes for the multipliers' warm start. The
+/// [`STAY_AT_START`], and the same small pushes for the multipliers' warm start
+/// ([`WARM_START_PUSHES`]). The
 /// multipliers of inactive rows, zero at the converged point, start at 1e-2: on the beam
 /// pendulum of `dsl/tests/refine.rs` (Extrema order 3 on 2 intervals, order 4 on 2, order 3
 /// on 3; a throwaway probe) the refined rounds took 55 iterations in all with it, against 73
 /// with 1e-6 and 66 without multipliers. `warm_start_init_point no` (in `settings`) starts
 /// Ipopt's multipliers afresh instead.
 fn refine_settings(settings: &SolveSettings) -> SolveSettings {
-    const WARM: [(&str, f64); 5] = [
-        ("warm_start_bound_push", 1e-6),
-        ("warm_start_bound_frac", 1e-6),
-        ("warm_start_slack_bound_push", 1e-6),
-        ("warm_start_slack_bound_frac", 1e-6),
-        ("warm_start_mult_bound_push", 1e-2),
-    ];
-    let solver = settings.solver.clone().with_defaults(&STAY_AT_START);
+    let solver = (settings.solver.clone())
+        .with_defaults(&STAY_AT_START)
+        .with_defaults(&WARM_START_PUSHES)
+        .with_defaults(&[("warm_start_mult_bound_push", 1e-2)]);
     SolveSettings {
-        solver: solver.with_defaults(&WARM),
+        solver,
         ..settings.clone()
     }
 }
