@@ -135,10 +135,11 @@ impl fmt::Display for SolutionTable<'_> {
                 .unwrap_or_default();
             write!(
                 out,
-                "\n  working set: {} of {} rows sent to Ipopt after {} rounds{}; {} rows checked outside it, {} violated{tight}",
+                "\n  working set: {} of {} rows sent to Ipopt after {} round{}{}; {} rows checked outside it, {} violated{tight}",
                 ws.working_rows,
                 ws.full_rows,
                 ws.rounds.len(),
+                if ws.rounds.len() == 1 { "" } else { "s" },
                 if ws.full_fallback { " (the last with every row)" } else { "" },
                 ws.checked_outside,
                 ws.violated_outside,

@@ -73,7 +73,9 @@ fn check_report(sol: &Solution) {
 #[test]
 fn the_arm_with_a_working_set_holds_every_row_and_matches_the_plain_solve() {
     let settings = SolveSettings::default();
-    let plain = solve(&common::arm(Enclosure::Bernstein), &settings).unwrap();
+    let mut every_row = common::arm(Enclosure::Bernstein);
+    every_row.options.working_set = WorkingSet::Off;
+    let plain = solve(&every_row, &settings).unwrap();
     let ws = solve(&on(common::arm(Enclosure::Bernstein)), &settings).unwrap();
     assert!(ws.succeeded(), "{:?} {:?}", ws.status, ws.worst_rows);
     assert!(plain.report.working_set.is_none());
@@ -185,4 +187,32 @@ fn rounds_that_do_not_settle_end_with_a_round_of_every_row() {
     p.options.working_set_rounds = 0;
     let e = p.resolve().unwrap_err().to_string();
     assert!(e.contains("at least 1 exchange round"), "{e}");
+}
+
+/// A refined solve of a working-set problem sends every row (`mcmotion::working_set`): the
+/// beam pendulum's coarse solve leaves rows out and passes Ipopt but not the verifier; each
+/// refined solve is one round of every row, and the last holds.
+#[test]
+fn a_refined_working_set_solve_sends_every_row() {
+    let mut p = on(common::pendulum_under_a_beam(Enclosure::Extrema, 2));
+    p.options.order = 3;
+    p.options.refine = 0;
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(s.succeeded(), "{:?}", s.status);
+    check_report(&s);
+    let coarse = exchange(&s);
+    assert!(coarse.working_rows < coarse.full_rows, "{coarse:#?}");
+    assert!(!s.report.violations.is_empty());
+
+    p.options.refine = 2;
+    let r = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(r.succeeded() && !r.refinements.is_empty(), "{:?}", r.status);
+    assert!(r.report.violations.is_empty(), "{:?}", r.report.violations);
+    let fine = exchange(&r);
+    assert_eq!(fine.rounds.len(), 1, "{fine:#?}");
+    assert_eq!(fine.working_rows, fine.full_rows);
+    assert_eq!(fine.rounds[0].rows, r.transcription.plan.m);
+    assert_eq!((fine.checked_outside, fine.violated_outside), (0, 0));
+    assert!(!fine.full_fallback && fine.tightest_outside.is_none());
+    assert!(full_worst(&r) <= 1e-6, "{}", full_worst(&r));
 }

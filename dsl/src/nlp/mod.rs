@@ -169,6 +169,9 @@ pub struct MotionNlp {
     pub time: CallbackTime,
     /// Starting multipliers (a warm start, e.g. a refined solve's); `None`: Ipopt's own.
     pub warm: Option<Duals>,
+    /// Whether the working set's first round sends every row (a refined solve's; see
+    /// [`crate::working_set`]).
+    pub every_row: bool,
 }
 
 impl MotionNlp {
@@ -179,6 +182,7 @@ impl MotionNlp {
             cache: None,
             time: CallbackTime::default(),
             warm: None,
+            every_row: false,
         }
     }
 

@@ -249,26 +249,30 @@ pub fn solve_transcription(
     t: Transcription,
     settings: &SolveSettings,
 ) -> Result<Solution, ProblemError> {
-    solve_from(t, settings, None)
+    solve_from(t, settings, None, false)
 }
 
-/// Solves `t`, Ipopt starting from the multipliers `duals` when given (lengths `m`, `n`).
+/// Solves `t`, Ipopt starting from the multipliers `duals` when given (lengths `m`, `n`);
+/// with `every_row`, a working-set solve sends every row from its first round.
 pub(crate) fn solve_from(
     t: Transcription,
     settings: &SolveSettings,
     duals: Option<Duals>,
+    every_row: bool,
 ) -> Result<Solution, ProblemError> {
     let mut nlp = MotionNlp::new(t);
     nlp.warm = duals;
+    nlp.every_row = every_row;
     let print = settings.progress;
     let mut progress = |p: &Progress| {
         if print {
             println!(
-                "iter {:4}  objective {:12.6e}  inf_pr {:9.2e}  inf_du {:9.2e}  {:7.2}s",
+                "iter {:4}  objective {:12.6e}  inf_pr {:9.2e}  inf_du {:9.2e}  mu {:8.1e}  {:7.2}s",
                 p.iteration,
                 p.objective,
                 p.inf_pr,
                 p.inf_du,
+                p.mu,
                 p.elapsed.as_secs_f64()
             );
         }

@@ -38,7 +38,11 @@ pub(super) fn refine_while_violated(
         let next = refined(&current, &sol.transcription, &sol.x, &phases).and_then(|p| {
             let t = Transcription::new(p.resolve()?)?;
             let duals = refined_duals(&sol.transcription, &sol.duals, &t, &phases);
-            Ok((solve_from(t, &refine_settings(settings), Some(duals))?, p))
+            // With the working set on, every row from the start (see `crate::working_set`).
+            Ok((
+                solve_from(t, &refine_settings(settings), Some(duals), true)?,
+                p,
+            ))
         });
         let (s, next) = match next {
             Ok(n) => n,
