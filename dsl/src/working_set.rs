@@ -12,11 +12,12 @@
 //!   is a short Newton-like descent, which the exchange's restarts would break up. Measured
 //!   on `kick_hand` (refined rounds after the same working-set first solve): every row,
 //!   76 + 42 iterations, 124-131 s (two runs); the coarse solve's final set carried to the
-//!   halves (plus the rows within the margin), 205 + 132 iterations in 6 and 7 rounds, 157 s
-//!   (the rows that joined were contact band rows of the hand and feet, 0.5 to 1.5 bands
-//!   from their bounds at the start); the rows within the margin alone, no convergence in
-//!   300; every row but the torque rows beyond the margin, 74 + 66 iterations, 124 s (no
-//!   gain). On `platform_walk` the carried set did not converge in 300 either.
+//!   halves (plus the rows within the margin), 205 + 132 iterations in 6 and 7 rounds,
+//!   157-163 s (two runs; the rows that joined were contact band rows of the hand and feet,
+//!   0.5 to 1.5 bands from their bounds at the start); the rows within the margin alone, no
+//!   convergence in 300; every row but the torque rows beyond the margin, 74 + 66
+//!   iterations, 124 s (no gain). On `platform_walk` the carried set did not converge in 300
+//!   either.
 //! - After a solve, every left-out row is evaluated at the returned point. None violated: the
 //!   point satisfies every row of the full problem, and since the left-out rows are inactive
 //!   it is a KKT point of the full problem as well (their multipliers are zero); the solve
