@@ -1,8 +1,10 @@
 //! Every paper example solved twice in one run, every row to Ipopt (`working_set: off`) and
 //! the working-set solve (`working_set: on`), side by side: rows and Jacobian non-zeros sent
-//! to Ipopt (the final working set), iterations, Ipopt's own time per iteration (KKT
-//! factorisations and solves, line search) and the Hessian's, exchange rounds, total solve
-//! time, status, objective and the verifier's worst violation per family.
+//! to Ipopt (the first solve's final working set: refined solves send every row),
+//! iterations (the first solve's, then each refined solve's), Ipopt's own time per iteration
+//! (KKT factorisations and solves, line search) and the Hessian's, exchange rounds of the
+//! first solve, total solve time, status, objective and the verifier's worst violation per
+//! family.
 //!
 //! `cargo run --release --example working_set -- --quiet` (full solves, at most 500
 //! iterations; `--only NAME` (repeatable) picks examples, `--max-iter N` and
@@ -16,14 +18,22 @@ use mcmotion::solve::{solve, Solution};
 fn row(name: &str, mode: &str, sol: &Solution) {
     let t = &sol.transcription;
     let tm = &sol.timing;
-    let (rows, nnz, rounds) = match &sol.report.working_set {
+    // After refinement, the first solve's exchange (the refined solves send every row).
+    let first = sol.report.first_working_set.as_ref();
+    let (rows, nnz, rounds) = match first.or(sol.report.working_set.as_ref()) {
         Some(ws) => (
-            ws.working_rows,
+            format!("{} of {}", ws.working_rows, ws.full_rows),
             ws.rounds.last().map_or(0, |r| r.jacobian_nonzeros),
             ws.rounds.len(),
         ),
-        None => (t.plan.m, t.plan.nnz, 1),
+        None => (t.plan.m.to_string(), t.plan.nnz, 1),
     };
+    // Iterations of the first solve, then of each refined one.
+    let refined: usize = sol.refinements.iter().map(|r| r.iterations).sum();
+    let mut iterations = (sol.iterations - refined).to_string();
+    for r in &sol.refinements {
+        iterations += &format!(" + {}", r.iterations);
+    }
     let it = sol.iterations.max(1) as f64;
     let families: Vec<String> = sol
         .report
@@ -47,8 +57,7 @@ fn row(name: &str, mode: &str, sol: &Solution) {
         })
         .unwrap_or_else(|| "-".into());
     println!(
-        "| {name} | {mode} | {rows} | {nnz} | {} | {:.3} | {:.3} | {rounds} | {:.1} | {:?} | {:.6} | {} | {outside} |",
-        sol.iterations,
+        "| {name} | {mode} | {rows} | {nnz} | {iterations} | {:.3} | {:.3} | {rounds} | {:.1} | {:?} | {:.6} | {} | {outside} |",
         tm.ipopt / it,
         tm.callbacks.hessian / it,
         tm.total,
@@ -62,7 +71,7 @@ fn main() {
     let mut args = common::args();
     args.quiet = true;
     println!(
-        "| example | working set | rows to Ipopt | Jacobian non-zeros to Ipopt | iterations | Ipopt per iteration (s) | Hessian per iteration (s) | rounds | solve (s) | status | objective | verified worst per family | rows outside the set |"
+        "| example | working set | rows to Ipopt (on: the first solve's) | Jacobian non-zeros to Ipopt (on: the first solve's) | iterations (first + refined) | Ipopt per iteration (s) | Hessian per iteration (s) | rounds | solve (s) | status | objective | verified worst per family | rows outside the set |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (name, p) in common::paper_examples(&args) {

@@ -4,6 +4,7 @@
 //! [`Solution::table`] puts another title on it.
 
 use crate::solve::Solution;
+use crate::working_set::WorkingSetReport;
 use std::fmt;
 
 /// A [`Solution`]'s result table under a title (see [`Solution::table`]).
@@ -127,23 +128,11 @@ impl fmt::Display for SolutionTable<'_> {
                 c.pair, c.distance, c.min
             )?;
         }
+        if let Some(ws) = &sol.report.first_working_set {
+            exchange(out, "first solve's working set", ws)?;
+        }
         if let Some(ws) = &sol.report.working_set {
-            let tight = ws
-                .tightest_outside
-                .as_ref()
-                .map(|r| format!(", tightest {:.3e} ({})", r.relative_slack, r.what))
-                .unwrap_or_default();
-            write!(
-                out,
-                "\n  working set: {} of {} rows sent to Ipopt after {} round{}{}; {} rows checked outside it, {} violated{tight}",
-                ws.working_rows,
-                ws.full_rows,
-                ws.rounds.len(),
-                if ws.rounds.len() == 1 { "" } else { "s" },
-                if ws.full_fallback { " (the last with every row)" } else { "" },
-                ws.checked_outside,
-                ws.violated_outside,
-            )?;
+            exchange(out, "working set", ws)?;
         }
         for d in &sol.report.drift {
             write!(
@@ -160,4 +149,41 @@ impl fmt::Display for SolutionTable<'_> {
         }
         Ok(())
     }
+}
+
+/// The lines of a working-set exchange: rows sent and checked, then each round's iterations
+/// and the rows that joined after it, by family.
+fn exchange(out: &mut fmt::Formatter<'_>, label: &str, ws: &WorkingSetReport) -> fmt::Result {
+    let tight = ws
+        .tightest_outside
+        .as_ref()
+        .map(|r| format!(", tightest {:.3e} ({})", r.relative_slack, r.what))
+        .unwrap_or_default();
+    write!(
+        out,
+        "\n  {label}: {} of {} rows sent to Ipopt after {} round{}{}; {} rows checked outside it, {} violated{tight}",
+        ws.working_rows,
+        ws.full_rows,
+        ws.rounds.len(),
+        if ws.rounds.len() == 1 { "" } else { "s" },
+        if ws.full_fallback { " (the last with every row)" } else { "" },
+        ws.checked_outside,
+        ws.violated_outside,
+    )?;
+    if ws.rounds.len() > 1 {
+        write!(out, "\n  {label} rounds:")?;
+        for (i, r) in ws.rounds.iter().enumerate() {
+            let sep = if i == 0 { " " } else { "; " };
+            write!(out, "{sep}{} it", r.iterations)?;
+            let joined: Vec<String> = r
+                .joined
+                .iter()
+                .map(|j| format!("{} {} ({} violated)", j.family, j.rows, j.violated))
+                .collect();
+            if !joined.is_empty() {
+                write!(out, ", then +{}", joined.join(", +"))?;
+            }
+        }
+    }
+    Ok(())
 }

@@ -94,6 +94,10 @@ pub struct VerifierReport {
     /// check of the others at the returned point (`None` when every row was sent).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub working_set: Option<crate::working_set::WorkingSetReport>,
+    /// With refinement rounds after a working-set first solve: that solve's exchange (a
+    /// refined solve sends every row, so `working_set` is then one round of every row).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_working_set: Option<crate::working_set::WorkingSetReport>,
     /// Every interval where a Taylor-enclosed family (torque, friction, bounds, custom,
     /// clearance) is violated, with its worst (what refinement acts on, [`crate::refine`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -317,6 +321,7 @@ pub fn verify_trajectory(
         cost,
         clearance: acc.pairs,
         working_set: None,
+        first_working_set: None,
         violations: acc.violations,
     }
 }

@@ -146,6 +146,34 @@ pub struct Round {
     pub added: usize,
     /// Whether the round stopped before Ipopt's own end, for violated left-out rows.
     pub stopped_early: bool,
+    /// The rows that joined after it, family by family (in [`Family`] order).
+    pub joined: Vec<Joined>,
+}
+
+/// Rows of one family that joined the working set after a round.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Joined {
+    /// The family's name, as in the verifier report.
+    pub family: &'static str,
+    /// Rows that joined.
+    pub rows: usize,
+    /// Of those, violated at the round's returned point.
+    pub violated: usize,
+}
+
+/// The rows `add` by family, with how many of them are violated at `g`.
+fn joined(rows: &[RowInfo], g: &[f64], add: &[usize]) -> Vec<Joined> {
+    let mut by = std::collections::BTreeMap::<Family, Joined>::new();
+    for &r in add {
+        let j = by.entry(rows[r].family).or_insert(Joined {
+            family: rows[r].family.name(),
+            rows: 0,
+            violated: 0,
+        });
+        j.rows += 1;
+        j.violated += usize::from(relative_slack(&rows[r], g[r]) < 0.0);
+    }
+    by.into_values().collect()
 }
 
 /// The tightest row outside the final working set.
@@ -440,6 +468,7 @@ pub(crate) fn solve(
             violated: violated.len(),
             added: 0,
             stopped_early: early.is_some(),
+            joined: Vec::new(),
         };
         let mut mult_g = vec![0.0; m];
         for (&r, &l) in working.iter().zip(&result.mult_g) {
@@ -473,6 +502,7 @@ pub(crate) fn solve(
             tight(&rows, &g, &outside, ADD_MARGIN)
         };
         round.added = add.len();
+        round.joined = joined(&rows, &g, &add);
         rounds.push(round);
         outside.retain(|r| add.binary_search(r).is_err());
         working.extend(add);

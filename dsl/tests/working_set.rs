@@ -55,6 +55,18 @@ fn check_report(sol: &Solution) {
     for pair in ws.rounds.windows(2) {
         assert_eq!(pair[0].rows + pair[0].added, pair[1].rows);
     }
+    // The rows that joined, by family, add up to the round's count; the violated ones among
+    // them are the round's violated rows (all of them join).
+    for r in &ws.rounds {
+        assert_eq!(r.joined.iter().map(|j| j.rows).sum::<usize>(), r.added);
+        assert!(r.joined.iter().all(|j| j.rows > 0 && j.violated <= j.rows));
+        if r.added > 0 {
+            assert_eq!(
+                r.joined.iter().map(|j| j.violated).sum::<usize>(),
+                r.violated
+            );
+        }
+    }
     // The rows that may be left out, at the returned point: the tightest of those outside
     // the set is at least as tight as the report says, and none is looser than all of them.
     let g = t.evaluate(&sol.x, false).unwrap().g;
@@ -135,6 +147,13 @@ fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
         first.violated > 0 && first.added >= first.violated,
         "{rep:#?}"
     );
+    // Every row that joined is a torque row, and the report says so.
+    assert_eq!(first.joined.len(), 1, "{rep:#?}");
+    assert_eq!(first.joined[0].family, Family::Torque.name());
+    assert_eq!(
+        (first.joined[0].rows, first.joined[0].violated),
+        (first.added, first.violated)
+    );
     // The first round did not run to its end: it stopped once its own rows held and
     // left-out ones were violated, and the next resumed from there.
     assert!(
@@ -161,6 +180,11 @@ fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
         table.contains("working set:") && table.contains("0 violated"),
         "{table}"
     );
+    let joined = format!(
+        "{} it, then +torque limits {} ({} violated)",
+        first.iterations, first.added, first.violated
+    );
+    assert!(table.contains(&joined), "{table}");
 }
 
 /// With one exchange round the constructed case cannot settle in it (the first set leaves
@@ -215,4 +239,23 @@ fn a_refined_working_set_solve_sends_every_row() {
     assert_eq!((fine.checked_outside, fine.violated_outside), (0, 0));
     assert!(!fine.full_fallback && fine.tightest_outside.is_none());
     assert!(full_worst(&r) <= 1e-6, "{}", full_worst(&r));
+    // The coarse solve's exchange stays in the report and the table, as it was (but for
+    // its wall times).
+    let kept = r.report.first_working_set.as_ref().expect("first exchange");
+    let counts = |w: &WorkingSetReport| {
+        let rounds: Vec<_> = w
+            .rounds
+            .iter()
+            .map(|r| (r.rows, r.iterations, r.added))
+            .collect();
+        (w.working_rows, w.full_rows, w.violated_outside, rounds)
+    };
+    assert_eq!(counts(kept), counts(coarse));
+    assert!(s.report.first_working_set.is_none());
+    let table = r.to_string();
+    let first = format!(
+        "first solve's working set: {} of {} rows sent",
+        coarse.working_rows, coarse.full_rows
+    );
+    assert!(table.contains(&first), "{table}");
 }

@@ -76,7 +76,11 @@ pub(super) fn refine_while_violated(
             sol.timing.add(&s.timing);
             break;
         }
+        // The first solve's exchange stays in the report (the refined ones send every row).
+        let first = sol.report.first_working_set.take();
+        let first = first.or_else(|| sol.report.working_set.take());
         sol = s;
+        sol.report.first_working_set = first;
         sol.iterations += iterations;
         sol.solve_time += time;
         sol.timing.add(&timing);

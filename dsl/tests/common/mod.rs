@@ -316,6 +316,7 @@ pub fn synthetic_record(
             cost: 0.0,
             clearance: Vec::new(),
             working_set: None,
+            first_working_set: None,
             violations: Vec::new(),
         },
         worst_rows: Vec::new(),
