@@ -27,6 +27,41 @@ pub struct Start {
     pub upper: Vec<f64>,
 }
 
+impl Start {
+    /// `x` with every owned control point moved by a deterministic pseudo-random offset,
+    /// uniform in `[-scale, scale]` (rad or m), then clamped to its bounds; durations, betas,
+    /// floating components and planes unchanged. Seed 0 gives `x` itself. A start this near
+    /// the guess is as good a guess: whether a solve's outcome survives it says how much the
+    /// outcome rests on the exact start (`examples/robustness.rs`).
+    pub fn jittered(&self, layout: &Layout, seed: u64, scale: f64) -> Vec<f64> {
+        let mut x = self.x.clone();
+        if seed == 0 {
+            return x;
+        }
+        // splitmix64: small, deterministic, and the same on every machine.
+        let mut state = seed;
+        let mut next = move || {
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for j in 0..layout.spans.len() {
+            for d in 0..layout.nv {
+                for i in 0..layout.n_ctrl(j) {
+                    if let Some(v) = layout.ctrl_var(j, d, i) {
+                        let u = 2.0 * next() - 1.0;
+                        x[v] = (x[v] + scale * u).clamp(self.lower[v], self.upper[v]);
+                    }
+                }
+            }
+        }
+        x
+    }
+}
+
 impl Layout {
     /// The initial decision vector and the variable bounds.
     pub fn initial(&self, r: &Resolved) -> Result<Start, ProblemError> {

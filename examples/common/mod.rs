@@ -80,6 +80,12 @@ pub struct Args {
     /// `--lbfgs-first N`: first N iterations with the limited-memory Hessian, then the exact
     /// one warm-started from where they ended (a globalisation experiment).
     pub lbfgs_first: Option<i32>,
+    /// `--starts N` (`robustness` only): starts per example and mode, the documented one and
+    /// N - 1 jittered ones (default 3).
+    pub starts: Option<u64>,
+    /// `--jitter X` (`robustness` only): half-width of the control points' jitter, rad or m
+    /// (default 0.01).
+    pub jitter: Option<f64>,
     /// `--max-iter N`: Ipopt's iteration limit (default 500).
     pub max_iter: Option<i32>,
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
@@ -149,6 +155,14 @@ pub fn args() -> Args {
                 Some((k, v)) => a.ipopt.push((k.to_string(), v.to_string())),
                 None => usage("--ipopt takes name=value"),
             },
+            "--starts" => match it.next().and_then(|v| v.parse().ok()) {
+                Some(n) if n >= 1 => a.starts = Some(n),
+                _ => usage("--starts takes a count of at least 1"),
+            },
+            "--jitter" => match it.next().and_then(|v| v.parse::<f64>().ok()) {
+                Some(x) if x.is_finite() && x >= 0.0 => a.jitter = Some(x),
+                _ => usage("--jitter takes a length of at least 0"),
+            },
             "--only" => match it.next() {
                 Some(n) => a.only.push(n),
                 None => usage("--only takes an example name"),
@@ -161,7 +175,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME"
+        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME, --starts N, --jitter X"
     );
     std::process::exit(2)
 }
