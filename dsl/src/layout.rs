@@ -178,4 +178,15 @@ impl Layout {
             self.ctrl_start[j] + d * owned + (i - first)
         })
     }
+
+    /// Every owned control point as `(phase, dof, index, variable)`, phase by phase, dof by
+    /// dof, in index order (the computed ones of the C2 junction left out).
+    pub fn owned_ctrl(&self) -> impl Iterator<Item = (usize, usize, usize, usize)> + '_ {
+        (0..self.spans.len()).flat_map(move |j| {
+            (0..self.nv).flat_map(move |d| {
+                (0..self.n_ctrl(j))
+                    .filter_map(move |i| self.ctrl_var(j, d, i).map(|v| (j, d, i, v)))
+            })
+        })
+    }
 }

@@ -48,15 +48,9 @@ impl Start {
             z ^= z >> 31;
             (z >> 11) as f64 / (1u64 << 53) as f64
         };
-        for j in 0..layout.spans.len() {
-            for d in 0..layout.nv {
-                for i in 0..layout.n_ctrl(j) {
-                    if let Some(v) = layout.ctrl_var(j, d, i) {
-                        let u = 2.0 * next() - 1.0;
-                        x[v] = (x[v] + scale * u).clamp(self.lower[v], self.upper[v]);
-                    }
-                }
-            }
+        for (_, _, _, v) in layout.owned_ctrl() {
+            let u = 2.0 * next() - 1.0;
+            x[v] = (x[v] + scale * u).clamp(self.lower[v], self.upper[v]);
         }
         x
     }

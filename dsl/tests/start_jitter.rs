@@ -11,14 +11,8 @@ fn jitter_moves_control_points_only_within_scale_and_bounds() {
     let t = Transcription::new(biped_all_families(2).resolve().unwrap()).unwrap();
     let (s, l) = (&t.start, &t.layout);
     let mut ctrl = vec![false; l.n];
-    for j in 0..l.spans.len() {
-        for d in 0..l.nv {
-            for i in 0..l.n_ctrl(j) {
-                if let Some(v) = l.ctrl_var(j, d, i) {
-                    ctrl[v] = true;
-                }
-            }
-        }
+    for (_, _, _, v) in l.owned_ctrl() {
+        ctrl[v] = true;
     }
     assert!(
         ctrl.iter().any(|c| !c),

@@ -124,14 +124,8 @@ impl HessianPlan {
         for v in layout.beta.iter().flatten().flatten() {
             var_rank[*v] = 1;
         }
-        for j in 0..layout.spans.len() {
-            for (d, rank) in dof_rank.iter().enumerate() {
-                for i in 0..layout.n_ctrl(j) {
-                    if let Some(v) = layout.ctrl_var(j, d, i) {
-                        var_rank[v] = 2 + rank;
-                    }
-                }
-            }
+        for (_, d, _, v) in layout.owned_ctrl() {
+            var_rank[v] = 2 + dof_rank[d];
         }
         let orders: Vec<Vec<usize>> = plan
             .intervals
