@@ -88,6 +88,8 @@ pub struct Args {
     pub jitter: Option<f64>,
     /// `--max-iter N`: Ipopt's iteration limit (default 500).
     pub max_iter: Option<i32>,
+    /// `--refine N`: at most N refinement rounds (`Options::refine`; default 2, 0: none).
+    pub refine: Option<usize>,
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
     /// (with `.` or `e`) or a string.
     pub ipopt: Vec<(String, String)>,
@@ -100,8 +102,9 @@ pub struct Args {
     /// `--only NAME` (repeatable): the examples a multi-example run solves (all by default).
     pub only: Vec<String>,
     /// `--grid-warm`: `--grid`, started from the Bernstein solve's optimum (solved first, in
-    /// the same run, not written) with a small barrier parameter: what the grid then lets
-    /// through between samples, from a motion that holds everywhere.
+    /// the same run, its table printed, not written; on its refined intervals if it was
+    /// refined) with a small barrier parameter: what the grid then lets through between
+    /// samples, from a motion that holds everywhere.
     pub grid_warm: bool,
 }
 
@@ -151,6 +154,10 @@ pub fn args() -> Args {
                 Some(n) => a.max_iter = Some(n),
                 None => usage("--max-iter takes a whole number"),
             },
+            "--refine" => match it.next().and_then(|v| v.parse().ok()) {
+                Some(n) => a.refine = Some(n),
+                None => usage("--refine takes a whole number"),
+            },
             "--ipopt" => match it.next().as_deref().and_then(|v| v.split_once('=')) {
                 Some((k, v)) => a.ipopt.push((k.to_string(), v.to_string())),
                 None => usage("--ipopt takes name=value"),
@@ -175,7 +182,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --ipopt name=value, --only NAME, --starts N, --jitter X"
+        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --refine N, --ipopt name=value, --only NAME, --starts N, --jitter X"
     );
     std::process::exit(2)
 }
@@ -203,6 +210,9 @@ pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     if args.working_set {
         p.options.working_set = mcmotion::problem::WorkingSet::On;
         name.push_str("_ws");
+    }
+    if let Some(n) = args.refine {
+        p.options.refine = n;
     }
     (p, name)
 }
@@ -279,6 +289,11 @@ pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
                     "{name}: Bernstein stage {:?} after {} iterations, {:.1} s, objective {:.6}, verifier worst {:.3e}",
                     s.status, s.iterations, s.solve_time, s.objective, s.report.worst()
                 );
+                println!("\n{}", s.table(&format!("{name} (Bernstein stage)")));
+                // A refined stage's point is on its refined intervals.
+                for (phase, &n) in p.phases.iter_mut().zip(&s.transcription.layout.spans) {
+                    phase.intervals = n;
+                }
                 p.initial = mcmotion::problem::InitialGuess::Warm(s.x);
                 settings.solver = settings.solver.clone().with_defaults(&STAY_AT_START);
             }

@@ -2,8 +2,14 @@
 //! convex hull of its control points and its derivative in that of its velocity control
 //! points, so these linear(ised) rows guarantee the limits over the whole motion. Owned
 //! control points are bounded as variables (see [`crate::layout::Layout::initial`]); here are
-//! the rows for the three computed ones of each later phase and for every velocity control
+//! the rows for the computed ones of each later phase and for every velocity control
 //! point `Q_i = 3 (P_{i+1} - P_i) / (t_{i+4} - t_{i+1})`.
+//!
+//! A later phase's first position and velocity control points are the previous phase's
+//! last ones (a clamped spline starts at its first point with its first velocity point, and
+//! the C2 junction matches position and velocity), so they get no rows: the previous phase's
+//! rows bound them already, and a repeated row would make the Jacobian rank-deficient where
+//! the limit binds at a junction.
 
 use super::{Family, RowInfo};
 use crate::ctrl::{CtrlDeps, CtrlValues, DofPoints};
@@ -51,7 +57,7 @@ fn joint_limit_specs(r: &Resolved, layout: &Layout, i: usize) -> Vec<RowInfo> {
     };
     for j in 0..layout.spans.len() {
         if let (true, Some((lower, upper))) = (r.options.position_limits, lim.position()) {
-            for c in 0..layout.n_ctrl(j) {
+            for c in junction_skip(j)..layout.n_ctrl(j) {
                 // An owned control point is a variable, bounded as such.
                 if layout.ctrl_var(j, d, c).is_none() {
                     rows.push(row(Family::PositionLimit, j, c, lower, upper));
@@ -59,12 +65,18 @@ fn joint_limit_specs(r: &Resolved, layout: &Layout, i: usize) -> Vec<RowInfo> {
             }
         }
         if let (true, Some(vmax)) = (r.options.velocity_limits, lim.velocity_limit()) {
-            for c in 0..layout.n_ctrl(j) - 1 {
+            for c in junction_skip(j)..layout.n_ctrl(j) - 1 {
                 rows.push(row(Family::VelocityLimit, j, c, -vmax, vmax));
             }
         }
     }
     rows
+}
+
+/// The first control point of phase `j` with rows: 1 in a later phase, whose point 0 (and
+/// velocity point 0) is the previous phase's last (see the module header).
+fn junction_skip(j: usize) -> usize {
+    usize::from(j > 0)
 }
 
 /// `Q_c = k (P_{c+1} - P_c) / T`: the factor `k = 3 n / (u_{c+4} - u_{c+1})` in knot units.
