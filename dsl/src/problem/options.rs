@@ -164,8 +164,10 @@ pub struct Options {
 }
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
-/// so two rounds allow four times the truncation-limited interval count.
-pub const REFINE_ROUNDS: usize = 2;
+/// so three rounds allow eight times the truncation-limited interval count (measured:
+/// `platform_walk -- --clear` verifies only after a third round takes its short put-down
+/// phase to 8 intervals; a motion that holds after fewer rounds takes no more).
+pub const REFINE_ROUNDS: usize = 3;
 
 impl Default for Options {
     fn default() -> Self {
