@@ -88,7 +88,8 @@ pub struct Args {
     pub jitter: Option<f64>,
     /// `--max-iter N`: Ipopt's iteration limit (default 500).
     pub max_iter: Option<i32>,
-    /// `--refine N`: at most N refinement rounds (`Options::refine`; default 2, 0: none).
+    /// `--refine N`: at most N refinement rounds (`Options::refine`; default `REFINE_ROUNDS`,
+    /// 0: none).
     pub refine: Option<usize>,
     /// `--ipopt name=value` (repeatable): any Ipopt option; `value` is an integer, a number
     /// (with `.` or `e`) or a string.
