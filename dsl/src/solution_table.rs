@@ -4,7 +4,7 @@
 //! [`Solution::table`] puts another title on it.
 
 use crate::solve::Solution;
-use crate::working_set::WorkingSetReport;
+use crate::working_set::{Fallback, WorkingSetReport};
 use std::fmt;
 
 /// A [`Solution`]'s result table under a title (see [`Solution::table`]).
@@ -166,7 +166,11 @@ fn exchange(out: &mut fmt::Formatter<'_>, label: &str, ws: &WorkingSetReport) ->
         ws.full_rows,
         ws.rounds.len(),
         if ws.rounds.len() == 1 { "" } else { "s" },
-        if ws.full_fallback { " (the last with every row)" } else { "" },
+        match ws.fallback {
+            Fallback::None => "",
+            Fallback::Warm => " (the last with every row)",
+            Fallback::Cold => " (the exchange gave up; the last is the plain solve, from the start)",
+        },
         ws.checked_outside,
         ws.violated_outside,
     )?;

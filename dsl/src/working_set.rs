@@ -26,7 +26,7 @@
 //! - At most `Options::working_set_rounds` rounds (default
 //!   [`WORKING_SET_ROUNDS`](crate::problem::WORKING_SET_ROUNDS)); if left-out rows are still
 //!   violated after them, one last round sends every row (the plain solve, warm-started),
-//!   so the guarantee never depends on the exchange converging.
+//!   so the guarantee never depends on the exchange converging ([`Fallback::Warm`]).
 //! - A round need not run to its end: when the rows Ipopt sees hold within
 //!   [`PRIMAL_SETTLED`] but a left-out row is violated at an iterate (checked at every
 //!   constraint evaluation, at no cost: the rows are evaluated together), the round stops
@@ -35,18 +35,27 @@
 //!   would have caught. Only after [`MIN_ROUND_ITERATIONS`] and once the barrier parameter
 //!   has fallen in the round, i.e. at the end of a barrier problem: a restart resets
 //!   Ipopt's filter and line search, and stopping every few iterations (measured on `kick`:
-//!   nine rounds of 10 iterations) keeps it from converging. A round whose own rows do not
-//!   settle stops after [`PATIENT_ROUND_ITERATIONS`] all the same (measured: on
-//!   `platform_walk` the working rows alone never became feasible in 300 iterations, and the
-//!   rows they crossed were never added; after 50 iterations instead of 100, `kick`, which
-//!   converges with 100, did not).
+//!   nine rounds of 10 iterations) keeps it from converging.
+//! - A round whose own rows have not settled after `Options::working_set_patience`
+//!   iterations (default [`WORKING_SET_PATIENCE`](crate::problem::WORKING_SET_PATIENCE))
+//!   while left-out rows are violated at its iterates is cut all the same, and the next
+//!   resumes at its barrier parameter: rows it crosses may be what keeps it from settling
+//!   (measured: `kick` converges after one such round). The [`STALLED_ROUNDS`]th such round,
+//!   or a round in which Ipopt fails otherwise than by the iteration budget, gives the
+//!   exchange up: the plain solve then runs from the start, every row, with the whole
+//!   iteration budget again ([`Fallback::Cold`]), so the result is the one the working set
+//!   off gives. Measured: on the stepping motions the exchange goes astray there (the rounds
+//!   after the first cut, warm at a barrier parameter of 1.8e-6, crawl on inertia-corrected
+//!   steps, and `platform_walk` and its F_z band variant end at their iteration budgets
+//!   where the plain solve converges; README, "Working set of rows").
 //!
-//! Ipopt's iteration limit is a budget over all rounds.
+//! The iteration limit is a budget over the exchange's rounds, and again for a cold
+//! fallback.
 
 use crate::constraints::{Family, KnotRow, RowInfo};
 use crate::nlp::{describe, MotionNlp};
 use crate::problem::{ContactRows, ProblemError};
-use crate::solver::{EvalError, IpoptSolver, Nlp, Progress, SolveResult};
+use crate::solver::{EvalError, IpoptSolver, IpoptStatus, Nlp, Progress, SolveResult};
 use serde::Serialize;
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -59,9 +68,9 @@ pub const INITIAL_MARGIN: f64 = 0.2;
 pub const ADD_MARGIN: f64 = 0.1;
 /// Iterations a round runs before it may stop early for violated left-out rows.
 pub const MIN_ROUND_ITERATIONS: usize = 10;
-/// Iterations after which a round stops for violated left-out rows even if its own rows have
-/// not settled.
-pub const PATIENT_ROUND_ITERATIONS: usize = 100;
+/// Rounds cut by `Options::working_set_patience` after which the exchange is given up for
+/// the plain solve from the start.
+pub const STALLED_ROUNDS: usize = 2;
 /// Primal infeasibility of the working rows below which a round may stop early: before, the
 /// iterates are in transit and a left-out row they cross says little about the solution.
 pub const PRIMAL_SETTLED: f64 = 1e-2;
@@ -205,8 +214,22 @@ pub struct WorkingSetReport {
     pub tightest_outside: Option<TightestRow>,
     /// The Ipopt solves, in order.
     pub rounds: Vec<Round>,
-    /// Whether the last round sent every row because the exchange rounds did not settle it.
-    pub full_fallback: bool,
+    /// Whether, and how, the last round sent every row.
+    pub fallback: Fallback,
+}
+
+/// How a working-set solve ended up sending every row, if it did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Fallback {
+    /// The exchange settled: the last round's set is a working set.
+    None,
+    /// Left-out rows were still violated after `Options::working_set_rounds` rounds: the
+    /// last round sent every row, warm from the round before.
+    Warm,
+    /// The exchange stalled ([`STALLED_ROUNDS`]) or Ipopt failed in it (not by the iteration
+    /// budget): the last round is the plain solve from the start, the one the working set
+    /// off runs.
+    Cold,
 }
 
 /// The Ipopt-facing program: the rows `rows` of a [`MotionNlp`] (full-row indices, sorted),
@@ -373,7 +396,7 @@ pub(crate) fn solve(
         .clone()
         .with_defaults(&WARM_OPTIONS)
         .with_defaults(&WARM_START_PUSHES);
-    let mut x = x_start;
+    let mut x = x_start.clone();
     // Multipliers over the full rows (zero outside the set), bound multipliers.
     // The caller's starting multipliers (a refined solve's) seed the first round.
     let mut warm: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = nlp
@@ -381,10 +404,14 @@ pub(crate) fn solve(
         .take()
         .filter(|d| d.fits(m, nlp.n()))
         .map(|d| (d.g, d.x_l, d.x_u));
+    // A cold fallback starts where the exchange did.
+    let caller_warm = warm.clone();
+    let patience = nlp.t.resolved.options.working_set_patience;
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut lock_wait = Duration::ZERO;
-    let mut full_fallback = false;
+    let mut fallback = Fallback::None;
+    let mut stalls = 0;
     let n = nlp.n();
     let violated_now = Cell::new(0);
     let mut resume_mu: Option<f64> = None;
@@ -413,8 +440,14 @@ pub(crate) fn solve(
             violated: &violated_now,
             nlp: &mut *nlp,
         };
-        let remaining = budget.saturating_sub(iterations);
-        let mut s = if warm.is_some() {
+        // The cold fallback is the plain solve: the caller's solver, a budget of its own.
+        let cold = fallback == Fallback::Cold;
+        let remaining = if cold {
+            budget
+        } else {
+            budget.saturating_sub(iterations)
+        };
+        let mut s = if warm.is_some() && !cold {
             warm_solver.clone()
         } else {
             solver.clone()
@@ -423,10 +456,13 @@ pub(crate) fn solve(
             s = s.option_num("mu_init", mu);
         }
         let s = s.max_iter(i32::try_from(remaining.max(1)).unwrap_or(i32::MAX));
-        // Stops the round early (see the module's header) unless this is the last one.
+        // Stops the round early (see the module's header) unless this is the last one, and
+        // cuts a round that stalls.
         let mut early: Option<f64> = None;
+        let mut stalled = false;
         let mut round_mu: Option<f64> = None;
-        let may_stop = !full_fallback && rounds.len() + 1 < max_rounds;
+        let exchanging = fallback == Fallback::None;
+        let may_stop = exchanging && rounds.len() + 1 < max_rounds;
         let result = s
             .solve_with_progress(&mut sub, |p: &Progress| {
                 if !progress(p) {
@@ -437,10 +473,17 @@ pub(crate) fn solve(
                     && !p.restoration
                     && p.inf_pr <= PRIMAL_SETTLED
                     && p.mu < mu0;
+                if violated_now.get() == 0 {
+                    return true;
+                }
+                if may_stop && settled {
+                    early = Some(p.mu);
+                    return false;
+                }
                 // A round whose own rows do not settle is cut after a while all the same:
                 // rows it crosses may be what keeps it from settling.
-                let patient = p.iteration >= PATIENT_ROUND_ITERATIONS && !p.restoration;
-                if may_stop && (settled || patient) && violated_now.get() > 0 {
+                if exchanging && p.iteration >= patience && !p.restoration {
+                    stalled = true;
                     early = Some(p.mu);
                     return false;
                 }
@@ -474,14 +517,21 @@ pub(crate) fn solve(
         for (&r, &l) in working.iter().zip(&result.mult_g) {
             mult_g[r] = l;
         }
+        stalls += usize::from(stalled);
         // A round stopped early goes on with a next one even if the check at the returned
         // iterate finds nothing (the trigger saw the last evaluated point, usually the same).
-        let stop = result.interrupted
-            || result.callback_error.is_some()
-            || full_fallback
+        let aborted = result.interrupted || result.callback_error.is_some();
+        let ended = !exchanging
             || iterations >= budget
             || (early.is_none() && (violated.is_empty() || !result.status.is_success()));
-        if stop {
+        let converged = early.is_none() && result.status.is_success() && violated.is_empty();
+        // The iteration budget is the caller's: spent, the solve ends as it stands.
+        let spent = iterations >= budget || result.status == IpoptStatus::MaximumIterationsExceeded;
+        // An exchange that stalls again, or fails otherwise, gives way to the plain solve.
+        let give_up = !aborted
+            && fallback != Fallback::Cold
+            && (stalls >= STALLED_ROUNDS || (ended && !converged && !spent));
+        if aborted || (ended && !give_up) {
             rounds.push(round);
             return Ok(finish(
                 nlp,
@@ -492,11 +542,14 @@ pub(crate) fn solve(
                 mult_g,
                 g,
                 (iterations, started, lock_wait),
-                (rounds, full_fallback, full_nnz),
+                (rounds, fallback, full_nnz),
             ));
         }
-        let add = if rounds.len() + 1 >= max_rounds {
-            full_fallback = true;
+        let add = if give_up {
+            fallback = Fallback::Cold;
+            std::mem::take(&mut outside)
+        } else if rounds.len() + 1 >= max_rounds {
+            fallback = Fallback::Warm;
             std::mem::take(&mut outside)
         } else {
             tight(&rows, &g, &outside, ADD_MARGIN)
@@ -508,6 +561,12 @@ pub(crate) fn solve(
         working.extend(add);
         working.sort_unstable();
         debug_assert_eq!(working.len() + outside.len(), m);
+        if give_up {
+            x.clone_from(&x_start);
+            warm.clone_from(&caller_warm);
+            resume_mu = None;
+            continue;
+        }
         warm = Some((mult_g, result.mult_x_l, result.mult_x_u));
         // A round stopped early resumes at its barrier parameter, a finished one near zero.
         resume_mu = early;
@@ -526,7 +585,7 @@ fn finish(
     mult_g: Vec<f64>,
     g: Vec<f64>,
     (iterations, started, lock_wait): (usize, Instant, Duration),
-    (rounds, full_fallback, full_nnz): (Vec<Round>, bool, usize),
+    (rounds, fallback, full_nnz): (Vec<Round>, Fallback, usize),
 ) -> Outcome {
     let tightest = outside
         .iter()
@@ -545,7 +604,7 @@ fn finish(
         violated_outside: tight(rows, &g, outside, 0.0).len(),
         tightest_outside: tightest,
         rounds,
-        full_fallback,
+        fallback,
     };
     result.mult_g = mult_g;
     result.g = g;

@@ -10,7 +10,7 @@ use mcmotion::nlp::Transcription;
 use mcmotion::problem::{Problem, WorkingSet, WORKING_SET_ROUNDS};
 use mcmotion::solve::{solve, Solution, SolveSettings};
 use mcmotion::working_set::{
-    can_leave_out, relative_slack, WorkingSetReport, MIN_ROUND_ITERATIONS,
+    can_leave_out, relative_slack, Fallback, WorkingSetReport, MIN_ROUND_ITERATIONS, STALLED_ROUNDS,
 };
 
 fn on(mut p: Problem) -> Problem {
@@ -164,7 +164,7 @@ fn left_out_torque_rows_violated_by_the_first_solve_are_added_back() {
     assert!(before.iter().all(|r| r.violated > 0 && r.added > 0));
     assert_eq!(last.violated, 0);
     assert_eq!(rep.violated_outside, 0);
-    assert!(!rep.full_fallback);
+    assert_eq!(rep.fallback, Fallback::None);
     // Some torque row binds at the end, and it is in the working set.
     let g = t.evaluate(&sol.x, false).unwrap().g;
     let binding = rows
@@ -198,7 +198,7 @@ fn rounds_that_do_not_settle_end_with_a_round_of_every_row() {
     assert!(sol.succeeded(), "{:?}", sol.status);
     check_report(&sol);
     let rep = exchange(&sol);
-    assert!(rep.full_fallback, "{rep:#?}");
+    assert_eq!(rep.fallback, Fallback::Warm, "{rep:#?}");
     assert_eq!(rep.rounds.len(), 2, "{rep:#?}");
     let (first, last) = (&rep.rounds[0], &rep.rounds[1]);
     assert!(!first.stopped_early && first.violated > 0, "{rep:#?}");
@@ -211,6 +211,48 @@ fn rounds_that_do_not_settle_end_with_a_round_of_every_row() {
     p.options.working_set_rounds = 0;
     let e = p.resolve().unwrap_err().to_string();
     assert!(e.contains("at least 1 exchange round"), "{e}");
+}
+
+/// Rounds that stall give the exchange up (`Options::working_set_patience`,
+/// `STALLED_ROUNDS`): with a patience of one iteration the constructed case's first two rounds
+/// are cut as soon as left-out torque rows are violated, before they could settle, and the
+/// last round is the plain solve from the start: the same iterations, point and objective,
+/// bit for bit, as the working set off.
+#[test]
+fn rounds_that_stall_give_way_to_the_plain_solve_from_the_start() {
+    let mut p = on(common::arm(Enclosure::Bernstein));
+    p.options.refine = 0;
+    p.options.working_set_patience = 1;
+    let settings = SolveSettings::default();
+    let sol = solve(&p, &settings).unwrap();
+    let mut off = p.clone();
+    off.options.working_set = WorkingSet::Off;
+    let plain = solve(&off, &settings).unwrap();
+    assert!(plain.succeeded(), "{:?}", plain.status);
+    check_report(&sol);
+    let rep = exchange(&sol);
+    assert_eq!(rep.fallback, Fallback::Cold, "{rep:#?}");
+    assert_eq!(rep.rounds.len(), STALLED_ROUNDS + 1, "{rep:#?}");
+    let (last, cut) = rep.rounds.split_last().unwrap();
+    assert!(
+        cut.iter()
+            .all(|r| r.stopped_early && r.iterations < MIN_ROUND_ITERATIONS && r.violated > 0),
+        "{rep:#?}"
+    );
+    assert_eq!(last.rows, rep.full_rows);
+    assert_eq!((rep.checked_outside, rep.violated_outside), (0, 0));
+    assert_eq!(last.iterations, plain.iterations);
+    let exchange_iterations: usize = cut.iter().map(|r| r.iterations).sum();
+    assert_eq!(sol.iterations, exchange_iterations + plain.iterations);
+    assert_eq!(sol.status, plain.status);
+    assert_eq!(sol.objective.to_bits(), plain.objective.to_bits());
+    assert_eq!(sol.x, plain.x);
+    let table = sol.to_string();
+    assert!(table.contains("the exchange gave up"), "{table}");
+    // No patience is no exchange.
+    p.options.working_set_patience = 0;
+    let e = p.resolve().unwrap_err().to_string();
+    assert!(e.contains("patience must be at least 1"), "{e}");
 }
 
 /// A refined solve of a working-set problem sends every row (`mcmotion::working_set`): the
@@ -237,7 +279,7 @@ fn a_refined_working_set_solve_sends_every_row() {
     assert_eq!(fine.working_rows, fine.full_rows);
     assert_eq!(fine.rounds[0].rows, r.transcription.plan.m);
     assert_eq!((fine.checked_outside, fine.violated_outside), (0, 0));
-    assert!(!fine.full_fallback && fine.tightest_outside.is_none());
+    assert!(fine.fallback == Fallback::None && fine.tightest_outside.is_none());
     assert!(full_worst(&r) <= 1e-6, "{}", full_worst(&r));
     // The coarse solve's exchange stays in the report and the table, as it was (but for
     // its wall times).

@@ -26,7 +26,7 @@ pub(crate) use error::finite;
 pub use error::ProblemError;
 pub use options::{
     Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, REFINE_ROUNDS,
-    WORKING_SET_ROUNDS,
+    WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
 };
 pub use phase::{Duration, Phase};
 pub use resolve::{

@@ -111,13 +111,17 @@ pub enum WorkingSet {
     /// An exchange method: Ipopt sees the equality, contact, discrete and control-point rows
     /// and the enclosure rows within a margin of their bound; after each solve every
     /// left-out row is evaluated at the returned point, those violated or within the margin
-    /// join, and Ipopt re-solves warm (primal and dual). The returned point satisfies every
-    /// row of the full problem, or the report says which do not.
+    /// join, and Ipopt re-solves warm (primal and dual); an exchange that stalls or in
+    /// which Ipopt fails gives way to the plain solve from the start. The returned point satisfies every row of the full
+    /// problem, or the report says which do not.
     On,
 }
 
 /// Default of [`Options::working_set_rounds`].
 pub const WORKING_SET_ROUNDS: usize = 10;
+
+/// Default of [`Options::working_set_patience`].
+pub const WORKING_SET_PATIENCE: usize = 100;
 
 /// Options of a motion problem.
 #[derive(Clone, Debug, PartialEq)]
@@ -156,6 +160,12 @@ pub struct Options {
     /// With the working set on: exchange rounds before a last round that sends every row
     /// (default [`WORKING_SET_ROUNDS`]; at least 1).
     pub working_set_rounds: usize,
+    /// With the working set on: iterations a round may run without its own rows settling
+    /// while left-out rows are violated at its iterates before it is cut; after the second
+    /// such round the exchange is given up and the plain solve (every row, from the start,
+    /// a budget of its own) gives the result (default [`WORKING_SET_PATIENCE`]; at least 1;
+    /// `crate::working_set`).
+    pub working_set_patience: usize,
     /// Refinement rounds after a solve that passes Ipopt's test but not the verifier: the
     /// phases with violations get twice their intervals and are solved again from the same
     /// motion ([`crate::refine`]; default [`REFINE_ROUNDS`], 0 turns it off; not in Grid
@@ -190,6 +200,7 @@ impl Default for Options {
             friction: Friction::Pyramid,
             working_set: WorkingSet::Off,
             working_set_rounds: WORKING_SET_ROUNDS,
+            working_set_patience: WORKING_SET_PATIENCE,
             refine: REFINE_ROUNDS,
         }
     }

@@ -274,6 +274,11 @@ fn options(o: &Options) -> Result<(), ProblemError> {
             "the working set needs at least 1 exchange round".into(),
         ));
     }
+    if o.working_set_patience == 0 {
+        return Err(invalid(
+            "the working set's patience must be at least 1 iteration".into(),
+        ));
+    }
     for (n, w) in [("a", o.cost.a), ("b", o.cost.b), ("c", o.cost.c)] {
         if !(finite(|| format!("cost weight {n}"), w)? >= 0.0) {
             return Err(invalid(format!("cost weight {n} = {w} is negative")));
