@@ -14,7 +14,6 @@ mod common;
 
 use mcmotion::problem::WorkingSet;
 use mcmotion::solve::{solve, Solution};
-use mcmotion::working_set::Fallback;
 
 fn row(name: &str, mode: &str, sol: &Solution) {
     let t = &sol.transcription;
@@ -25,12 +24,9 @@ fn row(name: &str, mode: &str, sol: &Solution) {
         Some(ws) => (
             format!("{} of {}", ws.working_rows, ws.full_rows),
             ws.rounds.last().map_or(0, |r| r.jacobian_nonzeros),
-            match ws.fallback {
-                Fallback::None => ws.rounds.len().to_string(),
-                Fallback::Warm => format!("{} (the last with every row)", ws.rounds.len()),
-                Fallback::Cold => {
-                    format!("{} (gave up; the last the plain solve)", ws.rounds.len())
-                }
+            match ws.fallback.describe() {
+                Some(d) => format!("{} ({d})", ws.rounds.len()),
+                None => ws.rounds.len().to_string(),
             },
         ),
         None => (t.plan.m.to_string(), t.plan.nnz, "1".to_string()),

@@ -4,7 +4,7 @@
 //! [`Solution::table`] puts another title on it.
 
 use crate::solve::Solution;
-use crate::working_set::{Fallback, WorkingSetReport};
+use crate::working_set::WorkingSetReport;
 use std::fmt;
 
 /// A [`Solution`]'s result table under a title (see [`Solution::table`]).
@@ -166,11 +166,10 @@ fn exchange(out: &mut fmt::Formatter<'_>, label: &str, ws: &WorkingSetReport) ->
         ws.full_rows,
         ws.rounds.len(),
         if ws.rounds.len() == 1 { "" } else { "s" },
-        match ws.fallback {
-            Fallback::None => "",
-            Fallback::Warm => " (the last with every row)",
-            Fallback::Cold => " (the exchange gave up; the last is the plain solve, from the start)",
-        },
+        ws.fallback
+            .describe()
+            .map(|d| format!(" ({d})"))
+            .unwrap_or_default(),
         ws.checked_outside,
         ws.violated_outside,
     )?;

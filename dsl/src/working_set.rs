@@ -232,6 +232,19 @@ pub enum Fallback {
     Cold,
 }
 
+impl Fallback {
+    /// What the last round was, for reports (`None` when the exchange settled).
+    pub fn describe(self) -> Option<&'static str> {
+        match self {
+            Fallback::None => None,
+            Fallback::Warm => Some("the last with every row"),
+            Fallback::Cold => {
+                Some("the exchange gave up; the last is the plain solve, from the start")
+            }
+        }
+    }
+}
+
 /// The Ipopt-facing program: the rows `rows` of a [`MotionNlp`] (full-row indices, sorted),
 /// from a given point and optional multipliers. Jacobian values are slices of the full
 /// Jacobian; the Hessian is the full one with zero multipliers outside the set.

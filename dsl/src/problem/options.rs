@@ -111,9 +111,9 @@ pub enum WorkingSet {
     /// An exchange method: Ipopt sees the equality, contact, discrete and control-point rows
     /// and the enclosure rows within a margin of their bound; after each solve every
     /// left-out row is evaluated at the returned point, those violated or within the margin
-    /// join, and Ipopt re-solves warm (primal and dual); an exchange that stalls or in
-    /// which Ipopt fails gives way to the plain solve from the start. The returned point satisfies every row of the full
-    /// problem, or the report says which do not.
+    /// join, and Ipopt re-solves warm (primal and dual); an exchange that stalls, or in
+    /// which Ipopt fails, gives way to the plain solve from the start. The returned point
+    /// satisfies every row of the full problem, or the report says which do not.
     On,
 }
 
