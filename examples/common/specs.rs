@@ -44,7 +44,10 @@ pub const PLATFORM_HEIGHT: f64 = 0.15;
 /// platform, then the left foot crosses over it to the ground beyond. Via points (frame
 /// positions at the end of the first half of each swing) lift the swinging foot clear of
 /// the platform's edges, since the model has no collision constraints. With `fz_band`,
-/// the base wrench's vertical force stays within that band (the paper's Eq. 16).
+/// the base wrench's vertical force stays within that band (the paper's Eq. 16). The phases
+/// from `both` to `land` start on 8 intervals, where refinement took them from 2: from 2 the
+/// first solve's optimum is truncation-limited, far above the refined one, and each refined
+/// round is a new descent (README, "`platform_walk` on fine intervals from the start").
 pub fn platform_walk(fz_band: Option<(f64, f64)>) -> Problem {
     let m = hrp2c();
     let q0 = standing(&m);
@@ -66,10 +69,10 @@ pub fn platform_walk(fz_band: Option<(f64, f64)>) -> Problem {
         phase stand: 0.6..2.0 s, 2 intervals, contacts [left_foot, right_foot];
         phase lift_right: 0.4..1.5 s, 2 intervals, contacts [left_foot];
         phase step_up: 0.4..1.5 s, 2 intervals, contacts unchanged;
-        phase both: 0.4..2.0 s, 2 intervals, contacts [left_foot, right_up];
-        phase lift_left: 0.4..1.5 s, 2 intervals, contacts [right_up];
-        phase cross: 0.4..1.5 s, 2 intervals, contacts unchanged;
-        phase land: 0.6..2.0 s, 2 intervals, contacts [right_up, left_beyond];
+        phase both: 0.4..2.0 s, 8 intervals, contacts [left_foot, right_up];
+        phase lift_left: 0.4..1.5 s, 8 intervals, contacts [right_up];
+        phase cross: 0.4..1.5 s, 8 intervals, contacts unchanged;
+        phase land: 0.6..2.0 s, 8 intervals, contacts [right_up, left_beyond];
         constraint rest at start of stand;
         constraint rest at end of land;
         constraint frame r_sole at end of lift_right = (_, _, {h + 0.08});
