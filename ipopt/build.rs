@@ -40,11 +40,15 @@ fn main() {
     println!("cargo::rerun-if-env-changed=PKG_CONFIG_PATH");
     println!("cargo::rerun-if-env-changed=PKG_CONFIG_LIBDIR");
     println!("cargo::rustc-check-cfg=cfg(ipopt_bool_is_c_bool)");
+    println!("cargo::rustc-check-cfg=cfg(ipopt_lsl_ma27)");
 
     let version = pkg_config(&["--modversion"]);
     // Ipopt 3.14 switched the C interface's `Bool` from `int` to C99 `bool`.
+    // It also dropped the C linear-solver loader (`LSL_setMA27`) that takes our KKT solver.
     if major_minor(&version) >= (3, 14) {
         println!("cargo::rustc-cfg=ipopt_bool_is_c_bool");
+    } else {
+        println!("cargo::rustc-cfg=ipopt_lsl_ma27");
     }
 
     let libs = pkg_config(&["--libs"]);

@@ -87,6 +87,17 @@ impl fmt::Display for SolutionTable<'_> {
             tm.callbacks.derivative_evaluations,
             tm.callbacks.hessian_evaluations
         )?;
+        if tm.kkt.factorisations > 0 {
+            writeln!(
+                out,
+                "kkt: {} factorisations ({:.2} per iteration), {:.2} s; {} solves, {:.2} s",
+                tm.kkt.factorisations,
+                tm.kkt.factorisations as f64 / sol.iterations.max(1) as f64,
+                tm.kkt.factor_time,
+                tm.kkt.solves,
+                tm.kkt.solve_time
+            )?;
+        }
         for (j, ph) in sol.trajectory.phases.iter().enumerate() {
             writeln!(
                 out,

@@ -55,7 +55,7 @@
 use crate::constraints::{Family, KnotRow, RowInfo};
 use crate::nlp::{describe, MotionNlp};
 use crate::problem::{ContactRows, ProblemError};
-use crate::solver::{EvalError, IpoptSolver, IpoptStatus, Nlp, Progress, SolveResult};
+use crate::solver::{EvalError, IpoptSolver, IpoptStatus, KktStats, Nlp, Progress, SolveResult};
 use serde::Serialize;
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -423,6 +423,7 @@ pub(crate) fn solve(
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut lock_wait = Duration::ZERO;
+    let mut kkt: Option<KktStats> = None;
     let mut fallback = Fallback::None;
     let mut stalls = 0;
     let n = nlp.n();
@@ -507,6 +508,7 @@ pub(crate) fn solve(
         drop(sub);
         iterations += result.iterations;
         lock_wait += result.lock_wait;
+        kkt = KktStats::merge(kkt, result.kkt);
         x.clone_from(&result.x);
         let g = match nlp.values(&x) {
             Ok(g) => g,
@@ -546,6 +548,7 @@ pub(crate) fn solve(
             && (stalls >= STALLED_ROUNDS || (ended && !converged && !spent));
         if aborted || (ended && !give_up) {
             rounds.push(round);
+            let result = SolveResult { kkt, ..result };
             return Ok(finish(
                 nlp,
                 &rows,

@@ -209,3 +209,66 @@ extern "C" {
         user_data: UserDataPtr,
     ) -> c_int;
 }
+
+/// `MA27AD` as Ipopt 3.11's `HSLLoader.h` declares it.
+#[cfg(ipopt_lsl_ma27)]
+pub type Ma27ad = unsafe extern "C" fn(
+    *mut c_int,
+    *mut c_int,
+    *const c_int,
+    *const c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut f64,
+    *mut c_int,
+    *mut f64,
+);
+/// `MA27BD`.
+#[cfg(ipopt_lsl_ma27)]
+pub type Ma27bd = unsafe extern "C" fn(
+    *mut c_int,
+    *mut c_int,
+    *const c_int,
+    *const c_int,
+    *mut f64,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut f64,
+    *mut c_int,
+);
+/// `MA27CD`.
+#[cfg(ipopt_lsl_ma27)]
+pub type Ma27cd = unsafe extern "C" fn(
+    *mut c_int,
+    *mut f64,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut f64,
+    *mut c_int,
+    *mut f64,
+    *mut c_int,
+    *mut c_int,
+    *mut c_int,
+    *mut f64,
+);
+/// `MA27ID`.
+#[cfg(ipopt_lsl_ma27)]
+pub type Ma27id = unsafe extern "C" fn(*mut c_int, *mut f64);
+
+#[cfg(ipopt_lsl_ma27)]
+unsafe extern "C" {
+    /// Makes `linear_solver ma27` call these functions (Ipopt 3.11's linear-solver loader).
+    pub fn LSL_setMA27(ma27ad: Ma27ad, ma27bd: Ma27bd, ma27cd: Ma27cd, ma27id: Ma27id);
+}

@@ -6,6 +6,7 @@ use std::fmt;
 use super::cancel::CancelToken;
 use super::error::SolverError;
 use super::ffi;
+use super::kkt::LinearSolver;
 
 /// Value of an Ipopt option; the variant picks the `AddIpopt*Option` call.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +49,7 @@ impl fmt::Display for OptionValue {
 pub struct IpoptSolver {
     pub(super) options: Vec<(String, OptionValue)>,
     pub(super) cancel: Option<CancelToken>,
+    pub(super) linear_solver: LinearSolver,
 }
 
 impl Default for IpoptSolver {
@@ -65,6 +67,7 @@ impl IpoptSolver {
         Self {
             options: Vec::new(),
             cancel: None,
+            linear_solver: LinearSolver::Ipopt,
         }
     }
 
@@ -74,6 +77,19 @@ impl IpoptSolver {
     pub fn cancel_on(mut self, token: CancelToken) -> Self {
         self.cancel = Some(token);
         self
+    }
+
+    /// Chooses the linear solver of the KKT systems. [`LinearSolver::Condensed`] sets
+    /// `linear_solver ma27` and `linear_system_scaling none` before this solver's own
+    /// options (an explicit `linear_solver` option still wins).
+    pub fn linear_solver(mut self, solver: LinearSolver) -> Self {
+        self.linear_solver = solver;
+        self
+    }
+
+    /// The linear solver chosen with [`IpoptSolver::linear_solver`].
+    pub fn kkt_solver(&self) -> LinearSolver {
+        self.linear_solver
     }
 
     /// Sets `tol`, the convergence tolerance.

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use super::callbacks::{self, Ctx};
 use super::ffi::{self, Index};
+use super::kkt::{self, KktStats, LinearSolver};
 use super::nlp::Nlp;
 use super::options::{self, IpoptSolver, OptionValue};
 use super::progress::Progress;
@@ -43,6 +44,8 @@ pub struct SolveResult {
     /// Whether the solver's [`CancelToken`] stopped the solve (status `UserRequestedStop`,
     /// `x` the last iterate).
     pub interrupted: bool,
+    /// What the condensed KKT solver did ([`LinearSolver::Condensed`] only).
+    pub kkt: Option<KktStats>,
     /// First panic or [`EvalError`](super::EvalError) raised by a callback;
     /// Ipopt then typically ends with `InvalidNumberDetected` or
     /// `UserRequestedStop`.
@@ -139,6 +142,15 @@ impl IpoptSolver {
                 )];
                 options::apply(problem.0, &warm)?;
             }
+            if self.linear_solver == LinearSolver::Condensed {
+                if let Some(select) = kkt::select() {
+                    let o: Vec<_> = select
+                        .iter()
+                        .map(|(k, v)| (k.to_string(), OptionValue::Str(v.to_string())))
+                        .collect();
+                    options::apply(problem.0, &o)?;
+                }
+            }
             options::apply(problem.0, &self.options)?;
             options::apply(problem.0, extra)?;
             ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate::<P>));
@@ -182,6 +194,10 @@ impl IpoptSolver {
             )
         };
         drop(problem);
+        let kkt_stats = kkt::finish();
+        let kkt = (self.linear_solver == LinearSolver::Condensed
+            && LinearSolver::condensed_available())
+        .then_some(kkt_stats);
         Ok(SolveResult {
             status: IpoptStatus::from_code(code),
             x,
@@ -194,6 +210,7 @@ impl IpoptSolver {
             elapsed: ctx.start.elapsed(),
             lock_wait,
             interrupted: ctx.interrupted,
+            kkt,
             callback_error: ctx.error,
         })
     }

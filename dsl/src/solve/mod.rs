@@ -64,6 +64,7 @@ pub fn default_solver() -> IpoptSolver {
         .option_num("nlp_scaling_max_gradient", 3.0)
         .option_num("constr_mult_init_max", 0.0)
         .option_num("mumps_pivtol", 1e-8)
+        .linear_solver(crate::solver::LinearSolver::best())
 }
 
 /// Ipopt options that keep a solve at the point it starts from (a converged motion, refined
@@ -130,6 +131,40 @@ pub struct SolveTiming {
     pub ipopt: f64,
     /// Waiting for another solve of the process to release Ipopt (not in `total`).
     pub lock_wait: f64,
+    /// Ipopt's KKT factorisations and solves (with the condensed linear solver; zero with
+    /// MUMPS, whose calls are not seen).
+    pub kkt: KktTime,
+}
+
+/// What the condensed linear solver did within Ipopt's time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct KktTime {
+    /// KKT factorisations (one per iteration plus one per inertia correction).
+    pub factorisations: u64,
+    /// Their time (s).
+    pub factor_time: f64,
+    /// Solves with a factorisation (right-hand sides and refinement steps).
+    pub solves: u64,
+    /// Their time (s).
+    pub solve_time: f64,
+}
+
+impl KktTime {
+    fn of(s: Option<crate::solver::KktStats>) -> KktTime {
+        s.map_or(KktTime::default(), |s| KktTime {
+            factorisations: s.factorisations,
+            factor_time: s.factor_time,
+            solves: s.solves,
+            solve_time: s.solve_time,
+        })
+    }
+
+    fn add(&mut self, o: &KktTime) {
+        self.factorisations += o.factorisations;
+        self.factor_time += o.factor_time;
+        self.solves += o.solves;
+        self.solve_time += o.solve_time;
+    }
 }
 
 impl SolveTiming {
@@ -156,6 +191,7 @@ impl SolveTiming {
         self.ipopt += o.ipopt;
         self.lock_wait += o.lock_wait;
         self.callbacks.add(&o.callbacks);
+        self.kkt.add(&o.kkt);
     }
 }
 
@@ -301,6 +337,7 @@ pub(crate) fn solve_from(
         callbacks: nlp.time,
         ipopt: (solve_time - nlp.time.total()).max(0.0),
         lock_wait,
+        kkt: KktTime::of(result.kkt),
     };
     let t = nlp.t;
     let x = result.x.clone();

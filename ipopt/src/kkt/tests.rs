@@ -1,0 +1,249 @@
+//! The condensing solver against dense linear algebra on KKT matrices of Ipopt's shape.
+
+use super::condensed::{Condensed, Outcome};
+use nalgebra::{DMatrix, DVector};
+
+/// A deterministic generator (64-bit LCG) of numbers in [-1, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// Triplets (1-based) of a symmetric matrix built entry by entry, lower triangle.
+#[derive(Default)]
+struct Triplets {
+    rows: Vec<i32>,
+    cols: Vec<i32>,
+    vals: Vec<f64>,
+}
+
+impl Triplets {
+    fn push(&mut self, i: usize, j: usize, v: f64) {
+        self.rows.push(i as i32 + 1);
+        self.cols.push(j as i32 + 1);
+        self.vals.push(v);
+    }
+
+    fn dense(&self, n: usize) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(n, n);
+        for ((&i, &j), &v) in self.rows.iter().zip(&self.cols).zip(&self.vals) {
+            let (i, j) = (i as usize - 1, j as usize - 1);
+            a[(i, j)] += v;
+            if i != j {
+                a[(j, i)] += v;
+            }
+        }
+        a
+    }
+}
+
+/// How a test KKT matrix is made.
+struct Shape {
+    nx: usize,
+    nc: usize,
+    nd: usize,
+    /// Added to W's diagonal (negative: an indefinite Hessian).
+    w_shift: f64,
+    /// The restoration phase's `n`, `p` variables on every row.
+    resto: bool,
+    delta_c: f64,
+}
+
+/// Ipopt's augmented system `[x, (n, p), s, c, d]`: banded rows over the variables as a
+/// motion's intervals are.
+fn kkt(shape: &Shape, seed: u64) -> (usize, Triplets) {
+    let mut r = Rng(seed);
+    let Shape { nx, nc, nd, .. } = *shape;
+    let np = if shape.resto { 2 * (nc + nd) } else { 0 };
+    let (x0, s0) = (0, nx + np);
+    let c0 = s0 + nd;
+    let d0 = c0 + nc;
+    let n = d0 + nd;
+    let mut t = Triplets::default();
+    let band = 6.min(nx);
+    for i in 0..nx {
+        t.push(x0 + i, x0 + i, 4.0 + r.next() + shape.w_shift);
+        for j in i.saturating_sub(band)..i {
+            t.push(x0 + i, x0 + j, 0.5 * r.next());
+        }
+    }
+    // Duplicated diagonal entries (D_x added to W's diagonal as Ipopt does).
+    for i in 0..nx {
+        t.push(x0 + i, x0 + i, 0.5 + 0.5 * r.next().abs());
+    }
+    for i in 0..np {
+        t.push(nx + i, nx + i, 1.0 + r.next().abs());
+    }
+    let row = |t: &mut Triplets, r: &mut Rng, row: usize, k: usize, of: usize| {
+        let lo = (k * nx) / of.max(1);
+        for j in lo..(lo + band).min(nx) {
+            t.push(row, x0 + j, r.next());
+        }
+    };
+    for k in 0..nc {
+        row(&mut t, &mut r, c0 + k, k, nc);
+        t.push(c0 + k, c0 + k, -shape.delta_c);
+    }
+    for k in 0..nd {
+        row(&mut t, &mut r, d0 + k, k, nd);
+        t.push(s0 + k, s0 + k, 10f64.powf(4.0 * r.next()));
+        t.push(d0 + k, s0 + k, -1.0);
+        t.push(d0 + k, d0 + k, 0.0);
+    }
+    if shape.resto {
+        for k in 0..nc + nd {
+            let rowk = if k < nc { c0 + k } else { d0 + k - nc };
+            t.push(rowk, nx + 2 * k, 1.0);
+            t.push(rowk, nx + 2 * k + 1, -1.0);
+        }
+    }
+    (n, t)
+}
+
+fn negative_eigenvalues(a: &DMatrix<f64>) -> usize {
+    a.clone()
+        .symmetric_eigen()
+        .eigenvalues
+        .iter()
+        .filter(|&&e| e < 0.0)
+        .count()
+}
+
+fn check(shape: &Shape, seed: u64) -> usize {
+    let (n, t) = kkt(shape, seed);
+    let a = t.dense(n);
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    let Outcome::Inertia(neg) = c.factorize(&t.vals) else {
+        panic!("a nonsingular matrix came out singular");
+    };
+    assert_eq!(neg, negative_eigenvalues(&a), "inertia");
+    let x_true = DVector::from_fn(n, |i, _| (i as f64 * 0.37).sin());
+    let b = &a * &x_true;
+    let mut x = b.as_slice().to_vec();
+    c.solve(&mut x);
+    let x = DVector::from_vec(x);
+    let err = (&x - &x_true).norm() / x_true.norm();
+    assert!(err < 1e-8, "relative error {err:e}");
+    neg
+}
+
+#[test]
+fn a_convex_kkt_matrix_has_ipopts_inertia_and_solves() {
+    let shape = Shape {
+        nx: 40,
+        nc: 6,
+        nd: 60,
+        w_shift: 0.0,
+        resto: false,
+        delta_c: 0.0,
+    };
+    for seed in 1..6 {
+        assert_eq!(check(&shape, seed), shape.nc + shape.nd);
+    }
+}
+
+#[test]
+fn an_indefinite_hessian_shows_in_the_inertia() {
+    let shape = Shape {
+        nx: 30,
+        nc: 4,
+        nd: 10,
+        w_shift: -9.0,
+        resto: false,
+        delta_c: 1e-8,
+    };
+    for seed in 1..6 {
+        assert!(check(&shape, seed) > shape.nc + shape.nd);
+    }
+}
+
+#[test]
+fn the_restoration_phase_condenses_every_row() {
+    let shape = Shape {
+        nx: 25,
+        nc: 5,
+        nd: 30,
+        w_shift: 0.0,
+        resto: true,
+        delta_c: 0.0,
+    };
+    for seed in 1..4 {
+        assert_eq!(check(&shape, seed), shape.nc + shape.nd);
+    }
+}
+
+#[test]
+fn a_repeated_equality_row_is_singular_until_ipopt_regularises_it() {
+    let shape = Shape {
+        nx: 12,
+        nc: 2,
+        nd: 5,
+        w_shift: 0.0,
+        resto: false,
+        delta_c: 0.0,
+    };
+    let (n, mut t) = kkt(&shape, 7);
+    // Copy the first equality row's entries onto the second (same columns, same values).
+    let (c0, c1) = (12 + 5, 12 + 5 + 1);
+    let first: Vec<(i32, f64)> = t
+        .rows
+        .iter()
+        .zip(&t.cols)
+        .zip(&t.vals)
+        .filter(|((&r, &col), _)| r as usize == c0 + 1 && col as usize <= 12)
+        .map(|((_, &col), &v)| (col, v))
+        .collect();
+    for k in 0..t.rows.len() {
+        if t.rows[k] as usize == c1 + 1 && (t.cols[k] as usize) <= 12 {
+            t.vals[k] = 0.0;
+        }
+    }
+    for (col, v) in first {
+        t.push(c1, col as usize - 1, v);
+    }
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    assert_eq!(c.factorize(&t.vals), Outcome::Singular(1));
+    // Ipopt's answer to a singular matrix: -delta_c on the rows' diagonal.
+    for k in 0..t.rows.len() {
+        if t.rows[k] == t.cols[k] && (t.rows[k] as usize == c0 + 1 || t.rows[k] as usize == c1 + 1)
+        {
+            t.vals[k] = -1e-8;
+        }
+    }
+    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+}
+
+#[test]
+fn a_slack_pivot_that_changes_sign_recomputes_the_roles() {
+    let shape = Shape {
+        nx: 10,
+        nc: 1,
+        nd: 8,
+        w_shift: 0.0,
+        resto: false,
+        delta_c: 0.0,
+    };
+    let (n, mut t) = kkt(&shape, 3);
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    assert!(matches!(c.factorize(&t.vals), Outcome::Inertia(_)));
+    assert_eq!(c.analyses, 1);
+    // The first slack's diagonal turns negative: it is no leaf any more.
+    let s0 = 10 + 1;
+    let k = (0..t.rows.len())
+        .find(|&k| t.rows[k] as usize == s0 && t.cols[k] as usize == s0)
+        .expect("the slack's diagonal");
+    t.vals[k] = -2.0;
+    let a = t.dense(n);
+    let Outcome::Inertia(neg) = c.factorize(&t.vals) else {
+        panic!("singular");
+    };
+    assert_eq!(c.analyses, 2);
+    assert_eq!(neg, negative_eigenvalues(&a));
+}
