@@ -8,7 +8,7 @@ mod common;
 use mcmotion::constraints::{Context, Family};
 use mcmotion::core::Scalar;
 use mcmotion::enclosure::Enclosure;
-use mcmotion::nlp::{MotionNlp, Transcription};
+use mcmotion::nlp::{Evaluation, MotionNlp, Transcription};
 use mcmotion::problem::{ConstraintSpec, Friction, Hessian, Problem, Scope};
 use mcmotion::solver::IpoptSolver;
 use std::collections::BTreeMap;
@@ -36,11 +36,15 @@ fn uniform(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
-/// The dense gradient of `sigma f + lambda^T g` at `x`.
-fn lagrangian_gradient(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<f64> {
-    let e = t.evaluate(x, true).unwrap();
-    let mut g: Vec<f64> = e.grad.unwrap().iter().map(|v| sigma * v).collect();
-    for (&(r, c), v) in t.plan.jacobian_structure().iter().zip(e.jac.unwrap()) {
+/// The dense gradient of `sigma f + lambda^T g` from an evaluation with derivatives.
+fn lagrangian_gradient(t: &Transcription, e: &Evaluation, sigma: f64, lambda: &[f64]) -> Vec<f64> {
+    let mut g: Vec<f64> = e.grad.as_ref().unwrap().iter().map(|v| sigma * v).collect();
+    for (&(r, c), v) in t
+        .plan
+        .jacobian_structure()
+        .iter()
+        .zip(e.jac.as_ref().unwrap())
+    {
         g[c] += lambda[r] * v;
     }
     g
@@ -61,29 +65,42 @@ fn dense(t: &Transcription, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<Vec<f6
     h
 }
 
-/// Worst `|H - FD| / (1 + |FD|)` for one choice of weights, FD being central differences of
-/// the exact gradient. Each entry takes the better of the `steps` (1e-6 and 1e-7 by default):
-/// near-binding torque rows have third derivatives large enough that a step of 1e-6 is off by
-/// 4e-5 (the error falls with h^2), while entries near zero pick up rounding noise of order
-/// 1e-5 at 1e-7.
-fn worst_error(t: &Transcription, x: &[f64], (sigma, lambda): (f64, &[f64]), steps: &[f64]) -> f64 {
-    let h = dense(t, x, sigma, lambda);
+/// Worst `|H - FD| / (1 + |FD|)` for each choice of weights `(sigma, lambda)`, FD being
+/// central differences of the exact gradient (each perturbed point is evaluated once and
+/// contracted with every choice). Each entry takes the better of the `steps` (1e-6 and 1e-7
+/// by default): near-binding torque rows have third derivatives large enough that a step of
+/// 1e-6 is off by 4e-5 (the error falls with h^2), while entries near zero pick up rounding
+/// noise of order 1e-5 at 1e-7.
+fn worst_errors(
+    t: &Transcription,
+    x: &[f64],
+    weights: &[(f64, Vec<f64>)],
+    steps: &[f64],
+) -> Vec<f64> {
+    let hs: Vec<_> = weights.iter().map(|(s, l)| dense(t, x, *s, l)).collect();
     let n = t.layout.n;
-    let mut worst = 0.0f64;
+    let mut worst = vec![0.0f64; weights.len()];
     for c in 0..n {
-        let mut best = vec![f64::INFINITY; n];
+        let mut best = vec![vec![f64::INFINITY; n]; weights.len()];
         for &step in steps {
             let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
             xp[c] += step;
             xm[c] -= step;
-            let gp = lagrangian_gradient(t, &xp, sigma, lambda);
-            let gm = lagrangian_gradient(t, &xm, sigma, lambda);
-            for r in 0..n {
-                let fd = (gp[r] - gm[r]) / (2.0 * step);
-                best[r] = best[r].min((h[r][c] - fd).abs() / (1.0 + fd.abs()));
+            let ep = t.evaluate(&xp, true).unwrap();
+            let em = t.evaluate(&xm, true).unwrap();
+            for (w, (sigma, lambda)) in weights.iter().enumerate() {
+                let gp = lagrangian_gradient(t, &ep, *sigma, lambda);
+                let gm = lagrangian_gradient(t, &em, *sigma, lambda);
+                for r in 0..n {
+                    let fd = (gp[r] - gm[r]) / (2.0 * step);
+                    let e = (hs[w][r][c] - fd).abs() / (1.0 + fd.abs());
+                    best[w][r] = best[w][r].min(e);
+                }
             }
         }
-        worst = best.iter().fold(worst, |w, e| w.max(*e));
+        for (wst, b) in worst.iter_mut().zip(&best) {
+            *wst = b.iter().fold(*wst, |m, e| m.max(*e));
+        }
     }
     worst
 }
@@ -100,23 +117,23 @@ fn per_family_with(p: &Problem, steps: &[f64]) -> BTreeMap<Option<Family>, f64> 
     let x = common::perturbed(&t.start.x, 11);
     let rows = t.plan.rows();
     let lambda = uniform(rows.len(), 5);
-    let mut out = BTreeMap::new();
-    out.insert(
-        None,
-        worst_error(&t, &x, (0.7, &vec![0.0; rows.len()]), steps),
-    );
     let mut families: Vec<Family> = rows.iter().map(|r| r.family).collect();
     families.sort();
     families.dedup();
+    let mut keys = vec![None];
+    let mut weights = vec![(0.7, vec![0.0; rows.len()])];
     for f in families {
         let l: Vec<f64> = rows
             .iter()
             .zip(&lambda)
             .map(|(r, l)| if r.family == f { *l } else { 0.0 })
             .collect();
-        out.insert(Some(f), worst_error(&t, &x, (0.0, &l), steps));
+        keys.push(Some(f));
+        weights.push((0.0, l));
     }
-    out
+    keys.into_iter()
+        .zip(worst_errors(&t, &x, &weights, steps))
+        .collect()
 }
 
 fn assert_all(what: &str, errs: &BTreeMap<Option<Family>, f64>, expected: &[Family]) {
