@@ -330,19 +330,20 @@ impl Recording {
                 adj[nd.c as usize] += s;
             }
         }
-        let needed = self.ancestors(outputs);
+        let sweep = Sweep::new(self, outputs);
         let mut hessian = vec![0.0; n * n];
         let mut tan = vec![[0.0; LANES]; len];
         let mut bar = vec![[0.0; LANES]; len];
         for j0 in (0..n).step_by(LANES) {
-            self.block(j0, &adj, &needed, &mut tan, &mut bar);
-            // Rows from `j0` on are exact (see `block`); the others come by symmetry.
-            for i in j0..n {
-                for (l, v) in bar[i].iter().enumerate() {
+            sweep.block(self, j0, &adj, &mut tan, &mut bar);
+            // Rows from `j0` on are exact (see `Sweep::block`); the others come by symmetry.
+            for (i, b) in bar.iter_mut().enumerate().take(n).skip(j0) {
+                for (l, v) in b.iter().enumerate() {
                     if j0 + l < n {
                         hessian[i * n + j0 + l] = *v;
                     }
                 }
+                *b = [0.0; LANES];
             }
         }
         for i in 0..n {
@@ -356,79 +357,119 @@ impl Recording {
             hessian,
         }
     }
+}
 
-    /// Which nodes some weighted output depends on. The others (rows with a zero weight, as
-    /// those a working set leaves out) neither need tangents nor receive adjoint tangents,
-    /// so the sweeps skip them.
-    fn ancestors(&self, outputs: &[(TVar, f64)]) -> Vec<bool> {
-        let mut needed = vec![false; self.nodes.len()];
+/// What the second-order sweeps visit: the nodes some weighted output depends on (the
+/// others, rows with a zero weight as a working set leaves out, neither need tangents nor
+/// receive adjoint tangents), and for each which blocks of [`LANES`] inputs it depends on.
+struct Sweep {
+    /// Needed non-input nodes, ascending.
+    needed: Vec<u32>,
+    /// Bit `b` of `mask[k]`: node `k` depends on an input of block `b` (at most 64 blocks;
+    /// beyond that `ranges` decide).
+    mask: Option<Vec<u64>>,
+}
+
+impl Sweep {
+    fn new(rec: &Recording, outputs: &[(TVar, f64)]) -> Sweep {
+        let (n, len) = (rec.inputs, rec.nodes.len());
+        let mut is_needed = vec![false; len];
         for (y, w) in outputs {
             if y.i != NONE && *w != 0.0 {
-                needed[y.i as usize] = true;
+                is_needed[y.i as usize] = true;
             }
         }
-        for k in (self.inputs..self.nodes.len()).rev() {
-            if needed[k] {
-                let nd = &self.nodes[k];
+        for k in (n..len).rev() {
+            if is_needed[k] {
+                let nd = &rec.nodes[k];
                 for o in [nd.a, nd.b, nd.c] {
                     if o != NONE {
-                        needed[o as usize] = true;
+                        is_needed[o as usize] = true;
                     }
                 }
             }
         }
-        needed
+        let needed: Vec<u32> = (n..len)
+            .filter(|&k| is_needed[k])
+            .map(|k| k as u32)
+            .collect();
+        let mask = (n.div_ceil(LANES) <= 64).then(|| {
+            let mut mask = vec![0u64; len];
+            for (k, m) in mask.iter_mut().enumerate().take(n) {
+                *m = 1 << (k / LANES);
+            }
+            for &k in &needed {
+                let nd = &rec.nodes[k as usize];
+                let mut m = mask[nd.a as usize];
+                for o in [nd.b, nd.c] {
+                    if o != NONE {
+                        m |= mask[o as usize];
+                    }
+                }
+                mask[k as usize] = m;
+            }
+            mask
+        });
+        Sweep { needed, mask }
     }
 
-    /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`. Nodes whose
-    /// input range misses the block have zero tangents: the forward sweep writes zeros, and
-    /// the reverse sweep passes only their first-order adjoint tangents on. Nodes no output
-    /// needs are skipped by both (their tangents are never read, their adjoints are zero).
-    /// Only rows `j0..` of the block's columns are kept (the lower triangle and the diagonal
-    /// block), so the reverse sweep also skips nodes that depend on inputs before `j0` alone:
-    /// what they receive flows only to those inputs.
+    /// Whether node `k` depends on block `b`, and whether on any block from `b` on.
+    #[inline]
+    fn live(&self, rec: &Recording, k: usize, b: usize) -> (bool, bool) {
+        match &self.mask {
+            Some(m) => (m[k] >> b & 1 == 1, m[k] >> b != 0),
+            None => {
+                let r = rec.range[k];
+                let (lo, hi) = ((b * LANES) as u32, (b * LANES + LANES - 1) as u32);
+                (r[0] <= hi && r[1] >= lo, r[1] >= lo)
+            }
+        }
+    }
+
+    /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`, leaving
+    /// `bar` of the inputs (the block's columns of the Hessian) and zero elsewhere.
+    ///
+    /// Tangents are written only for nodes that depend on the block (the others are zero
+    /// and never read: an operand outside the block counts as zero). Only rows `j0..` of
+    /// the block's columns are kept (the lower triangle and the diagonal block), so the
+    /// reverse sweep skips nodes that depend on inputs before `j0` alone: what they receive
+    /// flows only to those inputs. Adjoint tangents are taken (and so zeroed) as they are
+    /// read, which leaves `bar` clean for the next block.
     fn block(
         &self,
+        rec: &Recording,
         j0: usize,
         adj: &[f64],
-        needed: &[bool],
         tan: &mut [[f64; LANES]],
         bar: &mut [[f64; LANES]],
     ) {
-        let n = self.inputs;
-        let (lo, hi) = (j0 as u32, (j0 + LANES - 1) as u32);
-        let live = |k: usize| {
-            let r = self.range[k];
-            r[0] <= hi && r[1] >= lo
-        };
-        for (i, t) in tan[..n].iter_mut().enumerate() {
+        let n = rec.inputs;
+        let b = j0 / LANES;
+        for (i, t) in tan.iter_mut().enumerate().take(n.min(j0 + LANES)).skip(j0) {
             *t = [0.0; LANES];
-            if (j0..j0 + LANES).contains(&i) {
-                t[i - j0] = 1.0;
-            }
+            t[i - j0] = 1.0;
         }
-        for k in n..self.nodes.len() {
-            if !needed[k] {
+        let on = |k: u32| k != NONE && self.live(rec, k as usize, b).0;
+        for &k in &self.needed {
+            let k = k as usize;
+            if !self.live(rec, k, b).0 {
                 continue;
             }
-            if !live(k) {
-                tan[k] = [0.0; LANES];
-                continue;
-            }
-            let nd = self.nodes[k];
-            let ta = tan[nd.a as usize];
+            let nd = rec.nodes[k];
             let mut t = [0.0; LANES];
-            if nd.b == NONE {
+            if on(nd.a) {
+                let ta = tan[nd.a as usize];
                 for l in 0..LANES {
                     t[l] = nd.da * ta[l];
                 }
-            } else {
+            }
+            if on(nd.b) {
                 let tb = tan[nd.b as usize];
                 for l in 0..LANES {
-                    t[l] = nd.da * ta[l] + nd.db * tb[l];
+                    t[l] += nd.db * tb[l];
                 }
             }
-            if nd.c != NONE {
+            if on(nd.c) {
                 let tc = tan[nd.c as usize];
                 for l in 0..LANES {
                     t[l] += tc[l];
@@ -436,14 +477,15 @@ impl Recording {
             }
             tan[k] = t;
         }
-        bar.fill([0.0; LANES]);
-        for k in (n..self.nodes.len()).rev() {
-            if !needed[k] || self.range[k][1] < lo {
+        for &k in self.needed.iter().rev() {
+            let k = k as usize;
+            let (live, ahead) = self.live(rec, k, b);
+            let g = std::mem::replace(&mut bar[k], [0.0; LANES]);
+            if !ahead {
                 continue;
             }
             let s = adj[k];
-            let g = bar[k];
-            let nd = self.nodes[k];
+            let nd = rec.nodes[k];
             let quiet = g.iter().all(|v| *v == 0.0);
             if nd.c != NONE && !quiet {
                 let bc = &mut bar[nd.c as usize];
@@ -451,7 +493,7 @@ impl Recording {
                     bc[l] += g[l];
                 }
             }
-            if !live(k) || s == 0.0 {
+            if !live || s == 0.0 {
                 if quiet {
                     continue;
                 }
@@ -467,14 +509,15 @@ impl Recording {
                 }
                 continue;
             }
-            let ta = tan[nd.a as usize];
+            let zero = [0.0; LANES];
+            let ta = if on(nd.a) { tan[nd.a as usize] } else { zero };
             if nd.b == NONE {
                 let ba = &mut bar[nd.a as usize];
                 for l in 0..LANES {
                     ba[l] += nd.da * g[l] + s * nd.daa * ta[l];
                 }
             } else {
-                let tb = tan[nd.b as usize];
+                let tb = if on(nd.b) { tan[nd.b as usize] } else { zero };
                 {
                     let ba = &mut bar[nd.a as usize];
                     for l in 0..LANES {
@@ -488,7 +531,9 @@ impl Recording {
             }
         }
     }
+}
 
+impl Recording {
     /// Hands the tape's buffer back to this thread for the next recording.
     pub fn recycle(self) {
         let nodes = self.nodes;

@@ -143,6 +143,10 @@ pub struct KktTime {
     pub factorisations: u64,
     /// Their time (s).
     pub factor_time: f64,
+    /// Of it, condensing the slacks and inequality rows away (s).
+    pub condense_time: f64,
+    /// Of it, the envelope factorisation of what is left (s).
+    pub ldlt_time: f64,
     /// Solves with a factorisation (right-hand sides and refinement steps).
     pub solves: u64,
     /// Their time (s).
@@ -154,6 +158,8 @@ impl KktTime {
         s.map_or(KktTime::default(), |s| KktTime {
             factorisations: s.factorisations,
             factor_time: s.factor_time,
+            condense_time: s.condense_time,
+            ldlt_time: s.ldlt_time,
             solves: s.solves,
             solve_time: s.solve_time,
         })
@@ -162,6 +168,8 @@ impl KktTime {
     fn add(&mut self, o: &KktTime) {
         self.factorisations += o.factorisations;
         self.factor_time += o.factor_time;
+        self.condense_time += o.condense_time;
+        self.ldlt_time += o.ldlt_time;
         self.solves += o.solves;
         self.solve_time += o.solve_time;
     }

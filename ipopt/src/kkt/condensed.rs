@@ -1,13 +1,28 @@
 //! The numeric side: pivots of the leaves and hubs, the condensed matrix of `R` (one dense
-//! product per hub group), its envelope factorisation, and the solve that undoes the
-//! elimination. See [`super::roles`] for what is eliminated and why it is safe.
+//! product per hub group, groups in parallel), its envelope factorisation, and the solve
+//! that undoes the elimination. See [`super::roles`] for what is eliminated and why.
+//!
+//! Ipopt refactorises for each inertia correction with only `δx = δs` changed. With
+//! `δd = 0` a hub's weight is `w = Σs + δs`, so every weight moves by the same `β` and the
+//! condensed matrix by `β Jdᵀ Jd` plus diagonal terms: the second and later factorisations
+//! of one matrix start from the first one's condensed matrix and the unweighted Gram
+//! `Jdᵀ Jd` (computed once per matrix, at its first correction) instead of condensing again.
 
 use super::envelope::{Envelope, Pivots};
 use super::pattern::Pattern;
-use super::roles::{Roles, NONE};
+use super::roles::{Group, Roles, NONE};
+use rayon::prelude::*;
+use std::time::Instant;
 
 /// A pivot is zero when it is below this fraction of its row's largest entry.
 const TINY_PIVOT: f64 = 1e-13;
+
+/// Groups whose product has at most this many multiply-adds are summed directly (a dense
+/// product's set-up costs more; the control-point limit rows are groups of 1 x 3).
+const SMALL_PRODUCT: usize = 4096;
+
+/// Relative spread of the hubs' weight changes within which they count as one shift `β`.
+const UNIFORM_SHIFT: f64 = 1e-12;
 
 /// What a factorisation tells Ipopt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,6 +33,21 @@ pub(crate) enum Outcome {
     Singular(usize),
 }
 
+/// The first factorisation of a matrix, kept for the inertia corrections that follow.
+#[derive(Debug, Default)]
+struct Base {
+    /// Off-diagonal values it was condensed from.
+    pair: Vec<f64>,
+    /// Hub weights.
+    weight: Vec<f64>,
+    /// Diagonal of `R` before the hub products.
+    diag_r: Vec<f64>,
+    /// The condensed matrix (envelope values).
+    matrix: Vec<f64>,
+    /// `Σ_h a_h a_hᵀ` in the envelope, once a correction needed it.
+    gram: Option<Vec<f64>>,
+}
+
 /// A KKT matrix's pattern, its elimination plan and its last factorisation.
 #[derive(Debug)]
 pub(crate) struct Condensed {
@@ -25,16 +55,17 @@ pub(crate) struct Condensed {
     roles: Option<Roles>,
     diag: Vec<f64>,
     pair: Vec<f64>,
-    /// Pivot of each leaf, then of each hub.
     leaf_pivot: Vec<f64>,
     hub_pivot: Vec<f64>,
     env: Envelope,
-    /// Scratch for the group products and the solve.
-    m: Vec<f64>,
-    c: Vec<f64>,
+    base: Option<Base>,
     rhs_r: Vec<f64>,
     /// Times the roles were (re)computed.
     pub analyses: usize,
+    /// Factorisations that started from the base's condensed matrix (inertia corrections).
+    pub shifted: usize,
+    /// Of the last factorisation: condensing time and envelope factorisation time (s).
+    pub last_split: (f64, f64),
 }
 
 impl Condensed {
@@ -50,10 +81,11 @@ impl Condensed {
             leaf_pivot: Vec::new(),
             hub_pivot: Vec::new(),
             env: Envelope::default(),
-            m: Vec::new(),
-            c: Vec::new(),
+            base: None,
             rhs_r: Vec::new(),
             analyses: 0,
+            shifted: 0,
+            last_split: (0.0, 0.0),
         }
     }
 
@@ -69,19 +101,29 @@ impl Condensed {
 
     /// Factorises the matrix with these values (one per triplet).
     pub fn factorize(&mut self, values: &[f64]) -> Outcome {
+        let start = Instant::now();
         self.pattern.gather(values, &mut self.diag, &mut self.pair);
         if self.roles.is_none() || !self.pivots() {
             let roles = Roles::new(&self.pattern, &self.diag, &self.pair);
             self.env = Envelope::new(roles.first.clone());
             self.roles = Some(roles);
+            self.base = None;
             self.analyses += 1;
             let fits = self.pivots();
             debug_assert!(fits, "roles are read off these very values");
         }
-        self.assemble();
-        let roles = self.roles.as_ref().expect("set above");
-        let eliminated_negative = roles.hubs.len();
-        match self.env.factor(TINY_PIVOT) {
+        match self.shift() {
+            Some(beta) => {
+                self.shifted += 1;
+                self.assemble_shifted(beta);
+            }
+            None => self.assemble(),
+        }
+        let condensed = start.elapsed().as_secs_f64();
+        let eliminated_negative = self.hub_pivot.len();
+        let pivots = self.env.factor(TINY_PIVOT);
+        self.last_split = (condensed, start.elapsed().as_secs_f64() - condensed);
+        match pivots {
             Pivots::Negative(k) => Outcome::Inertia(eliminated_negative + k),
             Pivots::Singular(k) => Outcome::Singular(k),
         }
@@ -113,67 +155,83 @@ impl Condensed {
         true
     }
 
-    /// The condensed matrix of `R` into the envelope.
-    fn assemble(&mut self) {
-        let roles = self.roles.as_ref().expect("roles before assembly");
-        let env = &mut self.env;
-        env.vals.iter_mut().for_each(|v| *v = 0.0);
-        for (k, &v) in roles.order.iter().enumerate() {
-            let o = env.base(k) + k;
-            env.vals[o] = self.diag[v as usize];
+    /// The uniform change `β` of every hub weight since the base, when only diagonals moved.
+    fn shift(&self) -> Option<f64> {
+        let base = self.base.as_ref()?;
+        if base.pair != self.pair {
+            return None;
         }
+        let weights = self.hub_pivot.iter().map(|d| -1.0 / d);
+        let mut changes = weights
+            .zip(&base.weight)
+            .map(|(w, w0)| (w - w0, w.abs().max(w0.abs())));
+        let Some((beta, _)) = changes.next() else {
+            return Some(0.0);
+        };
+        changes
+            .all(|(dw, scale)| (dw - beta).abs() <= UNIFORM_SHIFT * scale.max(beta.abs()))
+            .then_some(beta)
+    }
+
+    /// Diagonal of `R` before the hub products: the matrix's own, minus the leaves' updates.
+    fn diag_r(&self) -> Vec<f64> {
+        let roles = self.roles.as_ref().expect("roles before assembly");
+        let mut d: Vec<f64> = roles.order.iter().map(|&v| self.diag[v as usize]).collect();
         for (i, &(_, u, pr)) in roles.leaves.iter().enumerate() {
             let k = roles.pos[u as usize];
             if k != NONE {
                 let a = self.pair[pr as usize];
-                let o = env.base(k as usize) + k as usize;
-                env.vals[o] -= a * a / self.leaf_pivot[i];
+                d[k as usize] -= a * a / self.leaf_pivot[i];
             }
+        }
+        d
+    }
+
+    /// The condensed matrix of `R` into the envelope, kept as the base of corrections.
+    fn assemble(&mut self) {
+        let roles = self.roles.as_ref().expect("roles before assembly");
+        let diag_r = self.diag_r();
+        let env = &mut self.env;
+        env.vals.iter_mut().for_each(|v| *v = 0.0);
+        for (k, d) in diag_r.iter().enumerate() {
+            let o = env.base(k) + k;
+            env.vals[o] = *d;
         }
         for &(hi, lo, pr) in &roles.rr {
             let o = env.base(hi as usize) + lo as usize;
             env.vals[o] += self.pair[pr as usize];
         }
-        for g in &roles.groups {
-            let (rows, k) = (g.hubs.len(), g.support.len());
-            if k == 0 {
-                continue;
+        let weight: Vec<f64> = self.hub_pivot.iter().map(|d| -1.0 / d).collect();
+        add_products(roles, &self.pair, &weight, env);
+        self.base = Some(Base {
+            pair: self.pair.clone(),
+            weight,
+            diag_r,
+            matrix: env.vals.clone(),
+            gram: None,
+        });
+    }
+
+    /// The base's condensed matrix moved by `β Jdᵀ Jd` and the new diagonal.
+    fn assemble_shifted(&mut self, beta: f64) {
+        let roles = self.roles.as_ref().expect("roles before assembly");
+        let diag_r = self.diag_r();
+        let base = self.base.as_mut().expect("a shift needs a base");
+        let env = &mut self.env;
+        env.vals.copy_from_slice(&base.matrix);
+        if beta != 0.0 {
+            let gram = base.gram.get_or_insert_with(|| {
+                let mut g = Envelope::new(roles.first.clone());
+                add_products(roles, &self.pair, &vec![1.0; roles.hubs.len()], &mut g);
+                g.vals
+            });
+            for (v, g) in env.vals.iter_mut().zip(gram.iter()) {
+                *v += beta * g;
             }
-            self.m.resize(rows * k, 0.0);
-            self.c.resize(k * k, 0.0);
-            for (r, &h) in g.hubs.iter().enumerate() {
-                let s = (-1.0 / self.hub_pivot[h as usize]).sqrt();
-                let row = &mut self.m[r * k..(r + 1) * k];
-                for (m, &(_, pr)) in row.iter_mut().zip(roles.r_of(h as usize)) {
-                    *m = s * self.pair[pr as usize];
-                }
-            }
-            // SAFETY: `m` is rows x k and `c` is k x k, both row-major and in bounds.
-            unsafe {
-                matrixmultiply::dgemm(
-                    k,
-                    rows,
-                    k,
-                    1.0,
-                    self.m.as_ptr(),
-                    1,
-                    k as isize,
-                    self.m.as_ptr(),
-                    k as isize,
-                    1,
-                    0.0,
-                    self.c.as_mut_ptr(),
-                    k as isize,
-                    1,
-                );
-            }
-            for (a, &pa) in g.support.iter().enumerate() {
-                let base = env.base(pa as usize);
-                let crow = &self.c[a * k..a * k + a + 1];
-                for (&pb, &cv) in g.support[..=a].iter().zip(crow) {
-                    env.vals[base + pb as usize] += cv;
-                }
-            }
+        }
+        for (k, (d, d0)) in diag_r.iter().zip(&base.diag_r).enumerate() {
+            let o = env.base(k) + k;
+            env.vals[o] += d - d0;
         }
     }
 
@@ -185,7 +243,6 @@ impl Condensed {
             let t = b[l as usize] / self.leaf_pivot[i];
             b[u as usize] -= self.pair[pr as usize] * t;
         }
-        let nr = roles.order.len();
         self.rhs_r.clear();
         self.rhs_r
             .extend(roles.order.iter().map(|&v| b[v as usize]));
@@ -195,7 +252,6 @@ impl Condensed {
                 self.rhs_r[k as usize] -= self.pair[pr as usize] * t;
             }
         }
-        debug_assert_eq!(self.rhs_r.len(), nr);
         self.env.solve(&mut self.rhs_r);
         for (k, &v) in roles.order.iter().enumerate() {
             b[v as usize] = self.rhs_r[k];
@@ -210,8 +266,82 @@ impl Condensed {
         }
         // Leaves last: x_l = (b_l - a x_u) / p_l, b_l untouched so far.
         for (i, &(l, u, pr)) in roles.leaves.iter().enumerate() {
-            b[l as usize] =
-                (b[l as usize] - self.pair[pr as usize] * b[u as usize]) / self.leaf_pivot[i];
+            let x = (b[l as usize] - self.pair[pr as usize] * b[u as usize]) / self.leaf_pivot[i];
+            b[l as usize] = x;
         }
     }
+}
+
+/// Adds `Σ_h weight_h a_h a_hᵀ` over every hub group to `env`: large groups as dense
+/// products `Mᵀ M` (`M` the group's rows scaled by `√w`) computed in parallel, small ones
+/// directly.
+fn add_products(roles: &Roles, pair: &[f64], weight: &[f64], env: &mut Envelope) {
+    let cost = |g: &Group| g.hubs.len() * g.support.len() * g.support.len();
+    let large: Vec<&Group> = roles
+        .groups
+        .iter()
+        .filter(|g| cost(g) > SMALL_PRODUCT)
+        .collect();
+    for g in roles.groups.iter().filter(|g| cost(g) <= SMALL_PRODUCT) {
+        for &h in &g.hubs {
+            let w = weight[h as usize];
+            let entries = roles.r_of(h as usize);
+            for (a, &(pa, pra)) in entries.iter().enumerate() {
+                let base = env.base(pa as usize);
+                let wa = w * pair[pra as usize];
+                for &(pb, prb) in &entries[..=a] {
+                    env.vals[base + pb as usize] += wa * pair[prb as usize];
+                }
+            }
+        }
+    }
+    // Products in chunks, so the memory held at once stays bounded.
+    for chunk in large.chunks(16) {
+        let products: Vec<Vec<f64>> = chunk
+            .par_iter()
+            .map(|g| product(roles, g, pair, weight))
+            .collect();
+        for (g, c) in chunk.iter().zip(products) {
+            let k = g.support.len();
+            for (a, &pa) in g.support.iter().enumerate() {
+                let base = env.base(pa as usize);
+                for (&pb, &cv) in g.support[..=a].iter().zip(&c[a * k..a * k + a + 1]) {
+                    env.vals[base + pb as usize] += cv;
+                }
+            }
+        }
+    }
+}
+
+/// `Mᵀ M` (row-major `k x k`) of one group, `M` its hubs' rows scaled by `√w`.
+fn product(roles: &Roles, g: &Group, pair: &[f64], weight: &[f64]) -> Vec<f64> {
+    let (rows, k) = (g.hubs.len(), g.support.len());
+    let mut m = vec![0.0; rows * k];
+    for (r, &h) in g.hubs.iter().enumerate() {
+        let s = weight[h as usize].sqrt();
+        for (x, &(_, pr)) in m[r * k..(r + 1) * k].iter_mut().zip(roles.r_of(h as usize)) {
+            *x = s * pair[pr as usize];
+        }
+    }
+    let mut c = vec![0.0; k * k];
+    // SAFETY: `m` is rows x k and `c` is k x k, both row-major and in bounds.
+    unsafe {
+        matrixmultiply::dgemm(
+            k,
+            rows,
+            k,
+            1.0,
+            m.as_ptr(),
+            1,
+            k as isize,
+            m.as_ptr(),
+            k as isize,
+            1,
+            0.0,
+            c.as_mut_ptr(),
+            k as isize,
+            1,
+        );
+    }
+    c
 }

@@ -128,9 +128,9 @@ pub(crate) unsafe extern "C" fn ma27bd(
             let outcome = with_factor(handle, |c| {
                 let before = c.analyses;
                 let o = c.factorize(values);
-                (o, c.analyses > before, c.condensed_size())
+                (o, c.analyses > before, c.condensed_size(), c.last_split)
             })?;
-            stats::factorised(start.elapsed(), outcome.1, outcome.2);
+            stats::factorised(start.elapsed(), outcome.1, outcome.2, outcome.3);
             *iw = handle;
             match outcome.0 {
                 Outcome::Inertia(neg) => {

@@ -11,6 +11,8 @@ static FACTOR_NS: AtomicU64 = AtomicU64::new(0);
 static SOLVE_NS: AtomicU64 = AtomicU64::new(0);
 static ORDER: AtomicU64 = AtomicU64::new(0);
 static ENVELOPE: AtomicU64 = AtomicU64::new(0);
+static CONDENSE_NS: AtomicU64 = AtomicU64::new(0);
+static LDLT_NS: AtomicU64 = AtomicU64::new(0);
 
 /// What the condensed KKT solver did during one solve.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -27,6 +29,10 @@ pub struct KktStats {
     pub factor_time: f64,
     /// Time in solves (s).
     pub solve_time: f64,
+    /// Of `factor_time`: condensing (gathering values, pivots, the dense products).
+    pub condense_time: f64,
+    /// Of `factor_time`: the envelope `L D Lᵀ` of the condensed matrix.
+    pub ldlt_time: f64,
     /// Order of the largest condensed matrix (variables and equality rows).
     pub condensed_order: u64,
     /// Entries of its envelope.
@@ -44,6 +50,8 @@ impl KktStats {
                 solves: a.solves + b.solves,
                 factor_time: a.factor_time + b.factor_time,
                 solve_time: a.solve_time + b.solve_time,
+                condense_time: a.condense_time + b.condense_time,
+                ldlt_time: a.ldlt_time + b.ldlt_time,
                 condensed_order: a.condensed_order.max(b.condensed_order),
                 envelope: a.envelope.max(b.envelope),
             }),
@@ -52,7 +60,14 @@ impl KktStats {
     }
 }
 
-pub(crate) fn factorised(t: Duration, analysed: bool, (order, envelope): (usize, usize)) {
+pub(crate) fn factorised(
+    t: Duration,
+    analysed: bool,
+    (order, envelope): (usize, usize),
+    (condense, ldlt): (f64, f64),
+) {
+    CONDENSE_NS.fetch_add((condense * 1e9) as u64, Relaxed);
+    LDLT_NS.fetch_add((ldlt * 1e9) as u64, Relaxed);
     FACTORISATIONS.fetch_add(1, Relaxed);
     ANALYSES.fetch_add(u64::from(analysed), Relaxed);
     FACTOR_NS.fetch_add(t.as_nanos() as u64, Relaxed);
@@ -79,6 +94,8 @@ pub(crate) fn take() -> KktStats {
         solves: s(&SOLVES),
         factor_time: s(&FACTOR_NS) as f64 * 1e-9,
         solve_time: s(&SOLVE_NS) as f64 * 1e-9,
+        condense_time: s(&CONDENSE_NS) as f64 * 1e-9,
+        ldlt_time: s(&LDLT_NS) as f64 * 1e-9,
         condensed_order: s(&ORDER),
         envelope: s(&ENVELOPE),
     }

@@ -247,3 +247,66 @@ fn a_slack_pivot_that_changes_sign_recomputes_the_roles() {
     assert_eq!(c.analyses, 2);
     assert_eq!(neg, negative_eigenvalues(&a));
 }
+
+/// Adds `delta` to the first diagonal triplet of each index in `range` (the pattern stays).
+fn shift_diagonal(t: &mut Triplets, range: std::ops::Range<usize>, delta: f64) {
+    let mut done = vec![false; range.end];
+    for k in 0..t.rows.len() {
+        let i = t.rows[k] as usize - 1;
+        if t.rows[k] == t.cols[k] && range.contains(&i) && !done[i] {
+            done[i] = true;
+            t.vals[k] += delta;
+        }
+    }
+}
+
+fn solves_like_dense(c: &mut Condensed, t: &Triplets, n: usize) {
+    let a = t.dense(n);
+    let x_true = DVector::from_fn(n, |i, _| (i as f64 * 0.37).cos());
+    let b = &a * &x_true;
+    let mut x = b.as_slice().to_vec();
+    c.solve(&mut x);
+    let err = (DVector::from_vec(x) - &x_true).norm() / x_true.norm();
+    assert!(err < 1e-8, "relative error {err:e}");
+}
+
+#[test]
+fn inertia_corrections_start_from_the_first_condensed_matrix() {
+    let shape = Shape {
+        nx: 30,
+        nc: 4,
+        nd: 40,
+        w_shift: -9.0,
+        resto: false,
+        delta_c: 0.0,
+    };
+    let (n, mut t) = kkt(&shape, 5);
+    let (nx, nd) = (shape.nx, shape.nd);
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    let Outcome::Inertia(first) = c.factorize(&t.vals) else {
+        panic!("singular");
+    };
+    assert!(
+        first > shape.nc + nd,
+        "the test needs a wrong inertia first"
+    );
+    // Ipopt's correction: the same delta on the variables' and the slacks' diagonals.
+    let mut delta = 0.0;
+    for step in [1e-4, 1e-2, 1.0, 100.0] {
+        shift_diagonal(&mut t, 0..nx, step - delta);
+        shift_diagonal(&mut t, nx..nx + nd, step - delta);
+        delta = step;
+        let Outcome::Inertia(neg) = c.factorize(&t.vals) else {
+            panic!("singular");
+        };
+        assert_eq!(neg, negative_eigenvalues(&t.dense(n)), "delta {step}");
+        solves_like_dense(&mut c, &t, n);
+    }
+    assert_eq!((c.shifted, c.analyses), (4, 1));
+    // A regularised Jacobian (delta_d > 0) moves each weight differently: condensed again.
+    shift_diagonal(&mut t, nx + nd + shape.nc..n, -1e-6);
+    let before = c.shifted;
+    assert!(matches!(c.factorize(&t.vals), Outcome::Inertia(_)));
+    assert_eq!(c.shifted, before);
+    solves_like_dense(&mut c, &t, n);
+}
