@@ -59,7 +59,7 @@ impl Layout {
     /// Lays out the variables of a resolved problem.
     pub fn new(r: &Resolved) -> Layout {
         let nv = r.model.nv();
-        let spans: Vec<usize> = r.phases.iter().map(|p| p.intervals).collect();
+        let spans: Vec<usize> = r.phases.iter().map(|p| p.count()).collect();
         let mut n = 0;
         let mut blocks = Vec::new();
         let mut ctrl_start = Vec::new();

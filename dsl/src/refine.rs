@@ -73,8 +73,12 @@ pub fn refined(
     phases: &[usize],
 ) -> Result<Problem, ProblemError> {
     let mut p = problem.clone();
+    // The counts `t` was transcribed with (chosen by mcmotion where the problem left them).
+    for (ph, &n) in p.phases.iter_mut().zip(&t.layout.spans) {
+        ph.intervals = Some(n);
+    }
     for &j in phases {
-        p.phases[j].intervals *= 2;
+        p.phases[j].intervals = Some(2 * t.layout.spans[j]);
     }
     let fine = Layout::new(&p.resolve()?);
     let coarse = &t.layout;

@@ -101,10 +101,15 @@ impl fmt::Display for SolutionTable<'_> {
             )?;
         }
         for (j, ph) in sol.trajectory.phases.iter().enumerate() {
+            let chosen = if t.resolved.chosen_intervals[j] {
+                " (chosen)"
+            } else {
+                ""
+            };
             writeln!(
                 out,
-                "phase {:10} starts {:6.3} s  lasts {:6.3} s",
-                t.resolved.phases[j].name, ph.start, ph.duration
+                "phase {:10} starts {:6.3} s  lasts {:6.3} s  on {} intervals{chosen}",
+                t.resolved.phases[j].name, ph.start, ph.duration, t.layout.spans[j]
             )?;
         }
         for f in &sol.floating {

@@ -28,7 +28,7 @@ use std::fmt::Write;
 
 /// Transcribes `p` and summarises it.
 pub fn problem_summary(p: &Problem) -> Result<String, ProblemError> {
-    Ok(summary(&Transcription::new(p.resolve()?)?))
+    Ok(summary(&Transcription::of(p)?))
 }
 
 fn range(lo: f64, hi: f64) -> String {
@@ -196,7 +196,7 @@ fn phases(w: &mut String, t: &Transcription) {
             w,
             "  phase `{}`: {} intervals, duration {d}, contacts [{}]",
             p.name,
-            p.intervals,
+            p.count(),
             cs.join(", ")
         );
     }

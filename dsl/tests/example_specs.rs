@@ -80,7 +80,7 @@ fn platform_walk_specs_build_and_start_to_converge() {
     let free = examples::platform_walk(None);
     // The band is the only difference: 5 Bernstein rows per side and interval.
     let (rb, rf) = (band.resolve().unwrap(), free.resolve().unwrap());
-    let intervals: usize = rf.phases.iter().map(|p| p.intervals).sum();
+    let intervals: usize = rf.phases.iter().map(|p| p.count()).sum();
     assert_eq!(rb.bounds.len(), rf.bounds.len() + 1);
     let rows = |r| mcmotion::nlp::Transcription::new(r).unwrap().plan.m;
     assert_eq!(rows(rb), rows(rf) + 2 * 5 * intervals);

@@ -50,7 +50,7 @@ fn platform_keyframes_meet_contacts_via_points_and_support() {
     let InitialGuess::Keyframes(reference) = &r.initial else {
         panic!("the spec starts from keyframes")
     };
-    let spans: Vec<usize> = r.phases.iter().map(|p| p.intervals).collect();
+    let spans: Vec<usize> = r.phases.iter().map(|p| p.count()).collect();
     let g = mcmotion::keyframes::guess(&r, reference, &spans);
     let m = &r.model;
     assert_eq!(g.keyframes.len(), r.phases.len() + 1);
@@ -133,7 +133,7 @@ fn guess_phases_end_without_acceleration_and_start_within_joint_limits() {
     let InitialGuess::Keyframes(reference) = p.initial.clone() else {
         panic!("sit starts from keyframes")
     };
-    let spans: Vec<usize> = r.phases.iter().map(|p| p.intervals).collect();
+    let spans: Vec<usize> = r.phases.iter().map(|p| p.count()).collect();
     assert_eq!(spans[0], 3);
     let g = mcmotion::keyframes::guess(&r, &reference, &spans);
     // The first phase has no junction before it: its first three points are the keyframe.

@@ -227,12 +227,12 @@ fn bounds_that_admit_nothing_or_constrain_nothing_are_named() {
 #[test]
 fn sizes_are_capped_before_anything_is_allocated() {
     let mut p = base();
-    p.phases[0].intervals = usize::MAX;
+    p.phases[0].intervals = Some(usize::MAX);
     let e = err(&p);
     assert!(e.contains("intervals in all exceed the cap of 2000"), "{e}");
 
     let mut p = base();
-    p.phases[0].intervals = 100_000;
+    p.phases[0].intervals = Some(100_000);
     assert!(err(&p).contains("100000 intervals in all"));
 
     let mut p = base();

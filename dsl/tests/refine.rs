@@ -40,7 +40,7 @@ fn refining_keeps_the_motion_exactly() {
         let q = refined(&p, &t, &x, &phases).unwrap();
         for (j, ph) in q.phases.iter().enumerate() {
             let k = if phases.contains(&j) { 4 } else { 2 };
-            assert_eq!(ph.intervals, k, "{phases:?}");
+            assert_eq!(ph.count(), k, "{phases:?}");
         }
         let u = Transcription::new(q.resolve().unwrap()).unwrap();
         let y = &u.start.x;

@@ -293,7 +293,7 @@ pub fn run(p: &Problem, name: &str, args: &Args) -> (Solution, MotionRecord) {
                 println!("\n{}", s.table(&format!("{name} (Bernstein stage)")));
                 // A refined stage's point is on its refined intervals.
                 for (phase, &n) in p.phases.iter_mut().zip(&s.transcription.layout.spans) {
-                    phase.intervals = n;
+                    phase.intervals = Some(n);
                 }
                 p.initial = mcmotion::problem::InitialGuess::Warm(s.x);
                 settings.solver = settings.solver.clone().with_defaults(&STAY_AT_START);

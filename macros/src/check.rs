@@ -360,13 +360,14 @@ fn targets(e: &mut Errors, c: &Contact) {
     }
 }
 
-/// The interval cap, at the phase that crosses it; returns the total (saturated).
+/// The interval cap over the given counts, at the phase that crosses it; returns their
+/// total (saturated). Counts left to mcmotion are checked when it chooses them.
 fn intervals(e: &mut Errors, spec: &Spec) -> usize {
     let mut total = 0usize;
-    for p in &spec.phases {
-        total = total.saturating_add(p.intervals.0);
+    for (n, span) in spec.phases.iter().filter_map(|p| p.intervals) {
+        total = total.saturating_add(n);
         if let Err(msg) = caps::intervals(total) {
-            e.at(p.intervals.1, msg);
+            e.at(span, msg);
             break;
         }
     }
@@ -384,15 +385,15 @@ fn phases(
     if spec.phases.is_empty() {
         e.at(
             Span::call_site(),
-            "the motion has no phase: add `phase NAME: 1.0 s, 8 intervals, contacts [..];`",
+            "the motion has no phase: add `phase NAME: 1.0 s, contacts [..];`",
         );
     }
     unique(e, duplicate("phase"), spec.phases.iter().map(|p| &p.name));
     let mut phase_contacts: Vec<Vec<String>> = Vec::new();
     for (j, p) in spec.phases.iter().enumerate() {
         duration(e, p);
-        if p.intervals.0 == 0 {
-            e.at(p.intervals.1, "a phase needs at least one interval");
+        if let Some((0, span)) = p.intervals {
+            e.at(span, "a phase needs at least one interval");
         }
         let prev = j
             .checked_sub(1)

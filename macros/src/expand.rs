@@ -370,10 +370,14 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
                 quote!(::mcmotion::problem::Duration::free(#lo, #hi))
             }
         };
-        let n = usize_lit(ph.intervals.0);
-        body.push(
-            quote!(#p.phase(::mcmotion::problem::Phase::new(#name, #d, #n, &[#(#contacts),*]));),
-        );
+        let phase = match ph.intervals {
+            Some((n, _)) => {
+                let n = usize_lit(n);
+                quote!(::mcmotion::problem::Phase::new(#name, #d, #n, &[#(#contacts),*]))
+            }
+            None => quote!(::mcmotion::problem::Phase::auto(#name, #d, &[#(#contacts),*])),
+        };
+        body.push(quote!(#p.phase(#phase);));
     }
     for c in &spec.constraints {
         let c = constraint(c);

@@ -58,8 +58,8 @@ fn manifest_dir() -> PathBuf {
 ///     contact right_up: r_sole on platform, points rectangle(0.16, 0.08),
 ///         x free(-0.1..0.1), y free(-0.1..0.1), yaw free(-0.3..0.3);
 ///     phase stand: 0.8 s, 6 intervals, contacts [left_foot, right_foot];
-///     phase shift: 0.5..2.0 s, 8 intervals, contacts unchanged;
-///     phase swing: 0.5..1.5 s, 8 intervals, contacts [left_foot];
+///     phase shift: 0.5..2.0 s, contacts unchanged;          // intervals chosen by mcmotion
+///     phase swing: 0.5..1.5 s, contacts [left_foot];
 ///     phase land: 1.0 s, 6 intervals, contacts [left_foot, right_up];
 ///     constraint base_wrench.fz in 300.0..400.0 during [shift];
 ///     constraint com.z in 0.5..0.9;
@@ -74,6 +74,7 @@ fn manifest_dir() -> PathBuf {
 /// };
 /// assert_eq!(problem.phases.len(), 4);
 /// assert_eq!(problem.phases[1].contacts, ["left_foot", "right_foot"]);
+/// assert_eq!((problem.phases[0].intervals, problem.phases[1].intervals), (Some(6), None));
 /// ```
 ///
 /// # Grammar
@@ -92,7 +93,8 @@ fn manifest_dir() -> PathBuf {
 ///   POINTS    rectangle(lx, ly) [centred (x, y, z)]  |  [(x, y, z), ...]
 ///   CLAUSE    at (x, y, z) | rpy (r, p, y) | COMP = NUM | COMP free [(lo..hi)] | friction NUM
 ///   COMP      x | y | z | roll | pitch | yaw        (target pose of FRAME in SURFACE's frame)
-/// phase       NAME: NUM s | lo..hi s, N intervals, contacts [CONTACT, ...] | contacts unchanged
+/// phase       NAME: NUM s | lo..hi s, [N intervals,] contacts [CONTACT, ...] | contacts unchanged
+///             (without `N intervals` mcmotion chooses the count from the start motion)
 /// constraint  QUANTITY in lo..hi [during [PHASE, ...]]    (all phases without `during`)
 /// constraint  QUANTITY >= NUM [during [..]]   |   QUANTITY <= NUM [during [..]]
 ///   QUANTITY  base_wrench.(mx|my|mz|fx|fy|fz) | com.(x|y|z) | frame FRAME.COMP | dof DOF

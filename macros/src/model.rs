@@ -189,15 +189,15 @@ pub enum PhaseContacts {
     Unchanged(Span),
 }
 
-/// `phase NAME: DURATION s, N intervals, contacts ...;`
+/// `phase NAME: DURATION s, [N intervals,] contacts ...;`
 #[derive(Clone, Debug)]
 pub struct Phase {
     /// Name.
     pub name: Name,
     /// Duration.
     pub duration: Duration,
-    /// Number of B-spline intervals.
-    pub intervals: (usize, Span),
+    /// Number of B-spline intervals (`None`: chosen by mcmotion from the start motion).
+    pub intervals: Option<(usize, Span)>,
     /// Active contacts.
     pub contacts: PhaseContacts,
 }

@@ -433,9 +433,15 @@ fn phase(input: ParseStream) -> Result<Phase> {
     };
     kw(input, "s", "(seconds) after the duration")?;
     input.parse::<Token![,]>()?;
-    let intervals = count(input, "the number of intervals")?;
-    kw(input, "intervals", "after the number of intervals")?;
-    input.parse::<Token![,]>()?;
+    // `N intervals,` may be left out: mcmotion then chooses the count.
+    let intervals = if input.peek(syn::LitInt) {
+        let n = count(input, "the number of intervals")?;
+        kw(input, "intervals", "after the number of intervals")?;
+        input.parse::<Token![,]>()?;
+        Some(n)
+    } else {
+        None
+    };
     kw(
         input,
         "contacts",

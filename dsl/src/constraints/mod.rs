@@ -7,6 +7,7 @@
 //! program's structure is known before anything is evaluated.
 
 mod clearance;
+mod contact_changes;
 mod contact_geometry;
 pub mod custom;
 mod discrete;
@@ -20,6 +21,7 @@ mod torque_limits;
 pub use clearance::{
     clearance_specs, clearances, plane_rows, plane_specs, term_distance, BoxMeasure,
 };
+pub use contact_changes::{instant_rows, instant_specs, stance_changes, AT_END, AT_START};
 pub use contact_geometry::{contact_rows, contact_specs, knot_key, KnotRow, KNOT_SLACK};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};

@@ -4,14 +4,16 @@
 //! every test spec.
 
 use super::{
-    contact_specs, continuous_specs, discrete_specs, enclosure_rows, plane_specs, RowInfo,
+    contact_specs, continuous_specs, discrete_specs, enclosure_rows, instant_specs, plane_specs,
+    RowInfo,
 };
 use crate::layout::Layout;
 use crate::problem::Resolved;
 
 /// The rows of interval `k` of phase `j`: the continuous families' enclosure rows, the
-/// contact rows, the discrete rows at the phase's start (first interval) and end (last), then
-/// the norm rows of the interval's separating planes.
+/// contact rows, the discrete rows and the friction rows of a stance change at the phase's
+/// start (first interval) and end (last), then the norm rows of the interval's separating
+/// planes.
 pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
     let (mode, order) = (r.options.enclosure, r.options.order);
     let mut out: Vec<RowInfo> = continuous_specs(r, j)
@@ -21,9 +23,11 @@ pub fn interval_structure(r: &Resolved, layout: &Layout, j: usize, k: usize) -> 
     out.extend(contact_specs(r, layout, j, k));
     if k == 0 {
         out.extend(discrete_specs(r, j, k, false));
+        out.extend(instant_specs(r, j, k, false));
     }
     if k + 1 == layout.spans[j] {
         out.extend(discrete_specs(r, j, k, true));
+        out.extend(instant_specs(r, j, k, true));
     }
     out.extend(plane_specs(r, j, k));
     out

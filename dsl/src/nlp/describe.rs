@@ -39,5 +39,14 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         Family::Clearance => r.clearance.label(row.item),
         Family::SeparatingPlane => r.clearance.plane_label(row.item),
     };
-    format!("{}: {at}, {item}", row.family.name())
+    let instant = match row.index {
+        crate::constraints::AT_START if row.family == Family::FrictionCone => {
+            ", at the phase's start instant"
+        }
+        crate::constraints::AT_END if row.family == Family::FrictionCone => {
+            ", at the phase's end instant"
+        }
+        _ => "",
+    };
+    format!("{}: {at}, {item}{instant}", row.family.name())
 }

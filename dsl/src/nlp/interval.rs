@@ -4,7 +4,7 @@
 //! separating planes).
 
 use crate::constraints::{
-    contact_rows, continuous, discrete_rows, enclosed, plane_rows, BoxMeasure, Row,
+    contact_rows, continuous, discrete_rows, enclosed, instant_rows, plane_rows, BoxMeasure, Row,
 };
 use crate::interval::cost::interval_cost;
 use crate::interval::quantities::{quantities, EvalFailure};
@@ -94,6 +94,11 @@ pub fn evaluate<S: Scalar, const K: usize>(
             let qs: Vec<S> = polys.iter().map(|p| p.value(&s)).collect();
             let qds: Vec<S> = polys.iter().map(|p| p.velocity(&s)).collect();
             discrete_rows(r, (j, k), at_end, &qs, &qds, &mut rows);
+            if crate::constraints::stance_changes(r, j, at_end) {
+                let qdds: Vec<S> = polys.iter().map(|p| p.acceleration(&s)).collect();
+                let at = quantities(r, j, &qs, &qds, &qdds, &input.betas)?;
+                instant_rows(r, (j, k), at_end, &at, &mut rows);
+            }
         }
     }
     plane_rows(r, (j, k), &input.planes, &mut rows);

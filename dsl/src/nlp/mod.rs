@@ -5,6 +5,7 @@ mod describe;
 mod eval;
 mod hessian;
 pub mod interval;
+pub mod intervals;
 mod plan;
 
 pub use crate::constraints::knot_key;
@@ -15,7 +16,7 @@ pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
 
 use crate::layout::Layout;
-use crate::problem::{Hessian, ProblemError, Resolved};
+use crate::problem::{Hessian, Problem, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
 use crate::start::Start;
 use std::sync::Arc;
@@ -49,6 +50,18 @@ pub struct Transcription {
 }
 
 impl Transcription {
+    /// Transcribes `problem`, choosing the interval count of every phase that leaves it out
+    /// ([`intervals::with_intervals`]).
+    pub fn of(problem: &Problem) -> Result<Self, ProblemError> {
+        let mut r = intervals::with_intervals(problem)?.resolve()?;
+        r.chosen_intervals = problem
+            .phases
+            .iter()
+            .map(|p| p.intervals.is_none())
+            .collect();
+        Transcription::new(r)
+    }
+
     /// Lays out and structures a resolved problem.
     pub fn new(mut resolved: Resolved) -> Result<Self, ProblemError> {
         let layout = Layout::new(&resolved);

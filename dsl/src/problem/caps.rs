@@ -41,10 +41,9 @@ fn something_moves(p: &Problem) -> Result<(), ProblemError> {
 
 /// Interval, grid and verifier counts within [`caps`].
 fn sizes(p: &Problem) -> Result<(), ProblemError> {
-    let total = p
-        .phases
-        .iter()
-        .fold(0usize, |s, ph| s.saturating_add(ph.intervals));
+    let total = p.phases.iter().fold(0usize, |s, ph| {
+        s.saturating_add(ph.intervals.unwrap_or_else(|| ph.floor_count()))
+    });
     caps::intervals(total).map_err(invalid)?;
     if let Enclosure::Grid(k) = p.options.enclosure {
         caps::grid(k, total).map_err(invalid)?;

@@ -28,7 +28,7 @@ pub use options::{
     Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, REFINE_ROUNDS,
     WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
 };
-pub use phase::{Duration, Phase};
+pub use phase::{Duration, Phase, AUTO_WIDTH};
 pub use resolve::{
     ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, PlaneOwner,
     Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity,
@@ -162,8 +162,21 @@ impl Problem {
         self.initial = InitialGuess::Warm(x);
         self
     }
-    /// Checks everything and resolves names to indices.
+    /// Checks everything and resolves names to indices. A phase that leaves out its interval
+    /// count gets [`Phase::floor_count`] here; [`crate::nlp::Transcription::of`] (and so
+    /// [`crate::solve::solve`]) chooses it from the start motion instead.
     pub fn resolve(&self) -> Result<Resolved, ProblemError> {
+        if self.phases.iter().any(|p| p.intervals.is_none()) {
+            let mut p = self.clone();
+            for ph in &mut p.phases {
+                if ph.intervals.is_none() {
+                    ph.intervals = Some(ph.floor_count());
+                }
+            }
+            let mut r = resolve::resolve(&p)?;
+            r.chosen_intervals = self.phases.iter().map(|p| p.intervals.is_none()).collect();
+            return Ok(r);
+        }
         resolve::resolve(self)
     }
 }

@@ -32,7 +32,21 @@ impl Duration {
             Duration::Free { init, .. } => init,
         }
     }
+
+    /// The fixed value or the lower bound: the shortest the phase can last.
+    pub fn shortest(&self) -> f64 {
+        match *self {
+            Duration::Fixed(t) => t,
+            Duration::Free { lower, .. } => lower,
+        }
+    }
 }
+
+/// Width (s) of a phase's intervals at its shortest duration that a phase leaving out its
+/// interval count starts from, before the start motion's truncation is checked
+/// (`mcmotion::nlp::intervals`), and what [`Problem::resolve`](super::Problem::resolve)
+/// alone gives it. The examples' phases, tuned by hand, ran 0.05-0.27 s.
+pub const AUTO_WIDTH: f64 = 0.25;
 
 /// A stance: which contacts are active, for how long, on how many B-spline intervals.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,20 +55,46 @@ pub struct Phase {
     pub name: String,
     /// Duration.
     pub duration: Duration,
-    /// Number of knot spans (intervals) of the phase's B-splines.
-    pub intervals: usize,
+    /// Number of knot spans (intervals) of the phase's B-splines; `None` leaves it to
+    /// mcmotion, which chooses it from the start motion when it transcribes the problem.
+    pub intervals: Option<usize>,
     /// Names of the active contacts.
     pub contacts: Vec<String>,
 }
 
 impl Phase {
-    /// A phase with the given contacts.
+    /// A phase with the given contacts on `intervals` intervals.
     pub fn new(name: &str, duration: Duration, intervals: usize, contacts: &[&str]) -> Self {
+        Phase {
+            intervals: Some(intervals),
+            ..Phase::auto(name, duration, contacts)
+        }
+    }
+
+    /// A phase whose interval count mcmotion chooses.
+    pub fn auto(name: &str, duration: Duration, contacts: &[&str]) -> Self {
         Phase {
             name: name.to_string(),
             duration,
-            intervals,
+            intervals: None,
             contacts: contacts.iter().map(|c| c.to_string()).collect(),
+        }
+    }
+
+    /// The interval count (a resolved problem's phases all have one; 0 for one left to
+    /// mcmotion before it is chosen).
+    pub fn count(&self) -> usize {
+        self.intervals.unwrap_or(0)
+    }
+
+    /// The count a phase without one starts from: intervals of at most [`AUTO_WIDTH`] at
+    /// its shortest duration.
+    pub fn floor_count(&self) -> usize {
+        let t = self.duration.shortest();
+        if t.is_finite() && t > 0.0 {
+            ((t / AUTO_WIDTH).ceil() as usize).clamp(1, 1 << 16)
+        } else {
+            1
         }
     }
 }

@@ -283,7 +283,7 @@ pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<V
 /// solves again from the same motion, up to `Options::refine` rounds ([`crate::refine`];
 /// Bernstein and Extrema enclosures, not the Grid baseline).
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, ProblemError> {
-    let t = Transcription::new(problem.resolve()?)?;
+    let t = Transcription::of(problem)?;
     let sol = solve_transcription(t, settings)?;
     refinement::refine_while_violated(problem, sol, settings)
 }

@@ -36,7 +36,9 @@ pub(super) fn refine_while_violated(
             .map(|&j| current.phases[j].name.clone())
             .collect();
         let next = refined(&current, &sol.transcription, &sol.x, &phases).and_then(|p| {
-            let t = Transcription::new(p.resolve()?)?;
+            let mut r = p.resolve()?;
+            r.chosen_intervals = sol.transcription.resolved.chosen_intervals.clone();
+            let t = Transcription::new(r)?;
             let duals = refined_duals(&sol.transcription, &sol.duals, &t, &phases);
             // With the working set on, every row from the start (see `crate::working_set`).
             Ok((
@@ -51,7 +53,7 @@ pub(super) fn refine_while_violated(
             Err(e) => {
                 rounds.push(Refinement {
                     phases: names,
-                    intervals: current.phases.iter().map(|p| p.intervals).collect(),
+                    intervals: current.phases.iter().map(|p| p.count()).collect(),
                     worst_before,
                     status: format!("not solved: {e}"),
                     iterations: 0,
@@ -62,7 +64,7 @@ pub(super) fn refine_while_violated(
         };
         rounds.push(Refinement {
             phases: names,
-            intervals: next.phases.iter().map(|p| p.intervals).collect(),
+            intervals: next.phases.iter().map(|p| p.count()).collect(),
             worst_before,
             status: format!("{:?}", s.status),
             iterations: s.iterations,

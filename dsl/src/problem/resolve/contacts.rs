@@ -124,7 +124,7 @@ pub(super) fn phase(
 
 /// At least one interval; a positive fixed duration or consistent free bounds.
 fn intervals_and_duration(p: &Phase) -> Result<(), ProblemError> {
-    if p.intervals == 0 {
+    if p.intervals == Some(0) {
         return Err(invalid(format!("phase `{}` has no interval", p.name)));
     }
     match p.duration {

@@ -166,6 +166,8 @@ pub struct Resolved {
     /// Knot contact rows left out because the other rows impose them (set at transcription,
     /// `nlp::dependent_knot_rows`).
     pub dependent_knots: std::collections::BTreeSet<KnotKey>,
+    /// Per phase: whether its interval count was left to mcmotion (and chosen by it).
+    pub chosen_intervals: Vec<bool>,
 }
 
 fn unknown(what: &'static str, name: &str, names: &[&str]) -> ProblemError {
@@ -253,6 +255,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         options: p.options.clone(),
         initial: p.initial.clone(),
         dependent_knots: Default::default(),
+        chosen_intervals: vec![false; p.phases.len()],
     })
 }
 
