@@ -21,7 +21,7 @@ use mcmotion::solve::{solve, Solution};
 
 /// One start of `p`: seed 0 is the documented start, others its jittered neighbours.
 fn started(p: &Problem, seed: u64, jitter: f64) -> Problem {
-    let mut p = p.clone();
+    let mut p = common::with_chosen_intervals(p);
     p.options.refine = 0;
     if seed > 0 {
         let t = match p.resolve().and_then(Transcription::new) {

@@ -12,6 +12,10 @@ use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::Placement;
 use serde::Serialize;
 
+/// How far (relative) an equality at an instant may be off for [`VerifierReport::holds`]:
+/// Ipopt's `constr_viol_tol` of the default solver, what it promises for every row.
+pub const EQUALITY_TOLERANCE: f64 = 1e-6;
+
 /// Where a worst value was found.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Where {
@@ -128,6 +132,18 @@ impl VerifierReport {
             .iter()
             .map(|f| f.worst)
             .fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Whether the motion is verified: every inequality family at or below its bounds, and
+    /// the equalities at instants (discrete constraints) within [`EQUALITY_TOLERANCE`].
+    pub fn holds(&self) -> bool {
+        self.families.iter().all(|f| {
+            let allowed = if f.family == Family::Discrete.name() {
+                EQUALITY_TOLERANCE
+            } else {
+                0.0
+            };
+            f.worst <= allowed
+        })
     }
     /// Largest contact drift (mm).
     pub fn max_drift_mm(&self) -> f64 {

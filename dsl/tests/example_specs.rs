@@ -35,7 +35,7 @@ fn check_spec(p: Problem, name: &str, floating: usize) {
         format!("{name}_summary"),
         mcmotion::summary::problem_summary(&p).unwrap()
     );
-    let t = mcmotion::nlp::Transcription::new(p.resolve().unwrap()).unwrap();
+    let t = mcmotion::nlp::Transcription::of(&p).unwrap();
     let mut nlp = MotionNlp::new(t.clone());
     let inf0 = infeasibility(&mut nlp, &t.start.x);
     let obj0 = nlp.objective(&t.start.x, true).unwrap();

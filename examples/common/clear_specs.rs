@@ -31,8 +31,7 @@ pub fn platform_walk_clear(fz_band: Option<(f64, f64)>) -> Problem {
     p.name = "platform_walk_clear".into();
     p.constraints
         .retain(|c| !matches!(c, ConstraintSpec::FrameAt { .. }));
-    let put =
-        |name: &str, contacts: &[&str]| Phase::new(name, Duration::free(0.2, 1.0), 2, contacts);
+    let put = |name: &str, contacts: &[&str]| Phase::auto(name, Duration::free(0.2, 1.0), contacts);
     for (after, name, foot) in [
         ("step_up", "put_right", "left_foot"),
         ("cross", "put_left", "right_up"),

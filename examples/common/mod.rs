@@ -5,7 +5,9 @@
 
 pub mod clear_specs;
 mod specs;
+mod talos;
 pub use specs::*;
+pub use talos::talos_walk;
 
 use mcmotion::enclosure::Enclosure;
 use mcmotion::output::{MotionRecord, OutputDir};
@@ -119,10 +121,26 @@ pub fn paper_examples(args: &Args) -> Vec<(&'static str, Problem)> {
         ("kick", kick(false)),
         ("kick_hand", kick(true)),
         ("sit", sit()),
+        ("talos_walk", talos_walk(false)),
+        ("talos_walk_legs", talos_walk(true)),
     ];
     all.into_iter()
         .filter(|(name, _)| args.wanted(name))
         .collect()
+}
+
+/// `p` with the interval counts mcmotion chooses for it written in, so that a start built on
+/// its transcription (a jittered one) fits the problem that is solved.
+pub fn with_chosen_intervals(p: &Problem) -> Problem {
+    let mut p = p.clone();
+    match mcmotion::nlp::intervals::with_intervals(&p) {
+        Ok(q) => p.phases = q.phases,
+        Err(e) => {
+            eprintln!("{}: {e}", p.name);
+            std::process::exit(2);
+        }
+    }
+    p
 }
 
 impl Args {

@@ -21,8 +21,8 @@ pub fn table_lean() -> Problem {
         contact right_foot: r_sole on ground, points rectangle(0.23, 0.14), at ({rx}, {ry}, 0.0);
         contact left_hand: l_hand_tip on desk, points rectangle(0.05, 0.04),
             x free(-0.2..0.05), y free(-0.1..0.3), yaw free(-1.0..1.0);
-        phase reach: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot];
-        phase lean: 0.8..2.5 s, 5 intervals, contacts [left_foot, right_foot, left_hand];
+        phase reach: 0.8..2.5 s, contacts [left_foot, right_foot];
+        phase lean: 0.8..2.5 s, contacts [left_foot, right_foot, left_hand];
         constraint rest at start of reach;
         constraint rest at end of lean;
         constraint frame r_hand_tip at end of lean = (0.75, -0.2, 0.85);
@@ -44,10 +44,8 @@ pub const PLATFORM_HEIGHT: f64 = 0.15;
 /// platform, then the left foot crosses over it to the ground beyond. Via points (frame
 /// positions at the end of the first half of each swing) lift the swinging foot clear of
 /// the platform's edges, since the model has no collision constraints. With `fz_band`,
-/// the base wrench's vertical force stays within that band (the paper's Eq. 16). The phases
-/// from `both` to `land` start on 8 intervals, where refinement took them from 2: from 2 the
-/// first solve's optimum is truncation-limited, far above the refined one, and each refined
-/// round is a new descent (README, "`platform_walk` on fine intervals from the start").
+/// the base wrench's vertical force stays within that band (the paper's Eq. 16). Like every
+/// example, it leaves the interval counts to mcmotion (`mcmotion::nlp::intervals`).
 pub fn platform_walk(fz_band: Option<(f64, f64)>) -> Problem {
     let m = hrp2c();
     let q0 = standing(&m);
@@ -66,13 +64,13 @@ pub fn platform_walk(fz_band: Option<(f64, f64)>) -> Problem {
         contact right_up: r_sole on platform, points rectangle(0.23, 0.14), at (0.0, {ry}, 0.0);
         contact left_beyond: l_sole on ground, points rectangle(0.23, 0.14),
             at ({px + 0.26}, {ly}, 0.0);
-        phase stand: 0.6..2.0 s, 2 intervals, contacts [left_foot, right_foot];
-        phase lift_right: 0.4..1.5 s, 2 intervals, contacts [left_foot];
-        phase step_up: 0.4..1.5 s, 2 intervals, contacts unchanged;
-        phase both: 0.4..2.0 s, 8 intervals, contacts [left_foot, right_up];
-        phase lift_left: 0.4..1.5 s, 8 intervals, contacts [right_up];
-        phase cross: 0.4..1.5 s, 8 intervals, contacts unchanged;
-        phase land: 0.6..2.0 s, 8 intervals, contacts [right_up, left_beyond];
+        phase stand: 0.6..2.0 s, contacts [left_foot, right_foot];
+        phase lift_right: 0.4..1.5 s, contacts [left_foot];
+        phase step_up: 0.4..1.5 s, contacts unchanged;
+        phase both: 0.4..2.0 s, contacts [left_foot, right_up];
+        phase lift_left: 0.4..1.5 s, contacts [right_up];
+        phase cross: 0.4..1.5 s, contacts unchanged;
+        phase land: 0.6..2.0 s, contacts [right_up, left_beyond];
         constraint rest at start of stand;
         constraint rest at end of land;
         constraint frame r_sole at end of lift_right = (_, _, {h + 0.08});
@@ -110,12 +108,12 @@ pub fn kick(hand: bool) -> Problem {
             contact right_foot: r_sole on ground, points rectangle(0.23, 0.14), at ({rx}, {ry}, 0.0);
             contact left_hand: l_hand_tip on table, points rectangle(0.05, 0.04),
                 x free(-0.1..0.1), y free(-0.15..0.05);
-            phase reach: 0.6..2.0 s, 2 intervals, contacts [left_foot, right_foot];
-            phase shift: 0.4..2.0 s, 2 intervals, contacts [left_foot, right_foot, left_hand];
-            phase wind_up: 0.3..1.5 s, 2 intervals, contacts [left_foot, left_hand];
-            phase kick: 0.2..1.0 s, 2 intervals, contacts unchanged;
-            phase back: 0.3..1.5 s, 2 intervals, contacts unchanged;
-            phase settle: 0.5..2.0 s, 2 intervals, contacts [left_foot, right_foot, left_hand];
+            phase reach: 0.6..2.0 s, contacts [left_foot, right_foot];
+            phase shift: 0.4..2.0 s, contacts [left_foot, right_foot, left_hand];
+            phase wind_up: 0.3..1.5 s, contacts [left_foot, left_hand];
+            phase kick: 0.2..1.0 s, contacts unchanged;
+            phase back: 0.3..1.5 s, contacts unchanged;
+            phase settle: 0.5..2.0 s, contacts [left_foot, right_foot, left_hand];
             constraint rest at start of reach;
             constraint rest at end of settle;
             constraint frame r_sole at end of wind_up = ({rx - 0.1}, _, 0.1);
@@ -129,11 +127,11 @@ pub fn kick(hand: bool) -> Problem {
             surface ground at (0.0, 0.0, 0.0) friction 0.8;
             contact left_foot: l_sole on ground, points rectangle(0.23, 0.14), at ({lx}, {ly}, 0.0);
             contact right_foot: r_sole on ground, points rectangle(0.23, 0.14), at ({rx}, {ry}, 0.0);
-            phase shift: 0.6..2.0 s, 2 intervals, contacts [left_foot, right_foot];
-            phase wind_up: 0.3..1.5 s, 2 intervals, contacts [left_foot];
-            phase kick: 0.2..1.0 s, 2 intervals, contacts unchanged;
-            phase back: 0.3..1.5 s, 2 intervals, contacts unchanged;
-            phase settle: 0.5..2.0 s, 2 intervals, contacts [left_foot, right_foot];
+            phase shift: 0.6..2.0 s, contacts [left_foot, right_foot];
+            phase wind_up: 0.3..1.5 s, contacts [left_foot];
+            phase kick: 0.2..1.0 s, contacts unchanged;
+            phase back: 0.3..1.5 s, contacts unchanged;
+            phase settle: 0.5..2.0 s, contacts [left_foot, right_foot];
             constraint rest at start of shift;
             constraint rest at end of settle;
             constraint frame r_sole at end of wind_up = ({rx - 0.1}, _, 0.1);
@@ -169,10 +167,10 @@ pub fn sit() -> Problem {
         contact seat: waist on chair,
             points [(0.05, 0.07, -0.1), (0.05, -0.07, -0.1), (-0.05, -0.07, -0.1), (-0.05, 0.07, -0.1)],
             at (0.0, 0.0, 0.1), x free(-0.05..0.1);
-        phase reach: 0.8..2.5 s, 3 intervals, contacts [left_foot, right_foot];
-        phase lower: 0.8..3.0 s, 3 intervals,
+        phase reach: 0.8..2.5 s, contacts [left_foot, right_foot];
+        phase lower: 0.8..3.0 s,
             contacts [left_foot, right_foot, left_hand, right_hand];
-        phase seated: 0.5..2.0 s, 2 intervals,
+        phase seated: 0.5..2.0 s,
             contacts [left_foot, right_foot, left_hand, right_hand, seat];
         constraint rest at start of reach;
         constraint rest at end of seated;

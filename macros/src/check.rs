@@ -162,6 +162,49 @@ pub fn load(robot: &Robot, manifest_dir: &Path) -> Result<(PathBuf, Model), syn:
     Ok((path, model))
 }
 
+/// The model with the spec's `without` subtrees left out, then its `lock` joints welded (at
+/// zero here: the names are what is checked; the values apply at run time).
+fn reduced(e: &mut Errors, spec: &Spec, mut model: Model) -> Model {
+    for n in &spec.without {
+        match model.without_subtree(&n.value) {
+            Ok(m) => model = m,
+            Err(_) => e.0.push(unknown_joint(&model, n)),
+        }
+    }
+    let Some(list) = &spec.lock else {
+        return model;
+    };
+    unique(
+        e,
+        |n| format!("joint `{n}` is locked twice"),
+        list.iter().map(|(n, _)| n),
+    );
+    let mut known = Vec::new();
+    for (n, v) in list {
+        // A lock shapes the model the names are checked against: its value must be known
+        // here, and a literal cannot be NaN at run time either.
+        if let Num::Expr(x) = v {
+            e.at(
+                syn::spanned::Spanned::span(&**x),
+                "a locked joint's value must be a number literal (the model is reduced at compile time)",
+            );
+        }
+        if model.joint_id(&n.value).is_ok() {
+            known.push((n.value.as_str(), 0.0));
+        } else {
+            e.0.push(unknown_joint(&model, n));
+        }
+    }
+    known.sort_by(|a, b| a.0.cmp(b.0));
+    known.dedup_by(|a, b| a.0 == b.0);
+    model.locked(&known).unwrap_or(model)
+}
+
+fn unknown_joint(model: &Model, n: &Name) -> syn::Error {
+    let joints: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+    unknown("moving joint", n, &joints)
+}
+
 /// Runs every check, one rule group per function, in the order of the spec's items.
 pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     let Some(robot) = &spec.robot else {
@@ -171,8 +214,9 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         ));
     };
     let (urdf, model) = load(robot, manifest_dir)?;
-    let names = Names::new(&model, spec, robot.base);
     let mut e = Errors::default();
+    let model = reduced(&mut e, spec, model);
+    let names = Names::new(&model, spec, robot.base);
     surfaces(&mut e, spec);
     let npoints = contacts(&mut e, spec, &names);
     let total_intervals = intervals(&mut e, spec);

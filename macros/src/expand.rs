@@ -340,6 +340,22 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         Base::Fixed => quote!(::mcmotion::core::BaseKind::Fixed),
     };
     let expect = format!("motion!: the URDF `{shown}` no longer loads");
+    // The names were checked against the reduced model at compile time.
+    let mut reduce = Vec::new();
+    for n in &spec.without {
+        let j = &n.value;
+        let why = format!("motion!: `without [{j}]` no longer applies");
+        reduce.push(quote!(model = model.without_subtree(#j).expect(#why);));
+    }
+    if let Some(list) = &spec.lock {
+        let (names, values): (Vec<&String>, Vec<TokenStream>) =
+            list.iter().map(|(n, v)| (&n.value, num(v))).unzip();
+        reduce.push(quote!(
+            model = model
+                .locked(&[#((#names, #values)),*])
+                .expect("motion!: a `lock` no longer applies");
+        ));
+    }
     let mut body = Vec::new();
     if let Some(name) = &spec.name {
         body.push(quote!(#p.named(#name);));
@@ -411,6 +427,7 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
             let mut model =
                 ::mcmotion::core::Model::from_urdf_str(::std::include_str!(#urdf), #base)
                     .expect(#expect);
+            #(#reduce)*
             // Where relative and `package://` mesh names resolve (the viewer).
             model.source.path = ::std::option::Option::Some(::std::path::PathBuf::from(#urdf));
             model

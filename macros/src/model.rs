@@ -406,6 +406,11 @@ pub struct Spec {
     pub name: Option<syn::LitStr>,
     /// The robot (required).
     pub robot: Option<Robot>,
+    /// `lock { joint: value, ... };`: joints welded at a value (`Model::locked`).
+    pub lock: Option<Vec<(Name, Num)>>,
+    /// `without [joint, ...];`: the bodies these joints move, and all below, left out
+    /// (`Model::without_subtree`).
+    pub without: Vec<Name>,
     /// Surfaces, in order.
     pub surfaces: Vec<Surface>,
     /// Contacts, in order.

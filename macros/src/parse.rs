@@ -14,6 +14,8 @@ use syn::{braced, bracketed, parenthesized, Ident, LitFloat, LitInt, LitStr, Res
 pub const ITEMS: &[&str] = &[
     "name",
     "robot",
+    "lock",
+    "without",
     "surface",
     "contact",
     "phase",
@@ -853,6 +855,18 @@ impl Parse for Spec {
                     }
                     spec.robot = Some(robot(input)?);
                 }
+                "lock" => {
+                    if spec.lock.is_some() {
+                        return Err(duplicate(head.span(), "lock"));
+                    }
+                    let mut v = Vec::new();
+                    map(input, "joint: value, ...", |k, c| {
+                        v.push((k, num(c)?));
+                        Ok(())
+                    })?;
+                    spec.lock = Some(v);
+                }
+                "without" => spec.without.extend(name_list(input, "joint")?.0),
                 "surface" => spec.surfaces.push(surface(input)?),
                 "contact" => spec.contacts.push(contact(input)?),
                 "phase" => spec.phases.push(phase(input)?),

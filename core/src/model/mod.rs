@@ -8,6 +8,7 @@
 
 mod error;
 mod geometry;
+mod reduce;
 mod urdf;
 
 pub use error::ModelError;
@@ -111,6 +112,18 @@ impl Inertia {
             mass: 0.0,
             com: Vector3::zeros(),
             rot: Matrix3::zeros(),
+        }
+    }
+    /// [`Inertia::merged`], except that the rotational inertia of a massless part is kept
+    /// (Pinocchio adds it too): how a fixed or locked joint's link joins its parent body.
+    pub fn welded(&self, x: &Placement, other: &Inertia) -> Inertia {
+        if self.mass + other.mass > 0.0 {
+            self.merged(x, other)
+        } else {
+            Inertia {
+                rot: self.rot + x.rot * other.rot * x.rot.transpose(),
+                ..*self
+            }
         }
     }
     /// The inertia of `other`, placed in this body by `x` (other's frame in this body's), added

@@ -28,7 +28,7 @@ pub use options::{
     Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, REFINE_ROUNDS,
     WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
 };
-pub use phase::{Duration, Phase, AUTO_WIDTH};
+pub use phase::{Duration, Phase, AUTO_FEWEST, AUTO_WIDTH};
 pub use resolve::{
     ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, PlaneOwner,
     Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity,

@@ -48,6 +48,12 @@ impl Duration {
 /// alone gives it. The examples' phases, tuned by hand, ran 0.05-0.27 s.
 pub const AUTO_WIDTH: f64 = 0.25;
 
+/// Fewest intervals of a phase that leaves its count out: a later phase owns only its last
+/// `n` control points per dof (the first three follow from the phase before), and with one
+/// `kick_hand`'s `kick` phase (0.2 s at its shortest) kept its first solve from converging
+/// in 300 iterations (objective 320 against 17 on two).
+pub const AUTO_FEWEST: usize = 2;
+
 /// A stance: which contacts are active, for how long, on how many B-spline intervals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Phase {
@@ -88,13 +94,13 @@ impl Phase {
     }
 
     /// The count a phase without one starts from: intervals of at most [`AUTO_WIDTH`] at
-    /// its shortest duration.
+    /// its shortest duration, at least [`AUTO_FEWEST`].
     pub fn floor_count(&self) -> usize {
         let t = self.duration.shortest();
         if t.is_finite() && t > 0.0 {
-            ((t / AUTO_WIDTH).ceil() as usize).clamp(1, 1 << 16)
+            ((t / AUTO_WIDTH).ceil() as usize).clamp(AUTO_FEWEST, 1 << 16)
         } else {
-            1
+            AUTO_FEWEST
         }
     }
 }

@@ -129,7 +129,7 @@ fn build(robot: &Robot, base: BaseKind) -> Result<Model, Fail> {
                     placement: x,
                     is_link: true,
                 });
-                body_inertia[body] = merge(&body_inertia[body], &x, &robot.links[l].inertia);
+                body_inertia[body] = body_inertia[body].welded(&x, &robot.links[l].inertia);
                 for &j in tree.children[l].iter().rev() {
                     stack.push(Visit::Joint(j, body, x));
                 }
@@ -187,19 +187,6 @@ fn build(robot: &Robot, base: BaseKind) -> Result<Model, Fail> {
         shapes: Vec::new(),
         source: Source::default(),
     })
-}
-
-/// `body + x * link`; unlike [`Inertia::merged`] it keeps the rotational inertia of massless
-/// links (Pinocchio adds it too).
-fn merge(body: &Inertia, x: &Placement, link: &Inertia) -> Inertia {
-    if body.mass + link.mass > 0.0 {
-        body.merged(x, link)
-    } else {
-        Inertia {
-            rot: body.rot + x.rot * link.rot * x.rot.transpose(),
-            ..*body
-        }
-    }
 }
 
 /// The motion of a URDF joint; `None` for a fixed joint.

@@ -1,0 +1,151 @@
+//! The benchmark: every example on the defaults, alone, one after the other (automatic
+//! interval counts, exact Hessian, the condensed KKT solver, refinement where the verifier
+//! asks for it), and the table the README shows: what Ipopt saw, how the solve went, where
+//! the time went, and what the verifier found. With `--starts N`, each example again from
+//! N jittered starts (first solves, `Start::jittered`, jitter `--jitter X`, default 0.01),
+//! with whether each was verified and how far its objective is from the best.
+//!
+//! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,
+//! `--starts 5`). Writes `out/benchmark.md`; solves the examples, so run it alone.
+
+mod common;
+
+use mcmotion::solve::{solve, Solution};
+use std::fmt::Write as _;
+
+/// The table's header.
+const HEADER: &str = "| example | intervals (chosen) | rows / Jacobian nnz | rounds | iterations | factorisations per iteration | jets / Hessian / Ipopt (KKT) s | total (s) | objective | verified worst per family | drift (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+
+/// One row of the table.
+fn row(name: &str, sol: &Solution) -> String {
+    let t = &sol.transcription;
+    let tm = &sol.timing;
+    let families: Vec<String> = sol
+        .report
+        .families
+        .iter()
+        .map(|f| {
+            let short = f.family.split(' ').next_back().unwrap_or(&f.family);
+            format!("{short} {:.1e}", f.worst)
+        })
+        .collect();
+    let verdict = if sol.report.holds() {
+        "holds"
+    } else {
+        "**violated**"
+    };
+    let iterations = std::iter::once(sol.iterations - refined_iterations(sol))
+        .chain(sol.refinements.iter().map(|r| r.iterations))
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" + ");
+    format!(
+        "| {name} | {:?} | {} / {} | {} | {iterations} ({:?}) | {:.2} | {:.1} / {:.1} / {:.1} ({:.1}) | {:.1} | {:.6} | {verdict}: {} | {:.2} |\n",
+        t.layout.spans,
+        t.plan.m,
+        t.plan.nnz,
+        sol.refinements.len(),
+        sol.status,
+        tm.kkt.factorisations as f64 / sol.iterations.max(1) as f64,
+        tm.callbacks.intervals + tm.callbacks.assembly,
+        tm.callbacks.hessian,
+        tm.ipopt,
+        tm.kkt.factor_time + tm.kkt.solve_time,
+        sol.solve_time,
+        sol.objective,
+        families.join(", "),
+        sol.report.max_drift_mm(),
+    )
+}
+
+fn refined_iterations(sol: &Solution) -> usize {
+    sol.refinements.iter().map(|r| r.iterations).sum()
+}
+
+fn main() {
+    let mut args = common::args();
+    args.quiet = true;
+    let settings = common::settings(&args);
+    let mut table = String::from(HEADER);
+    let mut robust = String::new();
+    print!("{HEADER}");
+    for (name, p) in common::paper_examples(&args) {
+        let sol = match solve(&p, &settings) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                std::process::exit(2);
+            }
+        };
+        let r = row(name, &sol);
+        print!("{r}");
+        table.push_str(&r);
+        if let Some(n) = args.starts {
+            robust.push_str(&jittered(
+                name,
+                &p,
+                &sol,
+                n,
+                args.jitter.unwrap_or(0.01),
+                &args,
+            ));
+        }
+    }
+    if !robust.is_empty() {
+        let head = "\n| example | start | status | iterations | total (s) | objective | against the default start | verified |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        print!("{head}{robust}");
+        table.push_str(head);
+        table.push_str(&robust);
+    }
+    let path = common::root().join("out/benchmark.md");
+    let _ = std::fs::create_dir_all(common::root().join("out"));
+    match mcmotion::report::atomic::write_atomic(&path, table.as_bytes()) {
+        Ok(()) => println!("\nwritten to {}", path.display()),
+        Err(e) => eprintln!("benchmark: {e}"),
+    }
+}
+
+/// Rows of `n` first solves of `p` from jittered starts (its own chosen intervals).
+fn jittered(
+    name: &str,
+    p: &mcmotion::problem::Problem,
+    best: &Solution,
+    n: u64,
+    jitter: f64,
+    args: &common::Args,
+) -> String {
+    let mut out = String::new();
+    let mut verified = 0;
+    for seed in 1..=n {
+        let mut q = common::with_chosen_intervals(p);
+        let t = match mcmotion::nlp::Transcription::of(&q) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                std::process::exit(2);
+            }
+        };
+        q.warm_start(t.start.jittered(&t.layout, seed, jitter));
+        let s = match solve(&q, &common::settings(args)) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{name} (start {seed}): {e}");
+                continue;
+            }
+        };
+        let ok = s.succeeded() && s.report.holds();
+        verified += usize::from(ok);
+        let _ = writeln!(
+            out,
+            "| {name} | jittered {seed} | {:?} | {} | {:.1} | {:.6} | {:+.2} % | {} |",
+            s.status,
+            s.iterations,
+            s.solve_time,
+            s.objective,
+            100.0 * (s.objective - best.objective) / best.objective.abs().max(1e-12),
+            if ok { "yes" } else { "**no**" }
+        );
+    }
+    let _ = writeln!(out, "| {name} | {verified} of {n} verified | | | | | | |");
+    out
+}
