@@ -24,10 +24,7 @@ fn row(name: &str, sol: &Solution) -> String {
         .report
         .families
         .iter()
-        .map(|f| {
-            let short = f.family.split(' ').next_back().unwrap_or(&f.family);
-            format!("{short} {:.1e}", f.worst)
-        })
+        .map(|f| format!("{} {:.1e}", short(&f.family), f.worst))
         .collect();
     let verdict = if sol.report.holds() {
         "holds"
@@ -56,6 +53,19 @@ fn row(name: &str, sol: &Solution) -> String {
         families.join(", "),
         sol.report.max_drift_mm(),
     )
+}
+
+/// A family's name in a table cell: `torque limits` -> `torque`.
+fn short(family: &str) -> &str {
+    match family {
+        "joint position limits" => "position",
+        "joint velocity limits" => "velocity",
+        "torque limits" => "torque",
+        "friction cones" => "friction",
+        "discrete constraints" => "discrete",
+        "custom constraints" => "custom",
+        other => other,
+    }
 }
 
 fn refined_iterations(sol: &Solution) -> usize {

@@ -47,7 +47,7 @@
 //!   off gives. Measured: on the stepping motions the exchange goes astray there (the rounds
 //!   after the first cut, warm at a barrier parameter of 1.8e-6, crawl on inertia-corrected
 //!   steps, and `platform_walk` and its F_z band variant end at their iteration budgets
-//!   where the plain solve converges; README, "Working set of rows").
+//!   where the plain solve converges; docs/measurements.md, "Working set of rows").
 //!
 //! The iteration limit is a budget over the exchange's rounds, and again for a cold
 //! fallback.

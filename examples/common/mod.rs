@@ -104,6 +104,9 @@ pub struct Args {
     pub clear: bool,
     /// `--only NAME` (repeatable): the examples a multi-example run solves (all by default).
     pub only: Vec<String>,
+    /// `--intervals 2,2,3` or `--intervals floor`: each phase's interval count, instead of
+    /// mcmotion's choice (`floor`: the duration floor alone, without the start-motion check).
+    pub intervals: Option<Intervals>,
     /// `--grid-warm`: `--grid`, started from the Bernstein solve's optimum (solved first, in
     /// the same run, its table printed, not written; on its refined intervals if it was
     /// refined) with a small barrier parameter: what the grid then lets through between
@@ -141,6 +144,15 @@ pub fn with_chosen_intervals(p: &Problem) -> Problem {
         }
     }
     p
+}
+
+/// Interval counts given on the command line.
+#[derive(Clone, Debug)]
+pub enum Intervals {
+    /// One count per phase.
+    Counts(Vec<usize>),
+    /// `Phase::floor_count` of each phase.
+    Floor,
 }
 
 impl Args {
@@ -189,6 +201,14 @@ pub fn args() -> Args {
                 Some(x) if x.is_finite() && x >= 0.0 => a.jitter = Some(x),
                 _ => usage("--jitter takes a length of at least 0"),
             },
+            "--intervals" => match it.next().as_deref() {
+                Some("floor") => a.intervals = Some(Intervals::Floor),
+                Some(list) => match list.split(',').map(str::parse).collect() {
+                    Ok(v) => a.intervals = Some(Intervals::Counts(v)),
+                    Err(_) => usage("--intervals takes counts such as 2,2,3, or `floor`"),
+                },
+                None => usage("--intervals takes counts such as 2,2,3, or `floor`"),
+            },
             "--only" => match it.next() {
                 Some(n) => a.only.push(n),
                 None => usage("--only takes an example name"),
@@ -201,7 +221,7 @@ pub fn args() -> Args {
 
 fn usage(msg: &str) -> ! {
     eprintln!(
-        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --refine N, --ipopt name=value, --only NAME, --starts N, --jitter X"
+        "{msg}\nflags: --quiet, --grid, --grid-warm, --lbfgs, --cone, --coefficients, --clear, --working-set, --stall-stop, --lbfgs-first N, --max-iter N, --refine N, --ipopt name=value, --only NAME, --intervals 2,2,3 | floor, --starts N, --jitter X"
     );
     std::process::exit(2)
 }
@@ -210,6 +230,24 @@ fn usage(msg: &str) -> ! {
 /// order + 1 samples, named `<name>_grid`).
 pub fn mode(mut p: Problem, name: &str, args: &Args) -> (Problem, String) {
     let mut name = name.to_string();
+    match &args.intervals {
+        Some(Intervals::Counts(v)) if v.len() == p.phases.len() => {
+            for (ph, &n) in p.phases.iter_mut().zip(v) {
+                ph.intervals = Some(n);
+            }
+        }
+        Some(Intervals::Counts(v)) => usage(&format!(
+            "{name} has {} phases, --intervals gives {}",
+            p.phases.len(),
+            v.len()
+        )),
+        Some(Intervals::Floor) => {
+            for ph in &mut p.phases {
+                ph.intervals = Some(ph.floor_count());
+            }
+        }
+        None => {}
+    }
     if args.grid {
         p.options.enclosure = Enclosure::Grid(p.options.order + 1);
         name.push_str("_grid");

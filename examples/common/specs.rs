@@ -27,7 +27,7 @@ pub fn table_lean() -> Problem {
         constraint rest at end of lean;
         constraint frame r_hand_tip at end of lean = (0.75, -0.2, 0.85);
         cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
-        // The standing posture held throughout: measured better here than keyframes (README).
+        // The standing posture held throughout: measured better here than keyframes (docs/measurements.md).
         initial posture {
             base_z: {z0},
             LLEG_JOINT2: -0.35, LLEG_JOINT3: 0.7, LLEG_JOINT4: -0.35,

@@ -58,7 +58,7 @@ const BAND_MARGIN_SCALE: f64 = 100.0;
 
 /// Half-width (m or rad) of a knot row: `|X(knot) - X^e| <= KNOT_SLACK` rather than an
 /// equality. Ipopt gives a two-sided row a slack, whose barrier term keeps the row's block of
-/// the KKT matrix regular where an equality's is zero; measured (README, "Contact rows"): the
+/// the KKT matrix regular where an equality's is zero; measured (docs/measurements.md, "Contact rows"): the
 /// test biped's weight shift in 16 iterations instead of 25, `sit` in 80 instead of 128. Ipopt
 /// relaxes the bounds of inequalities by 1e-8 anyway (`bound_relax_factor`), so a smaller
 /// value would not be tighter; it is far below `constr_viol_tol` (1e-6), the tolerance Ipopt

@@ -90,7 +90,7 @@ impl Default for ContactRows {
 
 impl ContactRows {
     /// Knot rows with the default band, 1e-3 (measured on `table_lean`: 53 iterations,
-    /// against 105 with 1e-4; README).
+    /// against 105 with 1e-4; docs/measurements.md).
     pub const KNOTS: ContactRows = ContactRows::Knots { band: 1e-3 };
 
     /// The band of knot rows (`None` for coefficient rows).

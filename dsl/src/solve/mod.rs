@@ -37,7 +37,7 @@ impl Default for SolveSettings {
 /// is Ipopt's own optimality test (its acceptable-level heuristic keeps its defaults, which
 /// are tighter than `tol`). The Hessian follows `Options::hessian` (exact by default).
 ///
-/// Two start-up settings, measured on `table_lean` from its standing start (README, "Solver
+/// Two start-up settings, measured on `table_lean` from its standing start (docs/measurements.md, "Solver
 /// defaults, measured"): rows are scaled so that their largest gradient entry is at most 3
 /// (`nlp_scaling_max_gradient`; Ipopt's default 100 leaves torque rows, whose gradients
 /// reach 1e3, much steeper than contact rows; 1 made the UR5's Extrema solve fail), and the constraint multipliers start at zero
@@ -48,11 +48,11 @@ impl Default for SolveSettings {
 /// value (the knot contact rows) give the KKT matrix near-zero diagonal entries whose pivots
 /// MUMPS otherwise delays, factorising ever larger fronts with unblocked kernels (`perf`).
 /// Measured alone, same iterations and optimum: `table_lean` 43.2 -> 29.6 s, `sit` 163.2 ->
-/// 80.2 s (README). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
+/// 80.2 s (docs/measurements.md). Ipopt raises the tolerance itself, up to `mumps_pivtolmax`, when a
 /// solve comes out inaccurate. MUMPS's row permutation and scaling keep Ipopt's default
 /// (`mumps_permuting_scaling 7`): turning them off (0) cut Ipopt's own time on `table_lean`,
 /// `sit` and `kick` by 1.7-2.9x, but an iteration of `kick_hand`'s first refined solve took
-/// 32 s, where the whole solve with the default averages 7 s (README, "Solver defaults,
+/// 32 s, where the whole solve with the default averages 7 s (docs/measurements.md, "Solver defaults,
 /// measured").
 pub fn default_solver() -> IpoptSolver {
     IpoptSolver::new()
