@@ -128,7 +128,11 @@ fn keyframes_start_much_closer_to_feasible_than_one_posture() {
 /// posture 0.035 rad past a limit).
 #[test]
 fn guess_phases_end_without_acceleration_and_start_within_joint_limits() {
-    let p = examples::sit();
+    // On the counts the claim was measured with (3, 3, 2), not mcmotion's choice.
+    let mut p = examples::sit();
+    for (ph, n) in p.phases.iter_mut().zip([3, 3, 2]) {
+        ph.intervals = Some(n);
+    }
     let r = p.resolve().unwrap();
     let InitialGuess::Keyframes(reference) = p.initial.clone() else {
         panic!("sit starts from keyframes")

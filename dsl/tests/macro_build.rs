@@ -280,3 +280,35 @@ fn initial_keyframes_sets_the_reference_posture() {
     q[p.model.dof_id("base_z").unwrap()] = 0.4;
     assert_eq!(p.initial, InitialGuess::Keyframes(q));
 }
+
+/// `lock` welds joints at their values and `without` leaves a subtree out, before the names
+/// are checked: the problem's model is the reduced one, and its dofs are the others.
+#[test]
+fn lock_and_without_reduce_the_model() {
+    let p = mcmotion::motion! {
+        robot "tests/ui/biped.urdf" with free_flyer;
+        without [shoulder_r];
+        lock { knee_l: 0.3, elbow_l: -0.4 };
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
+        contact right_foot: r_sole on ground, points rectangle(0.16, 0.08), at (0.0, -0.1, 0.0);
+        phase stand: 0.8 s, contacts [left_foot, right_foot];
+        constraint dof knee_r in 0.0..2.0;
+        initial posture { base_z: 0.9, knee_r: 0.2 };
+    };
+    let full = Model::from_urdf_file(BIPED, BaseKind::FreeFlyer).unwrap();
+    let reduced = full
+        .without_subtree("shoulder_r")
+        .unwrap()
+        .locked(&[("knee_l", 0.3), ("elbow_l", -0.4)])
+        .unwrap();
+    assert_eq!(*p.model, {
+        let mut r = reduced;
+        r.source = p.model.source.clone();
+        r
+    });
+    assert!(p.model.dof_id("knee_l").is_err() && p.model.dof_id("knee_r").is_ok());
+    assert!(p.model.frame_id("r_hand_tip").is_err() && p.model.frame_id("l_hand_tip").is_ok());
+    assert_eq!(p.phases[0].intervals, None);
+    p.resolve().unwrap();
+}

@@ -250,31 +250,29 @@ fn limited_memory_transcriptions_have_no_hessian() {
     assert!(err.0.contains("limited-memory"), "{err}");
 }
 
+/// Ipopt's own checker on the arm: an independent reading of the Hessian through Ipopt's
+/// interface (structure, triangle, scaling by the multipliers). The biped's Hessian is
+/// checked entry by entry for every family above; Ipopt's checker differentiates every row
+/// separately, and on the biped (one interval per phase) it took 155 of the suite's seconds.
 #[test]
-fn ipopt_second_order_derivative_checker_passes_on_the_arm_and_the_biped() {
-    // One interval per phase on the biped: the checker differentiates every row's Hessian
-    // separately, so its cost grows with rows times variables.
-    for p in [
-        common::arm(Enclosure::Bernstein),
-        common::biped_weight_shift(1),
-    ] {
-        let name = p.name.clone();
-        let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
-        // Tolerance 1e-3 rather than Ipopt's 1e-4: the checker's one-sided differences of
-        // the Jacobian are themselves off by ~2e-4 on the biped's torque rows (it reports
-        // entries (6, 15) and (15, 6) of one row's Hessian as -0.22097 and -0.22071, where
-        // the exact Hessian is symmetric), while a wrong term is off by O(1).
-        let solver = IpoptSolver::new()
-            .option_num("point_perturbation_radius", 0.01)
-            .option_num("derivative_test_tol", 1e-3);
-        let check = solver.check_second_derivatives(&mut nlp).unwrap();
-        assert!(
-            check.passed(),
-            "{name}: {} errors:\n{}",
-            check.errors,
-            check.report
-        );
-    }
+fn ipopt_second_order_derivative_checker_passes_on_the_arm() {
+    let p = common::arm(Enclosure::Bernstein);
+    let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
+    // Tolerance 1e-3 rather than Ipopt's 1e-4: the checker's one-sided differences of the
+    // Jacobian were off by ~2e-4 on the biped's torque rows (it reported entries (6, 15)
+    // and (15, 6) of one row's Hessian as -0.22097 and -0.22071, where the exact Hessian is
+    // symmetric), while a wrong term is off by O(1).
+    let solver = IpoptSolver::new()
+        .option_num("point_perturbation_radius", 0.01)
+        .option_num("derivative_test_tol", 1e-3);
+    let check = solver.check_second_derivatives(&mut nlp).unwrap();
+    assert!(
+        check.passed(),
+        "{}: {} errors:\n{}",
+        p.name,
+        check.errors,
+        check.report
+    );
 }
 
 #[test]
