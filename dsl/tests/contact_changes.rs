@@ -92,7 +92,13 @@ fn the_instant_rows_have_exact_first_and_second_derivatives() {
         .filter(|&r| rows[r].index == AT_START || rows[r].index == AT_END)
         .collect();
     let lambda: Vec<f64> = (0..rows.len())
-        .map(|r| if instant.contains(&r) { 1.0 + (r % 7) as f64 * 0.3 } else { 0.0 })
+        .map(|r| {
+            if instant.contains(&r) {
+                1.0 + (r % 7) as f64 * 0.3
+            } else {
+                0.0
+            }
+        })
         .collect();
     let n = t.layout.n;
     let jacobian = |x: &[f64]| {
@@ -120,14 +126,20 @@ fn the_instant_rows_have_exact_first_and_second_derivatives() {
         let ((gp, jp), (gm, jm)) = (jacobian(&xp), jacobian(&xm));
         for &r in &instant {
             let fd = (gp[r] - gm[r]) / (2.0 * step);
-            assert!((fd - jac[r][c]).abs() <= 1e-5 * (1.0 + fd.abs()), "row {r}, column {c}");
+            assert!(
+                (fd - jac[r][c]).abs() <= 1e-5 * (1.0 + fd.abs()),
+                "row {r}, column {c}"
+            );
         }
         for i in 0..n {
             let fd: f64 = instant
                 .iter()
                 .map(|&r| lambda[r] * (jp[r][i] - jm[r][i]) / (2.0 * step))
                 .sum();
-            assert!((fd - hess[i][c]).abs() <= 1e-4 * (1.0 + fd.abs()), "Hessian ({i}, {c})");
+            assert!(
+                (fd - hess[i][c]).abs() <= 1e-4 * (1.0 + fd.abs()),
+                "Hessian ({i}, {c})"
+            );
         }
     }
 }
