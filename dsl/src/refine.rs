@@ -49,6 +49,15 @@ pub struct Refinement {
     pub iterations: usize,
     /// Its wall time (s).
     pub seconds: f64,
+    /// Its wall-time bound (s; `Options::refine_time`).
+    pub time_limit: f64,
+    /// Whether the bound stopped it (its last iterate was then verified and ranked).
+    pub timed_out: bool,
+    /// Whether its motion is the best seen so far (see [`Solution::refinements`]); when
+    /// not, the motion returned is an earlier one.
+    ///
+    /// [`Solution::refinements`]: crate::solve::Solution::refinements
+    pub improved: bool,
 }
 
 /// The phases (indices) with a verified violation of a Taylor-enclosed family, in order.

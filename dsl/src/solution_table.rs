@@ -46,6 +46,8 @@ impl fmt::Display for SolutionTable<'_> {
             sol.status,
             if sol.interrupted {
                 " (interrupted: the last iterate, verified)"
+            } else if sol.timed_out {
+                " (stopped at its time bound: the last iterate, verified)"
             } else {
                 ""
             },
@@ -56,14 +58,20 @@ impl fmt::Display for SolutionTable<'_> {
         for (i, r) in sol.refinements.iter().enumerate() {
             writeln!(
                 out,
-                "refinement {}: {} (worst verified {:.3e}) to {:?} intervals: {} after {} iterations, {:.1} s",
+                "refinement {}: {} (worst verified {:.3e}) to {:?} intervals: {} after {} iterations, {:.1} s of {:.0}{}",
                 i + 1,
                 r.phases.join(", "),
                 r.worst_before,
                 r.intervals,
                 r.status,
                 r.iterations,
-                r.seconds
+                r.seconds,
+                r.time_limit,
+                match (r.improved, r.timed_out) {
+                    (true, _) => "",
+                    (false, true) => " (stopped at the bound; an earlier motion is kept)",
+                    (false, false) => " (not better; an earlier motion is kept)",
+                }
             )?;
         }
         if sol.timing.lock_wait > 0.05 {

@@ -535,7 +535,7 @@ pub(crate) fn solve(
         stalls += usize::from(stalled);
         // A round stopped early goes on with a next one even if the check at the returned
         // iterate finds nothing (the trigger saw the last evaluated point, usually the same).
-        let aborted = result.interrupted || result.callback_error.is_some();
+        let aborted = result.interrupted || result.timed_out || result.callback_error.is_some();
         let ended = !exchanging
             || iterations >= budget
             || (early.is_none() && (violated.is_empty() || !result.status.is_success()));

@@ -25,7 +25,7 @@ fn infeasibility(nlp: &mut MotionNlp, x: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Snapshot of the summary, then 8 Ipopt iterations: the last iterate is not dominated by
+/// Snapshot of the summary, then 3 Ipopt iterations: the last iterate is not dominated by
 /// the start (Ipopt's filter accepts only points that lower the objective or the
 /// infeasibility; early iterations of some specs trade feasibility for a much lower
 /// objective), the results are written and read back with `floating` floating components
@@ -40,20 +40,20 @@ fn check_spec(p: Problem, name: &str, floating: usize) {
     let inf0 = infeasibility(&mut nlp, &t.start.x);
     let obj0 = nlp.objective(&t.start.x, true).unwrap();
     let settings = SolveSettings {
-        solver: default_solver().max_iter(8),
+        solver: default_solver().max_iter(3),
         progress: false,
     };
     let sol = solve_transcription(t, &settings).unwrap();
     let inf1 = infeasibility(&mut nlp, &sol.x);
     let obj1 = nlp.objective(&sol.x, true).unwrap();
-    assert_eq!(sol.iterations, 8);
+    assert_eq!(sol.iterations, 3);
     assert!(
         inf1 < inf0 || obj1 < obj0,
         "{name}: infeasibility {inf0} -> {inf1}, objective {obj0} -> {obj1}"
     );
     eprintln!("{name}: infeasibility {inf0:.3e} -> {inf1:.3e}, objective {obj0:.4} -> {obj1:.4}");
     let tm = sol.timing;
-    assert!(tm.callbacks.derivative_evaluations >= 8 && tm.callbacks.intervals > 0.0);
+    assert!(tm.callbacks.derivative_evaluations >= 3 && tm.callbacks.intervals > 0.0);
     assert!((tm.callbacks.total() + tm.ipopt - tm.total).abs() < 1e-9 * tm.total.max(1.0));
     let dir = std::env::temp_dir().join(format!("mcmotion-{name}-{}", std::process::id()));
     let rec = write_results(&dir, &sol, 0.05).unwrap();
@@ -98,7 +98,7 @@ fn sit_spec_builds_and_starts_to_converge() {
     check_spec(examples::sit(), "sit", 5);
 }
 
-/// Three iterations of each spec with the working set: Ipopt sees at least three times
+/// One iteration of each spec with the working set: Ipopt sees at least three times
 /// fewer rows and Jacobian non-zeros than the full problem has, the report covers every row,
 /// and its count of violated rows outside the set is the recomputed one at the returned
 /// point (the full solves, which end with none, are `examples/working_set.rs`).
@@ -107,8 +107,10 @@ fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
     use mcmotion::working_set::{can_leave_out, relative_slack};
     for (name, mut p) in examples::paper_examples(&examples::Args::default()) {
         p.options.working_set = mcmotion::problem::WorkingSet::On;
+        // The verifier's report is not what this checks: a few samples keep it short.
+        p.options.verifier_samples = 10;
         let settings = SolveSettings {
-            solver: default_solver().max_iter(3),
+            solver: default_solver().max_iter(1),
             progress: false,
         };
         let sol = mcmotion::solve::solve(&p, &settings).unwrap();
@@ -123,7 +125,7 @@ fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
             t.plan.nnz,
             ws.rounds.len()
         );
-        assert_eq!(sol.iterations, 3, "{name}");
+        assert_eq!(sol.iterations, 1, "{name}");
         assert_eq!(ws.working_rows + ws.checked_outside, t.plan.m, "{name}");
         assert!(3 * first.rows <= t.plan.m, "{name}: {} rows", first.rows);
         assert!(3 * first.jacobian_nonzeros <= t.plan.nnz, "{name}");

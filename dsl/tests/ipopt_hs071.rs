@@ -327,6 +327,28 @@ fn cancel_token_stops_at_the_next_iteration_with_the_last_iterate() {
 }
 
 #[test]
+fn a_time_limit_stops_at_the_first_iteration_past_it_with_the_last_iterate() {
+    let solver = quiet().time_limit(std::time::Duration::from_millis(20));
+    let r = solver
+        .solve_with_progress(&mut Hs071::new(Fault::None), |p| {
+            // The first iteration outlasts the limit; the next one is not started.
+            if p.iteration == 0 {
+                std::thread::sleep(std::time::Duration::from_millis(40));
+            }
+            true
+        })
+        .unwrap();
+    assert_eq!(r.status, IpoptStatus::UserRequestedStop);
+    assert!(r.timed_out && !r.interrupted);
+    assert_eq!(r.iterations, 1);
+    assert!((r.objective - F_OPT).abs() > 1e-6);
+    // Without the limit the same solve reaches the optimum.
+    let done = quiet().solve(&mut Hs071::new(Fault::None)).unwrap();
+    assert!(!done.timed_out);
+    assert_optimal(&done);
+}
+
+#[test]
 fn a_solve_that_waits_for_the_lock_reports_the_wait_apart() {
     use std::sync::mpsc;
     use std::time::Duration;

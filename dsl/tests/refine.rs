@@ -7,6 +7,7 @@ mod common;
 use common::{biped_all_families, pendulum_under_a_beam};
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
+use mcmotion::problem::{REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
 use mcmotion::refine::{self, phases_to_refine, refined};
 use mcmotion::solve::{solve, SolveSettings};
 use mcmotion::trajectory::Trajectory;
@@ -95,6 +96,13 @@ fn a_solve_that_passes_ipopt_but_not_the_verifier_is_refined_until_it_holds() {
     assert!(r.succeeded(), "{:?}", r.status);
     let rounds: Vec<_> = r.refinements.iter().map(|x| x.intervals.clone()).collect();
     assert_eq!(rounds, vec![vec![4], vec![8]]);
+    // Each round improved on the one before, within its default time bound.
+    assert!(r.refinements.iter().all(|x| x.improved && !x.timed_out));
+    let most = (REFINE_TIME_FACTOR * r.solve_time).max(REFINE_TIME_FLOOR);
+    assert!(r
+        .refinements
+        .iter()
+        .all(|x| (REFINE_TIME_FLOOR..=most).contains(&x.time_limit)));
     assert!(r.refinements.iter().all(|x| x.phases == ["swing"]));
     assert_eq!(r.transcription.layout.spans, vec![8]);
     let total: usize = s.iterations + r.refinements.iter().map(|x| x.iterations).sum::<usize>();
@@ -106,6 +114,32 @@ fn a_solve_that_passes_ipopt_but_not_the_verifier_is_refined_until_it_holds() {
     assert!(r.report.violations.is_empty(), "{:?}", r.report.violations);
     let fine = r.report.clearance[0].distance;
     assert!(fine >= 0.01, "{coarse} -> {fine}");
+}
+
+#[test]
+fn a_round_stopped_at_its_time_bound_leaves_the_best_motion_seen() {
+    // The set-up above, whose first solve needs refinement; its rounds get no time at all.
+    let mut p = pendulum_under_a_beam(Enclosure::Extrema, 2);
+    p.options.order = 3;
+    p.options.refine = 0;
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    p.options.refine = 2;
+    p.options.refine_time = Some(1e-9);
+    let r = solve(&p, &SolveSettings::default()).unwrap();
+    // One round, stopped at its first iteration; no second round after a stalled one.
+    assert_eq!(r.refinements.len(), 1);
+    let round = &r.refinements[0];
+    assert!(round.timed_out && !round.improved, "{round:?}");
+    assert_eq!(round.status, "UserRequestedStop");
+    assert_eq!(round.time_limit, 1e-9);
+    assert!(round.iterations <= 1);
+    // What comes back is the converged first solve (Ipopt's success beats an iterate that
+    // stopped), with every iteration counted.
+    assert!(r.succeeded() && !r.timed_out);
+    assert_eq!(r.transcription.layout.spans, vec![2]);
+    assert_eq!(r.x, s.x);
+    assert_eq!(r.objective, s.objective);
+    assert_eq!(r.iterations, s.iterations + round.iterations);
 }
 
 #[test]

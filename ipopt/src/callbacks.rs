@@ -23,6 +23,10 @@ pub(super) struct Ctx<'a, P: ?Sized> {
     pub cancel: Option<CancelToken>,
     /// Set when `cancel` stopped the solve.
     pub interrupted: bool,
+    /// Wall time after which the solve stops at its next iteration.
+    pub time_limit: Option<std::time::Duration>,
+    /// Set when `time_limit` stopped the solve.
+    pub timed_out: bool,
     pub n: usize,
     pub m: usize,
     pub rows: Vec<Index>,
@@ -253,6 +257,10 @@ pub(super) unsafe extern "C" fn intermediate<P: Nlp + ?Sized>(
     }
     if c.cancel.as_ref().is_some_and(CancelToken::is_cancelled) {
         c.interrupted = true;
+        return FALSE;
+    }
+    if c.time_limit.is_some_and(|l| c.start.elapsed() > l) {
+        c.timed_out = true;
         return FALSE;
     }
     let Some(cb) = c.progress.as_mut() else {

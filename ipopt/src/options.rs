@@ -2,6 +2,7 @@
 
 use std::ffi::CString;
 use std::fmt;
+use std::time::Duration;
 
 use super::cancel::CancelToken;
 use super::error::SolverError;
@@ -50,6 +51,7 @@ pub struct IpoptSolver {
     pub(super) options: Vec<(String, OptionValue)>,
     pub(super) cancel: Option<CancelToken>,
     pub(super) linear_solver: LinearSolver,
+    pub(super) time_limit: Option<Duration>,
 }
 
 impl Default for IpoptSolver {
@@ -68,6 +70,7 @@ impl IpoptSolver {
             options: Vec::new(),
             cancel: None,
             linear_solver: LinearSolver::Ipopt,
+            time_limit: None,
         }
     }
 
@@ -77,6 +80,20 @@ impl IpoptSolver {
     pub fn cancel_on(mut self, token: CancelToken) -> Self {
         self.cancel = Some(token);
         self
+    }
+
+    /// Stops every solve of this solver at the first iteration that ends after `limit` of
+    /// wall time ([`IpoptStatus::UserRequestedStop`](super::IpoptStatus), with
+    /// [`SolveResult::timed_out`](super::SolveResult) set and the last iterate returned).
+    /// Wall time, not Ipopt's `max_cpu_time`, which adds up the threads of parallel callbacks.
+    pub fn time_limit(mut self, limit: Duration) -> Self {
+        self.time_limit = Some(limit);
+        self
+    }
+
+    /// The limit set with [`IpoptSolver::time_limit`].
+    pub fn wall_time_limit(&self) -> Option<Duration> {
+        self.time_limit
     }
 
     /// Chooses the linear solver of the KKT systems. [`LinearSolver::Condensed`] sets

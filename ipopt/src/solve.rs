@@ -44,6 +44,9 @@ pub struct SolveResult {
     /// Whether the solver's [`CancelToken`] stopped the solve (status `UserRequestedStop`,
     /// `x` the last iterate).
     pub interrupted: bool,
+    /// Whether the solver's [`IpoptSolver::time_limit`] stopped the solve (status
+    /// `UserRequestedStop`, `x` the last iterate).
+    pub timed_out: bool,
     /// What the condensed KKT solver did ([`LinearSolver::Condensed`] only).
     pub kkt: Option<KktStats>,
     /// First panic or [`EvalError`](super::EvalError) raised by a callback;
@@ -161,6 +164,8 @@ impl IpoptSolver {
             progress,
             cancel: self.cancel.clone(),
             interrupted: false,
+            time_limit: self.time_limit,
+            timed_out: false,
             n,
             m,
             rows: std::mem::take(&mut d.rows),
@@ -210,6 +215,7 @@ impl IpoptSolver {
             elapsed: ctx.start.elapsed(),
             lock_wait,
             interrupted: ctx.interrupted,
+            timed_out: ctx.timed_out,
             kkt,
             callback_error: ctx.error,
         })

@@ -47,6 +47,8 @@ pub struct MotionRecord {
     pub status: String,
     /// Whether Ctrl-C (or a cancel) stopped the solve: the motion is its last iterate.
     pub interrupted: bool,
+    /// Whether a wall-time bound stopped the solve: the motion is its last iterate.
+    pub timed_out: bool,
     /// Ipopt iterations.
     pub iterations: usize,
     /// Solve wall time (s).
@@ -172,6 +174,7 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
         dof_names: r.model.dof_names(),
         status: format!("{:?}", sol.status),
         interrupted: sol.interrupted,
+        timed_out: sol.timed_out,
         iterations: sol.iterations,
         solve_time: sol.solve_time,
         timing: sol.timing,

@@ -171,6 +171,10 @@ pub struct Options {
     /// motion ([`crate::refine`]; default [`REFINE_ROUNDS`], 0 turns it off; not in Grid
     /// mode).
     pub refine: usize,
+    /// Wall-time bound of each refinement round (s): a round still running then stops at
+    /// its next iteration and the best motion seen is returned (default `None`:
+    /// [`REFINE_TIME_FACTOR`] times the first solve, at least [`REFINE_TIME_FLOOR`]).
+    pub refine_time: Option<f64>,
 }
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
@@ -178,6 +182,16 @@ pub struct Options {
 /// `platform_walk -- --clear` verifies only after a third round takes its short put-down
 /// phase to 8 intervals; a motion that holds after fewer rounds takes no more).
 pub const REFINE_ROUNDS: usize = 3;
+
+/// Default bound of a refinement round, in first solves: measured rounds took 0.5-2.3 times
+/// their first solve's iterations (`platform_walk_band` 132 after 134; the stepping spec of
+/// issue 31 255 after 109), so three lets every measured round finish and stops one that
+/// stalls (mu stuck) after about three first solves.
+pub const REFINE_TIME_FACTOR: f64 = 3.0;
+
+/// Least default bound of a refinement round (s): a first solve of a few seconds leaves the
+/// refined round, with twice the intervals of its phases, room for its own start-up.
+pub const REFINE_TIME_FLOOR: f64 = 30.0;
 
 impl Default for Options {
     fn default() -> Self {
@@ -202,6 +216,7 @@ impl Default for Options {
             working_set_rounds: WORKING_SET_ROUNDS,
             working_set_patience: WORKING_SET_PATIENCE,
             refine: REFINE_ROUNDS,
+            refine_time: None,
         }
     }
 }

@@ -213,6 +213,10 @@ pub struct Solution {
     /// Whether a [`CancelToken`](crate::solver::CancelToken) (Ctrl-C) stopped the solve:
     /// the status is then `UserRequestedStop` and the motion is the last iterate, verified.
     pub interrupted: bool,
+    /// Whether a wall-time bound ([`IpoptSolver::time_limit`](crate::solver::IpoptSolver))
+    /// stopped the solve: the status is then `UserRequestedStop` and the motion is the last
+    /// iterate, verified.
+    pub timed_out: bool,
     /// Iterations.
     pub iterations: usize,
     /// Wall-clock solve time (s), Ipopt's run with its callbacks (no lock wait, no verifier).
@@ -389,6 +393,7 @@ pub(crate) fn solve_from(
     Ok(Solution {
         status: result.status,
         interrupted: result.interrupted,
+        timed_out: result.timed_out,
         iterations,
         solve_time,
         timing,

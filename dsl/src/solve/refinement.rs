@@ -1,110 +1,149 @@
 //! The refinement rounds of [`super::solve`]: while the verifier finds a Taylor-enclosed
 //! bound broken after Ipopt's success, the failing phases are refined ([`crate::refine`])
-//! and solved again from the same motion.
+//! and solved again, warm, from the motion and multipliers of the round before.
+//!
+//! Refinement only improves: each round is bounded in wall time (`Options::refine_time`),
+//! every round's motion is ranked against the best one seen ([`Rank`]: verified and
+//! optimal, then verified, then the smallest verified violation), and the best is what the
+//! solve returns, whichever round found it. A round that fails, stalls past its bound or is
+//! interrupted ends the refinement; its iterations and time still count in the totals.
 
 use super::{solve_from, Solution, SolveSettings, STAY_AT_START};
 use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
-use crate::problem::{Problem, ProblemError};
+use crate::problem::{Problem, ProblemError, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
 use crate::refine::{phases_to_refine, refined, refined_duals, Refinement};
 use crate::working_set::WARM_START_PUSHES;
+use std::cmp::Ordering;
+use std::time::Duration;
+
+/// How good a solve's motion is, best last: (class, tie-break). Class 3: Ipopt's success
+/// and the verifier holds; 2: the verifier holds and every row is within its tolerance (a
+/// round stopped at its time bound on a feasible iterate); 1: Ipopt's success only; 0:
+/// neither. The tie-break prefers the lower objective in classes 2-3 and the smaller worst
+/// verified violation in 0-1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Rank(u8, f64);
+
+impl Rank {
+    pub(crate) fn of(sol: &Solution) -> Rank {
+        let holds = sol.report.holds() && sol.worst_rows.is_empty();
+        match (holds, sol.succeeded()) {
+            (true, true) => Rank(3, -sol.objective),
+            (true, false) => Rank(2, -sol.objective),
+            (false, true) => Rank(1, -sol.report.worst()),
+            (false, false) => Rank(0, -sol.report.worst()),
+        }
+    }
+
+    fn better_than(self, other: Rank) -> bool {
+        (self.0, self.1).partial_cmp(&(other.0, other.1)) == Some(Ordering::Greater)
+    }
+}
 
 /// The refinement rounds after the first solve `sol` of `problem`.
 pub(super) fn refine_while_violated(
     problem: &Problem,
-    mut sol: Solution,
+    sol: Solution,
     settings: &SolveSettings,
 ) -> Result<Solution, ProblemError> {
+    let limit = problem
+        .options
+        .refine_time
+        .unwrap_or((REFINE_TIME_FACTOR * sol.solve_time).max(REFINE_TIME_FLOOR));
+    let round_settings = refine_settings(settings, limit);
     let mut current = problem.clone();
     let mut rounds = Vec::new();
+    let (mut iterations, mut time, mut timing) = (sol.iterations, sol.solve_time, sol.timing);
+    // The first solve's exchange stays in the report (the refined ones send every row).
+    let first_exchange = sol.report.working_set.clone();
+    let mut best = sol.clone();
+    let mut interrupted = false;
+    let mut last = sol;
     // The grid is the sampled baseline: what it lets through between samples is its result.
     let guaranteed = !matches!(problem.options.enclosure, Enclosure::Grid(_));
-    while guaranteed && rounds.len() < problem.options.refine && sol.succeeded() && !sol.interrupted
-    {
-        let phases = phases_to_refine(&sol.transcription, &sol.report);
+    while guaranteed && rounds.len() < problem.options.refine && last.succeeded() {
+        let phases = phases_to_refine(&last.transcription, &last.report);
         if phases.is_empty() {
             break;
         }
-        let worst_before = sol
-            .report
-            .violations
-            .iter()
-            .map(|v| v.worst)
-            .fold(0.0, f64::max);
-        let names = phases
-            .iter()
-            .map(|&j| current.phases[j].name.clone())
-            .collect();
-        let next = refined(&current, &sol.transcription, &sol.x, &phases).and_then(|p| {
+        let mut round = Refinement {
+            phases: phases
+                .iter()
+                .map(|&j| current.phases[j].name.clone())
+                .collect(),
+            intervals: current.phases.iter().map(|p| p.count()).collect(),
+            worst_before: last.report.worst(),
+            status: String::new(),
+            iterations: 0,
+            seconds: 0.0,
+            time_limit: limit,
+            timed_out: false,
+            improved: false,
+        };
+        let next = refined(&current, &last.transcription, &last.x, &phases).and_then(|p| {
             let mut r = p.resolve()?;
-            r.chosen_intervals = sol.transcription.resolved.chosen_intervals.clone();
+            r.chosen_intervals = last.transcription.resolved.chosen_intervals.clone();
             let t = Transcription::new(r)?;
-            let duals = refined_duals(&sol.transcription, &sol.duals, &t, &phases);
+            let duals = refined_duals(&last.transcription, &last.duals, &t, &phases);
             // With the working set on, every row from the start (see `crate::working_set`).
-            Ok((
-                solve_from(t, &refine_settings(settings), Some(duals), true)?,
-                p,
-            ))
+            Ok((solve_from(t, &round_settings, Some(duals), true)?, p))
         });
         let (s, next) = match next {
             Ok(n) => n,
             // The refined problem is refused (past the interval caps) or its solve could not
-            // run: the converged solve stands, and the round says why.
+            // run: the best solve stands, and the round says why.
             Err(e) => {
-                rounds.push(Refinement {
-                    phases: names,
-                    intervals: current.phases.iter().map(|p| p.count()).collect(),
-                    worst_before,
-                    status: format!("not solved: {e}"),
-                    iterations: 0,
-                    seconds: 0.0,
-                });
+                round.status = format!("not solved: {e}");
+                rounds.push(round);
                 break;
             }
         };
-        rounds.push(Refinement {
-            phases: names,
-            intervals: next.phases.iter().map(|p| p.count()).collect(),
-            worst_before,
-            status: format!("{:?}", s.status),
-            iterations: s.iterations,
-            seconds: s.solve_time,
-        });
-        let (iterations, time, timing) = (sol.iterations, sol.solve_time, sol.timing);
-        // A refined solve that fails leaves the converged one: reported, not replaced.
-        if !(s.succeeded() || s.interrupted) {
-            sol.iterations += s.iterations;
-            sol.solve_time += s.solve_time;
-            sol.timing.add(&s.timing);
+        round.intervals = next.phases.iter().map(|p| p.count()).collect();
+        round.status = format!("{:?}", s.status);
+        (round.iterations, round.seconds) = (s.iterations, s.solve_time);
+        round.timed_out = s.timed_out;
+        iterations += s.iterations;
+        time += s.solve_time;
+        timing.add(&s.timing);
+        round.improved = Rank::of(&s).better_than(Rank::of(&best));
+        let stop = !s.succeeded() || s.interrupted || s.timed_out;
+        interrupted |= s.interrupted;
+        rounds.push(round);
+        if rounds.last().is_some_and(|r| r.improved) {
+            best = s.clone();
+        }
+        if stop {
             break;
         }
-        // The first solve's exchange stays in the report (the refined ones send every row).
-        let first = sol.report.first_working_set.take();
-        let first = first.or_else(|| sol.report.working_set.take());
-        sol = s;
-        sol.report.first_working_set = first;
-        sol.iterations += iterations;
-        sol.solve_time += time;
-        sol.timing.add(&timing);
+        last = s;
         current = next;
     }
-    sol.refinements = rounds;
-    Ok(sol)
+    best.report.first_working_set = first_exchange.or(best.report.first_working_set.take());
+    best.interrupted |= interrupted;
+    best.iterations = iterations;
+    best.solve_time = time;
+    best.timing = timing;
+    best.refinements = rounds;
+    Ok(best)
 }
 
 /// Ipopt options of a solve from a refined start unless `settings` sets them:
 /// [`STAY_AT_START`], and the same small pushes for the multipliers' warm start
-/// ([`WARM_START_PUSHES`]). The
+/// ([`WARM_START_PUSHES`]), and the round's wall-time bound `limit` (s). The
 /// multipliers of inactive rows, zero at the converged point, start at 1e-2: on the beam
 /// pendulum of `dsl/tests/refine.rs` (Extrema order 3 on 2 intervals, order 4 on 2, order 3
 /// on 3; a throwaway probe) the refined rounds took 55 iterations in all with it, against 73
 /// with 1e-6 and 66 without multipliers. `warm_start_init_point no` (in `settings`) starts
 /// Ipopt's multipliers afresh instead.
-fn refine_settings(settings: &SolveSettings) -> SolveSettings {
-    let solver = (settings.solver.clone())
+fn refine_settings(settings: &SolveSettings, limit: f64) -> SolveSettings {
+    let mut solver = (settings.solver.clone())
         .with_defaults(&STAY_AT_START)
         .with_defaults(&WARM_START_PUSHES)
         .with_defaults(&[("warm_start_mult_bound_push", 1e-2)]);
+    if solver.wall_time_limit().is_none() && limit.is_finite() && limit > 0.0 {
+        solver = solver.time_limit(Duration::from_secs_f64(limit));
+    }
     SolveSettings {
         solver,
         ..settings.clone()

@@ -287,6 +287,7 @@ pub fn synthetic_record(
         dof_names: model.dof_names(),
         status: "synthetic".into(),
         interrupted: false,
+        timed_out: false,
         iterations: 0,
         solve_time: 0.0,
         timing: Default::default(),
