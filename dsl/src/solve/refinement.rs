@@ -59,6 +59,7 @@ pub(super) fn refine_while_violated(
     let first_exchange = sol.report.working_set.clone();
     let mut best = sol.clone();
     let mut interrupted = false;
+    let mut refined_best = false;
     let mut last = sol;
     // The grid is the sampled baseline: what it lets through between samples is its result.
     let guaranteed = !matches!(problem.options.enclosure, Enclosure::Grid(_));
@@ -112,6 +113,7 @@ pub(super) fn refine_while_violated(
         rounds.push(round);
         if rounds.last().is_some_and(|r| r.improved) {
             best = s.clone();
+            refined_best = true;
         }
         if stop {
             break;
@@ -119,7 +121,9 @@ pub(super) fn refine_while_violated(
         last = s;
         current = next;
     }
-    best.report.first_working_set = first_exchange.or(best.report.first_working_set.take());
+    if refined_best {
+        best.report.first_working_set = first_exchange;
+    }
     best.interrupted |= interrupted;
     best.iterations = iterations;
     best.solve_time = time;
