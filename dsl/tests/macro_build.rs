@@ -7,12 +7,15 @@ use mcmotion::problem::{
     Phase, Problem, Quantity, Scope, Surface,
 };
 
-const BIPED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/ui/biped.urdf");
+const BIPED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../macros/ui/tests/ui/biped.urdf"
+);
 
 fn from_macro() -> Problem {
     mcmotion::motion! {
         name "lean on a table";
-        robot "tests/ui/biped.urdf" with free_flyer;
+        robot "../macros/ui/tests/ui/biped.urdf" with free_flyer;
         surface ground at (0.0, 0.0, 0.0) friction 0.8;
         surface table at (0.5, 0.0, 0.7) rpy (0.0, 0.0, 0.1) friction 0.5 extent (0.6, 1.0, 0.7);
         contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
@@ -217,7 +220,7 @@ fn macro_problem_resolves() {
 #[test]
 fn defaults_when_items_are_left_out() {
     let p = mcmotion::motion! {
-        robot "tests/ui/biped.urdf";
+        robot "../macros/ui/tests/ui/biped.urdf";
         surface ground at (0.0, 0.0, 0.0) friction 0.8;
         contact feet: pelvis on ground, points rectangle(0.3, 0.2);
         phase stand: 1.0 s, 4 intervals, contacts [feet];
@@ -270,7 +273,7 @@ fn fixed_base_without_contacts() {
 #[test]
 fn initial_keyframes_sets_the_reference_posture() {
     let p = mcmotion::motion! {
-        robot "tests/ui/biped.urdf";
+        robot "../macros/ui/tests/ui/biped.urdf";
         surface ground at (0.0, 0.0, 0.0) friction 0.8;
         contact feet: pelvis on ground, points rectangle(0.3, 0.2);
         phase stand: 1.0 s, 4 intervals, contacts [feet];
@@ -286,7 +289,7 @@ fn initial_keyframes_sets_the_reference_posture() {
 #[test]
 fn lock_and_without_reduce_the_model() {
     let p = mcmotion::motion! {
-        robot "tests/ui/biped.urdf" with free_flyer;
+        robot "../macros/ui/tests/ui/biped.urdf" with free_flyer;
         without [shoulder_r];
         lock { knee_l: 0.3, elbow_l: -0.4 };
         surface ground at (0.0, 0.0, 0.0) friction 0.8;

@@ -1,0 +1,1 @@
+//! The compile-fail tests of `motion!` live in `tests/macro_ui.rs`; this crate has no code.
