@@ -29,6 +29,8 @@ pub mod vocabulary;
 
 pub use dual::WinDual;
 pub use jet::Jet;
-pub use model::{BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement};
+pub use model::{
+    BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement, UrdfOptions,
+};
 pub use scalar::Scalar;
 pub use tape::TVar;

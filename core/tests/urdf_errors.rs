@@ -1,6 +1,6 @@
 //! URDF reader on small inline inputs: every rejected input names its culprit.
 
-use mcmotion_core::{BaseKind, Model, ModelError};
+use mcmotion_core::{BaseKind, Model, ModelError, UrdfOptions};
 
 const INERTIAL: &str = r#"<inertial><origin xyz="0 0 0.1"/><mass value="2"/>
     <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.3"/></inertial>"#;
@@ -33,9 +33,10 @@ fn one_joint(inner: &str) -> String {
     ])
 }
 
-/// The message of the `Invalid` error `xml` must produce; it must mention every word of `names`.
+/// The message of the `Invalid` error `xml` must produce with the strict reader (which also
+/// refuses what the default one loads with a warning); it must mention every word of `names`.
 fn invalid(xml: &str, names: &[&str]) -> String {
-    match Model::from_urdf_str(xml, BaseKind::Fixed) {
+    match Model::from_urdf_str_with(xml, BaseKind::Fixed, UrdfOptions::strict()) {
         Err(ModelError::Invalid(msg)) => {
             for name in names {
                 assert!(

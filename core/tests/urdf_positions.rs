@@ -1,7 +1,7 @@
 //! URDF reader errors carry `line:column` and name the culprit; what urdfdom ignores is
 //! ignored; caps, defaults and the inertia tolerance behave as documented.
 
-use mcmotion_core::{BaseKind, JointKind, Model, ModelError};
+use mcmotion_core::{BaseKind, JointKind, Model, ModelError, UrdfOptions};
 
 const LIMIT: &str = r#"<limit lower="-1" upper="1" effort="10" velocity="2"/>"#;
 
@@ -15,8 +15,9 @@ fn robot(joint_inner: &str, extra: &str) -> String {
     )
 }
 
+/// The strict reader: what the default one loads with a warning is an error here too.
 fn load(xml: &str) -> Result<Model, ModelError> {
-    Model::from_urdf_str(xml, BaseKind::Fixed)
+    Model::from_urdf_str_with(xml, BaseKind::Fixed, UrdfOptions::strict())
 }
 
 /// The message of the error `xml` gives, which must be `kind`, start at `line:col` and

@@ -32,6 +32,10 @@ impl fmt::Display for SolutionTable<'_> {
         let sol = self.sol;
         let t = &sol.transcription;
         writeln!(out, "== {} ==", self.title)?;
+        // What the URDF reader accepted with a warning stays in sight of the results.
+        for warning in &t.resolved.model.source.warnings {
+            writeln!(out, "URDF warning: {warning}")?;
+        }
         writeln!(
             out,
             "variables {}  constraints {}  jacobian non-zeros {}  intervals {}",

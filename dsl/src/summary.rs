@@ -95,6 +95,9 @@ fn header(w: &mut String, t: &Transcription) {
         m.joints.len(),
         m.total_mass()
     );
+    for warning in &m.source.warnings {
+        let _ = writeln!(w, "URDF warning: {warning}");
+    }
     let _ = match o.contact_rows {
         ContactRows::Coefficients => writeln!(
             w,

@@ -70,4 +70,7 @@ pub struct Shape {
 pub struct Source {
     /// The URDF file, when read from one.
     pub path: Option<PathBuf>,
+    /// What the reader accepted with a warning (`path:line:column: message`, naming the
+    /// link or joint; see [`UrdfOptions`](crate::model::UrdfOptions)).
+    pub warnings: Vec<String>,
 }

@@ -13,6 +13,7 @@ mod urdf;
 
 pub use error::ModelError;
 pub use geometry::{Geometry, Shape, ShapeRole, Source};
+pub use urdf::{MissingMimic, NonPhysicalInertia, UrdfOptions};
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -7,6 +7,7 @@
 //! huge values (`1e16`, `inf`) for "no limit", so limits beyond [`NO_LIMIT`] are read as no
 //! limit on that side.
 
+use super::lenience::{nearest_psd, Lenience, NonPhysicalInertia};
 use super::Fail;
 use crate::model::{Inertia, Limits, Placement};
 use nalgebra::{Matrix3, Vector3};
@@ -71,8 +72,9 @@ pub(super) fn origin(
 /// The mass properties of an `<inertial>`: `mass` and `i = [ixx, ixy, ixz, iyy, iyz, izz]`
 /// (with offsets of their attributes), the inertia expressed at the centre of mass in `frame`.
 ///
-/// The rotational inertia must be positive semi-definite up to round-off: its smallest
-/// eigenvalue must be at least `-(1e-6 * max|eigenvalue| + 1e-12 kg m²)`. The relative part
+/// The rotational inertia is positive semi-definite up to round-off when its smallest
+/// eigenvalue is at least `-(1e-6 * max|eigenvalue| + 1e-12 kg m²)`; one that is not is
+/// kept, refused or repaired as `lenience` says. The relative part
 /// covers decimals rounded to about 6 significant digits, the absolute floor covers tensors
 /// that are zero but for round-off (iCub writes `ixz="2.4e-35"`, eigenvalues ±2.4e-35).
 pub(super) fn inertia(
@@ -80,6 +82,7 @@ pub(super) fn inertia(
     mass: (f64, usize),
     i: [(f64, usize); 6],
     frame: Placement,
+    lenience: &mut Lenience,
 ) -> Result<Inertia, Fail> {
     let m = capped(mass.0, MAX_MASS, mass.1, &format!("{what}: mass"))?;
     if m < 0.0 {
@@ -91,20 +94,32 @@ pub(super) fn inertia(
     }
     let [xx, xy, xz, yy, yz, zz] = i.map(|(v, _)| v);
     #[rustfmt::skip]
-    let tensor = Matrix3::new(
+    let mut tensor = Matrix3::new(
         xx, xy, xz,
         xy, yy, yz,
         xz, yz, zz,
     );
     let eig = tensor.symmetric_eigenvalues();
     if eig.min() < -(PSD_REL * eig.amax() + PSD_ABS) {
-        return Err(Fail::invalid(
-            i[0].1,
-            format!(
-                "{what}: inertia is not positive semi-definite (eigenvalues {:?})",
-                eig.as_slice()
-            ),
-        ));
+        let msg = format!(
+            "{what}: inertia is not positive semi-definite (eigenvalues {:?})",
+            eig.as_slice()
+        );
+        match lenience.options.non_physical_inertia {
+            NonPhysicalInertia::Refuse => return Err(Fail::invalid(i[0].1, msg)),
+            NonPhysicalInertia::Warn => lenience.warn(i[0].1, format!("{msg}; kept as written")),
+            NonPhysicalInertia::Nearest => {
+                tensor = nearest_psd(&tensor);
+                let now = tensor.symmetric_eigenvalues();
+                lenience.warn(
+                    i[0].1,
+                    format!(
+                        "{msg}; replaced by the nearest positive semi-definite one (eigenvalues {:?})",
+                        now.as_slice()
+                    ),
+                );
+            }
+        }
     }
     Ok(Inertia {
         mass: m,

@@ -7,6 +7,9 @@
 //!   body it is welded into.
 //! - `<mimic>` is recorded in [`Joint::mimic`] but not enforced: the mimicking joint keeps an
 //!   independent dof, as in Pinocchio's reference data.
+//! - Defects Pinocchio loads (a mimic of a missing joint, an inertia that is not positive
+//!   semi-definite) load with a warning in [`Source::warnings`], or are refused or repaired
+//!   as [`UrdfOptions`] says (`lenience`).
 //! - Geometry (`<visual>`, `<collision>`) is kept as [`crate::model::Shape`]s; mesh files are
 //!   never opened.
 //! - One XML pass (`xml`) keeps the first `<robot>` element as a small tree; `parse` reads
@@ -15,6 +18,7 @@
 //!   element, link or joint and its `line:column`.
 
 mod checks;
+mod lenience;
 mod parse;
 mod tree;
 mod xml;
@@ -22,6 +26,8 @@ mod xml;
 use crate::model::{
     BaseKind, Frame, Inertia, Joint, JointKind, Mimic, Model, ModelError, Placement, Source,
 };
+use lenience::Lenience;
+pub use lenience::{MissingMimic, NonPhysicalInertia, UrdfOptions};
 use nalgebra::Vector3;
 use parse::{Kind, Robot, UrdfJoint};
 use std::collections::HashSet;
@@ -32,19 +38,42 @@ impl Model {
     /// Reads a URDF file. I/O failures are [`ModelError::Io`], XML syntax errors
     /// [`ModelError::Syntax`], and invalid robots [`ModelError::Invalid`]; the message of
     /// both starts with `path:line:column:` and names the element, link or joint at fault.
+    ///
+    /// Defects that Pinocchio loads load with a warning ([`Source::warnings`]); see
+    /// [`Model::from_urdf_file_with`] to refuse or repair them.
     pub fn from_urdf_file(path: impl AsRef<Path>, base: BaseKind) -> Result<Model, ModelError> {
+        Model::from_urdf_file_with(path, base, UrdfOptions::default())
+    }
+
+    /// Reads a URDF file as [`Model::from_urdf_file`] does, with `options` saying what to do
+    /// with a mimic of a missing joint and an inertia that is not positive semi-definite.
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        base: BaseKind,
+        options: UrdfOptions,
+    ) -> Result<Model, ModelError> {
         let path = path.as_ref();
         let xml = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
-        from_xml(&xml, base, Some(path))
+        from_xml(&xml, base, Some(path), options)
     }
 
     /// Reads a URDF document from a string (see [`Model::from_urdf_file`]; messages start
     /// with `<string>:line:column:`).
     pub fn from_urdf_str(xml: &str, base: BaseKind) -> Result<Model, ModelError> {
-        from_xml(xml, base, None)
+        from_xml(xml, base, None, UrdfOptions::default())
+    }
+
+    /// Reads a URDF document from a string with `options` (see
+    /// [`Model::from_urdf_file_with`]).
+    pub fn from_urdf_str_with(
+        xml: &str,
+        base: BaseKind,
+        options: UrdfOptions,
+    ) -> Result<Model, ModelError> {
+        from_xml(xml, base, None, options)
     }
 }
 
@@ -79,16 +108,22 @@ fn line_col(text: &str, pos: usize) -> String {
     format!("{line}:{column}")
 }
 
-fn from_xml(xml: &str, base: BaseKind, path: Option<&Path>) -> Result<Model, ModelError> {
+fn from_xml(
+    xml: &str,
+    base: BaseKind,
+    path: Option<&Path>,
+    options: UrdfOptions,
+) -> Result<Model, ModelError> {
     let mut shapes = Vec::new();
+    let mut lenience = Lenience::new(options);
     let read = xml::read_robot(xml)
-        .and_then(|root| parse::robot(&root, &mut shapes))
-        .and_then(|robot| build(&robot, base));
+        .and_then(|root| parse::robot(&root, &mut shapes, &mut lenience))
+        .and_then(|robot| build(&robot, base, &mut lenience));
+    let at = match path {
+        Some(p) => p.display().to_string(),
+        None => "<string>".to_string(),
+    };
     let mut model = read.map_err(|f| {
-        let at = match path {
-            Some(p) => p.display().to_string(),
-            None => "<string>".to_string(),
-        };
         let msg = format!("{at}:{}: {}", line_col(xml, f.pos), f.msg);
         if f.syntax {
             ModelError::Syntax(msg)
@@ -99,6 +134,9 @@ fn from_xml(xml: &str, base: BaseKind, path: Option<&Path>) -> Result<Model, Mod
     model.shapes = shapes;
     model.source = Source {
         path: path.map(Path::to_path_buf),
+        warnings: (lenience.warnings.iter())
+            .map(|(pos, msg)| format!("{at}:{}: {msg}", line_col(xml, *pos)))
+            .collect(),
     };
     Ok(model)
 }
@@ -111,7 +149,7 @@ enum Visit {
     Joint(usize, usize, Placement),
 }
 
-fn build(robot: &Robot, base: BaseKind) -> Result<Model, Fail> {
+fn build(robot: &Robot, base: BaseKind, lenience: &mut Lenience) -> Result<Model, Fail> {
     let tree = Tree::new(robot)?;
     let joint_names: HashSet<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
 
@@ -160,7 +198,7 @@ fn build(robot: &Robot, base: BaseKind) -> Result<Model, Fail> {
                     limits: checks::limits(&what, uj.pos, uj.limit.as_ref(), continuous)?,
                     inertia: Inertia::zero(),
                     child_link: robot.links[child].name.clone(),
-                    mimic: mimic(uj, &joint_names)?,
+                    mimic: mimic(uj, &joint_names, lenience)?,
                 });
                 body_inertia.push(Inertia::zero());
                 frames.push(Frame {
@@ -207,18 +245,26 @@ fn joint_kind(joint: &UrdfJoint) -> Result<Option<JointKind>, Fail> {
     }))
 }
 
-fn mimic(joint: &UrdfJoint, names: &HashSet<&str>) -> Result<Option<Mimic>, Fail> {
+fn mimic(
+    joint: &UrdfJoint,
+    names: &HashSet<&str>,
+    lenience: &mut Lenience,
+) -> Result<Option<Mimic>, Fail> {
     let Some(m) = &joint.mimic else {
         return Ok(None);
     };
     if !names.contains(m.joint.as_str()) {
-        return Err(Fail::invalid(
-            m.pos,
-            format!(
-                "joint `{}`: mimics joint `{}`, which does not exist",
-                joint.name, m.joint
-            ),
-        ));
+        let msg = format!(
+            "joint `{}`: mimics joint `{}`, which does not exist",
+            joint.name, m.joint
+        );
+        return match lenience.options.missing_mimic {
+            MissingMimic::Refuse => Err(Fail::invalid(m.pos, msg)),
+            MissingMimic::Warn => {
+                lenience.warn(m.pos, format!("{msg}; the mimic is dropped"));
+                Ok(None)
+            }
+        };
     }
     Ok(Some(Mimic {
         joint: m.joint.clone(),

@@ -6,6 +6,7 @@
 //! reads with tinyxml2's `FirstChildElement`).
 
 use super::checks::{self, RawLimit, MAX_FACTOR, MAX_LENGTH};
+use super::lenience::Lenience;
 use super::xml::Element;
 use super::Fail;
 use crate::model::{Geometry, Inertia, Placement, Shape, ShapeRole};
@@ -229,6 +230,7 @@ fn link(
     el: &Element,
     named: &HashMap<String, [f64; 4]>,
     shapes: &mut Vec<Shape>,
+    lenience: &mut Lenience,
 ) -> Result<Link, Fail> {
     let (name, _) = required(el, "", "name")?;
     let what = format!("link `{name}`");
@@ -251,7 +253,7 @@ fn link(
             {
                 *slot = req_number(i, &what, attr)?;
             }
-            checks::inertia(&what, mass, entries, frame)?
+            checks::inertia(&what, mass, entries, frame, lenience)?
         }
     };
     for (tag, role) in [
@@ -376,14 +378,18 @@ fn joint(el: &Element) -> Result<UrdfJoint, Fail> {
 }
 
 /// Reads the links, joints and shapes of a `<robot>` element.
-pub(super) fn robot(el: &Element, shapes: &mut Vec<Shape>) -> Result<Robot, Fail> {
+pub(super) fn robot(
+    el: &Element,
+    shapes: &mut Vec<Shape>,
+    lenience: &mut Lenience,
+) -> Result<Robot, Fail> {
     let (name, _) = required(el, "", "name")?;
     let named = materials(el)?;
     let mut links = Vec::new();
     let mut joints = Vec::new();
     for child in &el.children {
         match child.name.as_str() {
-            "link" => links.push(link(child, &named, shapes)?),
+            "link" => links.push(link(child, &named, shapes, lenience)?),
             "joint" => joints.push(joint(child)?),
             _ => {}
         }
