@@ -14,6 +14,7 @@
 //!
 //! Numeric code is generic over [`Scalar`], so one RNEA runs on `f64`, on dual numbers and on
 //! truncated Taylor series of either.
+#![deny(missing_docs)]
 
 pub mod bspline;
 pub mod caps;

@@ -3,7 +3,7 @@
 //! Ipopt (with MUMPS) is not thread-safe, so every solve in the process is
 //! serialised behind one lock; evaluation callbacks may still use threads.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 mod callbacks;
 mod cancel;

@@ -41,7 +41,7 @@ pub struct SolveResult {
     pub elapsed: Duration,
     /// Time spent waiting for another solve of this process to finish (not in `elapsed`).
     pub lock_wait: Duration,
-    /// Whether the solver's [`CancelToken`] stopped the solve (status `UserRequestedStop`,
+    /// Whether the solver's [`CancelToken`](super::CancelToken) stopped the solve (status `UserRequestedStop`,
     /// `x` the last iterate).
     pub interrupted: bool,
     /// Whether the solver's [`IpoptSolver::time_limit`] stopped the solve (status

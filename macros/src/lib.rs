@@ -4,8 +4,9 @@
 //!
 //! Use it through the `mcmotion` crate (`mcmotion::motion!`); the expansion names `::mcmotion`.
 //!
-//! The pipeline is [`parse`] (syn, into the [`model`] tree) → [`check`] (against the model read
-//! from the URDF; every error spanned at the user's tokens) → [`expand`] (quote).
+//! The pipeline is `parse` (syn, into the `model` tree) → `check` (against the model read
+//! from the URDF; every error spanned at the user's tokens) → `expand` (quote).
+#![deny(missing_docs)]
 
 mod attribute;
 mod check;

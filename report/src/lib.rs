@@ -4,7 +4,7 @@
 //! writes every result goes through ([`atomic`]). A report reads a solved motion through
 //! [`record::Motion`] and the robot's [`mcmotion_core::Model`], nothing else of mcmotion.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod atomic;
 mod error;

@@ -462,7 +462,7 @@ fn torques_inner(rec: &dyn Motion, model: &Model) -> Result<String, String> {
 /// [`FRICTION`]) into `dir`, each atomically, and returns their paths.
 ///
 /// `fz_bounds` are the bounds of a base-wrench constraint on F_z, if the problem has one
-/// (see [`fz_bounds`](super::fz_bounds)).
+/// (mcmotion's `output::fz_bounds` gives them).
 pub fn write_plots(
     dir: &Path,
     rec: &dyn Motion,

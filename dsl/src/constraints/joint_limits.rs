@@ -117,7 +117,7 @@ pub fn limit_structure(
         .collect()
 }
 
-/// All control-point limit rows ([`limit_specs`]) at the given control points.
+/// All control-point limit rows (`limit_specs`) at the given control points.
 pub fn limit_rows(
     r: &Resolved,
     layout: &Layout,
@@ -162,7 +162,7 @@ pub fn limit_rows(
         .collect()
 }
 
-/// The values of joint `i`'s rows of [`limit_specs`], in the same order, on any scalar (the
+/// The values of joint `i`'s rows of `limit_specs`, in the same order, on any scalar (the
 /// second-order path evaluates them on a recording scalar; `pts` are that joint's dof's
 /// control points).
 pub fn limit_values<S: Scalar, F: Fn(usize) -> S>(

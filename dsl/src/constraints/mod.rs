@@ -1,5 +1,5 @@
 //! Constraint families, one file each. Continuous families yield a quantity `g(t)` with
-//! bounds; the optimiser turns each into finite rows with an [`Enclosure`] (see
+//! bounds; the optimiser turns each into finite rows with an [`Enclosure`](crate::enclosure::Enclosure) (see
 //! [`enclosed`]), the verifier samples it densely.
 //!
 //! Every family emits the one row type [`Row`] (origin, bounds, the variable it subtracts,
