@@ -2,6 +2,8 @@
 //!
 //! Every error is spanned at the user's tokens; all errors found are reported together.
 
+mod clearance;
+
 use crate::model::*;
 use crate::parse::nearest;
 use mcmotion_core::vocabulary::{rules, PoseComponent};
@@ -224,7 +226,7 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
     for c in &spec.constraints {
         constraint(&mut e, c, &names);
     }
-    crate::clearance::check(&mut e, spec, &model, &names);
+    clearance::check(&mut e, spec, &model, &names);
     cost(&mut e, spec.cost.as_ref());
     if let Some(o) = &spec.options {
         options(&mut e, o, total_intervals);

@@ -1,5 +1,7 @@
 //! Expansion of a checked [`Spec`] into builder calls on `mcmotion::problem::Problem`.
 
+mod clearance;
+
 use crate::check::Checked;
 use crate::model::*;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -399,7 +401,7 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         let c = constraint(c);
         body.push(quote!(#p.constrain(#c);));
     }
-    body.extend(crate::clearance::expand(spec, &p));
+    body.extend(clearance::expand(spec, &p));
     if let Some(o) = options(&spec.cost, &spec.options) {
         body.push(quote!(#p.with_options(#o);));
     }

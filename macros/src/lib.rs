@@ -10,7 +10,6 @@
 
 mod attribute;
 mod check;
-mod clearance;
 mod expand;
 mod model;
 mod parse;

@@ -1,5 +1,7 @@
 //! The parsed `motion!` specification: a small syntax tree that keeps every user token's span
-//! so that [`crate::check`] can point its errors at them.
+//! so that `check` can point its errors at them.
+
+pub mod clearance;
 
 use proc_macro2::Span;
 
@@ -420,11 +422,11 @@ pub struct Spec {
     /// Constraints, in order.
     pub constraints: Vec<Constraint>,
     /// Obstacle boxes, in order.
-    pub obstacles: Vec<crate::clearance::Obstacle>,
+    pub obstacles: Vec<clearance::Obstacle>,
     /// Collision shapes declared for links, in order.
-    pub collisions: Vec<crate::clearance::Collision>,
+    pub collisions: Vec<clearance::Collision>,
     /// Clearance constraints, in order.
-    pub avoids: Vec<crate::clearance::Avoid>,
+    pub avoids: Vec<clearance::Avoid>,
     /// Cost weights.
     pub cost: Option<Cost>,
     /// Problem options.

@@ -3,6 +3,8 @@
 //! Every item starts with a keyword and ends with `;`. Keywords are plain identifiers compared
 //! by text, so names such as `ground` or `stand` never clash with them.
 
+mod clearance;
+
 use crate::model::*;
 use mcmotion_core::vocabulary::{PoseComponent, WrenchComponent};
 use proc_macro2::Span;
@@ -871,9 +873,9 @@ impl Parse for Spec {
                 "contact" => spec.contacts.push(contact(input)?),
                 "phase" => spec.phases.push(phase(input)?),
                 "constraint" => spec.constraints.push(constraint(input)?),
-                "obstacle" => spec.obstacles.push(crate::clearance::obstacle(input)?),
-                "collision" => spec.collisions.push(crate::clearance::collision(input)?),
-                "avoid" => spec.avoids.push(crate::clearance::avoid(input)?),
+                "obstacle" => spec.obstacles.push(clearance::obstacle(input)?),
+                "collision" => spec.collisions.push(clearance::collision(input)?),
+                "avoid" => spec.avoids.push(clearance::avoid(input)?),
                 "cost" => {
                     if spec.cost.is_some() {
                         return Err(duplicate(head.span(), "cost"));

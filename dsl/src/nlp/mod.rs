@@ -7,6 +7,7 @@ mod hessian;
 pub mod interval;
 pub mod intervals;
 mod plan;
+mod seeding;
 
 pub use crate::constraints::knot_key;
 pub use dependent::{dependent_knot_rows, DependentKnots, DEPENDENT};

@@ -2,7 +2,7 @@
 //! is evaluated): which variables each interval depends on, its rows and where they start,
 //! and the sparse Jacobian pattern.
 
-use super::eval::Seeding;
+use super::seeding::Seeding;
 use crate::constraints::structure::interval_structure;
 use crate::constraints::{limit_structure, RowInfo};
 use crate::ctrl::CtrlDeps;
