@@ -143,6 +143,19 @@ fn a_round_stopped_at_its_time_bound_leaves_the_best_motion_seen() {
 }
 
 #[test]
+fn a_refinement_time_bound_that_is_not_a_positive_number_is_refused() {
+    let mut p = pendulum_under_a_beam(Enclosure::Extrema, 2);
+    for (t, words) in [
+        (f64::NAN, "refinement time bound"),
+        (0.0, "must be positive"),
+    ] {
+        p.options.refine_time = Some(t);
+        let e = p.resolve().unwrap_err().to_string();
+        assert!(e.contains(words), "{e}");
+    }
+}
+
+#[test]
 fn the_grid_baseline_is_not_refined() {
     // Grid(5) on 4 intervals lets the link through the beam between its samples.
     let p = pendulum_under_a_beam(Enclosure::Grid(5), 4);

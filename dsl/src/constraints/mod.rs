@@ -1,6 +1,7 @@
 //! Constraint families, one file each. Continuous families yield a quantity `g(t)` with
-//! bounds; the optimiser turns each into finite rows with an [`Enclosure`](crate::enclosure::Enclosure) (see
-//! [`enclosed`]), the verifier samples it densely.
+//! bounds; the optimiser turns each into finite rows with an
+//! [`Enclosure`](crate::enclosure::Enclosure) (see [`enclosed`]), the verifier samples it
+//! densely.
 //!
 //! Every family emits the one row type [`Row`] (origin, bounds, the variable it subtracts,
 //! value), and declares its rows from the resolved problem alone ([`structure`]): the

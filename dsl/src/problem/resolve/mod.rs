@@ -290,6 +290,13 @@ fn options(o: &Options) -> Result<(), ProblemError> {
     if let Beta::Optimised { lower, upper } = o.beta {
         rules::beta_bounds(lower, upper).map_err(invalid)?;
     }
+    if let Some(t) = o.refine_time {
+        if !(finite(|| "refinement time bound".to_string(), t)? > 0.0) {
+            return Err(invalid(format!(
+                "the refinement time bound must be positive (s), got {t}"
+            )));
+        }
+    }
     Ok(())
 }
 
