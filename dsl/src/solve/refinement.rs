@@ -82,15 +82,7 @@ pub(super) fn refine_while_violated(
             timed_out: false,
             improved: false,
         };
-        let next = refined(&current, &last.transcription, &last.x, &phases).and_then(|p| {
-            let mut r = p.resolve()?;
-            r.chosen_intervals = last.transcription.resolved.chosen_intervals.clone();
-            let t = Transcription::new(r)?;
-            let duals = refined_duals(&last.transcription, &last.duals, &t, &phases);
-            // With the working set on, every row from the start (see `crate::working_set`).
-            Ok((solve_from(t, &round_settings, Some(duals), true)?, p))
-        });
-        let (s, next) = match next {
+        let (s, next) = match solve_round(&current, &last, &phases, &round_settings) {
             Ok(n) => n,
             // The refined problem is refused (past the interval caps) or its solve could not
             // run: the best solve stands, and the round says why.
@@ -130,6 +122,23 @@ pub(super) fn refine_while_violated(
     best.timing = timing;
     best.refinements = rounds;
     Ok(best)
+}
+
+/// `current` with `phases` refined from the motion of `last`, solved warm from it: the
+/// solve and the refined problem.
+fn solve_round(
+    current: &Problem,
+    last: &Solution,
+    phases: &[usize],
+    settings: &SolveSettings,
+) -> Result<(Solution, Problem), ProblemError> {
+    let p = refined(current, &last.transcription, &last.x, phases)?;
+    let mut r = p.resolve()?;
+    r.chosen_intervals = last.transcription.resolved.chosen_intervals.clone();
+    let t = Transcription::new(r)?;
+    let duals = refined_duals(&last.transcription, &last.duals, &t, phases);
+    // With the working set on, every row from the start (see `crate::working_set`).
+    Ok((solve_from(t, settings, Some(duals), true)?, p))
 }
 
 /// Ipopt options of a solve from a refined start unless `settings` sets them:
