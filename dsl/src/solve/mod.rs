@@ -211,7 +211,9 @@ pub struct Solution {
     /// Ipopt's return status.
     pub status: IpoptStatus,
     /// Whether a [`CancelToken`](crate::solver::CancelToken) (Ctrl-C) stopped the solve:
-    /// the status is then `UserRequestedStop` and the motion is the last iterate, verified.
+    /// the status is then `UserRequestedStop` and the motion is the last iterate, verified;
+    /// when it stopped a refinement round, the motion is the best one seen (the round's
+    /// [`Refinement::improved`] says which).
     pub interrupted: bool,
     /// Whether a wall-time bound ([`IpoptSolver::time_limit`](crate::solver::IpoptSolver))
     /// stopped the solve: the status is then `UserRequestedStop` and the motion is the last
