@@ -23,10 +23,10 @@ use std::time::Duration;
 /// neither. The tie-break prefers the lower objective in classes 2-3 and the smaller worst
 /// verified violation in 0-1.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Rank(u8, f64);
+struct Rank(u8, f64);
 
 impl Rank {
-    pub(crate) fn of(sol: &Solution) -> Rank {
+    fn of(sol: &Solution) -> Rank {
         let holds = sol.report.holds() && sol.worst_rows.is_empty();
         match (holds, sol.succeeded()) {
             (true, true) => Rank(3, -sol.objective),
