@@ -8,7 +8,9 @@
 //! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,
 //! `--starts 5`). Writes `out/benchmark.md`; solves the examples, so run it alone.
 
-mod common;
+mod all;
+
+use all::common;
 
 use mcmotion::solve::{solve, Solution};
 use std::fmt::Write as _;
@@ -73,13 +75,20 @@ fn refined_iterations(sol: &Solution) -> usize {
 }
 
 fn main() {
-    let mut args = common::args();
-    args.quiet = true;
-    let settings = common::settings(&args);
+    let mut flags = common::flags(&[("--starts", true), ("--jitter", true)]);
+    flags.quiet = true;
+    let starts: Option<u64> = flags.value("--starts").unwrap_or_else(|e| e.exit());
+    let jitter: f64 = flags
+        .value("--jitter")
+        .unwrap_or_else(|e| e.exit())
+        .unwrap_or(0.01);
+    let settings = flags.settings();
     let mut table = String::from(HEADER);
     let mut robust = String::new();
     print!("{HEADER}");
-    for (name, p) in common::paper_examples(&args) {
+    for (name, p) in all::wanted(&flags) {
+        // The flags that change the problem (`--keep-start`, `--refine N`, ...), not its name.
+        let (p, _) = common::apply(p, name, &flags);
         let sol = match solve(&p, &settings) {
             Ok(s) => s,
             Err(e) => {
@@ -90,15 +99,8 @@ fn main() {
         let r = row(name, &sol);
         print!("{r}");
         table.push_str(&r);
-        if let Some(n) = args.starts {
-            robust.push_str(&jittered(
-                name,
-                &p,
-                &sol,
-                n,
-                args.jitter.unwrap_or(0.01),
-                &args,
-            ));
+        if let Some(n) = starts {
+            robust.push_str(&jittered(name, &p, &sol, n, jitter, &settings));
         }
     }
     if !robust.is_empty() {
@@ -122,7 +124,7 @@ fn jittered(
     best: &Solution,
     n: u64,
     jitter: f64,
-    args: &common::Args,
+    settings: &mcmotion::solve::SolveSettings,
 ) -> String {
     let mut out = String::new();
     let mut verified = 0;
@@ -136,7 +138,7 @@ fn jittered(
             }
         };
         q.warm_start(t.start.jittered(&t.layout, seed, jitter));
-        let s = match solve(&q, &common::settings(args)) {
+        let s = match solve(&q, settings) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{name} (start {seed}): {e}");

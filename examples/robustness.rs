@@ -13,7 +13,9 @@
 //! `--only NAME` (repeatable) and `--ipopt name=value` as for every example). Writes no
 //! files.
 
-mod common;
+mod all;
+
+use all::common;
 
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{Problem, WorkingSet};
@@ -61,11 +63,17 @@ fn row(name: &str, mode: &str, seed: u64, sol: &Solution) -> bool {
 }
 
 fn main() {
-    let mut args = common::args();
-    args.quiet = true;
-    let starts = args.starts.unwrap_or(3);
-    let jitter = args.jitter.unwrap_or(0.01);
-    let modes: &[(&str, WorkingSet)] = if args.working_set {
+    let mut flags = common::flags(&[("--starts", true), ("--jitter", true)]);
+    flags.quiet = true;
+    let starts: u64 = flags
+        .value("--starts")
+        .unwrap_or_else(|e| e.exit())
+        .unwrap_or(3);
+    let jitter: f64 = flags
+        .value("--jitter")
+        .unwrap_or_else(|e| e.exit())
+        .unwrap_or(0.01);
+    let modes: &[(&str, WorkingSet)] = if flags.working_set {
         &[("on", WorkingSet::On)]
     } else {
         &[("off", WorkingSet::Off), ("on", WorkingSet::On)]
@@ -73,14 +81,14 @@ fn main() {
     println!("| example | working set | start | status | iterations | solve (s) | objective | worst verified family | converged |");
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let mut summary = Vec::new();
-    for (name, p) in common::paper_examples(&args) {
-        let (p, name) = common::mode(p, name, &args);
+    for (name, p) in all::wanted(&flags) {
+        let (p, name) = common::apply(p, name, &flags);
         for &(mode, ws) in modes {
             let mut p = p.clone();
             p.options.working_set = ws;
             let mut converged = 0;
             for seed in 0..starts {
-                match solve(&started(&p, seed, jitter), &common::settings(&args)) {
+                match solve(&started(&p, seed, jitter), &flags.settings()) {
                     Ok(s) => converged += usize::from(row(&name, mode, seed, &s)),
                     Err(e) => {
                         eprintln!("{name} ({mode}, start {seed}): {e}");

@@ -8,21 +8,23 @@
 //! `--working-set` solves with the working set, though the table's rows and non-zeros stay
 //! the full problem's: `examples/working_set.rs` compares the two). Writes no files.
 
-mod common;
+mod all;
+
+use all::common;
 
 use mcmotion::solve::solve;
 
 fn main() {
-    let mut args = common::args();
-    args.quiet = true;
-    args.max_iter.get_or_insert(50);
+    let mut flags = common::flags(&[]);
+    flags.quiet = true;
+    flags.max_iter.get_or_insert(50);
     println!(
         "| example | variables | rows | Jacobian non-zeros | intervals | iterations | solve (s) | per iteration (s) | interval jets | Jacobian assembly | Hessian | Ipopt |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    for (name, p) in common::paper_examples(&args) {
-        let (p, name) = common::mode(p, name, &args);
-        let sol = match solve(&p, &common::settings(&args)) {
+    for (name, p) in all::wanted(&flags) {
+        let (p, name) = common::apply(p, name, &flags);
+        let sol = match solve(&p, &flags.settings()) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{name}: {e}");

@@ -4,28 +4,121 @@
 //! Friction 0.7, the real sole rectangle (0.205 x 0.122 m), torque and joint limits from
 //! the URDF. The public Talos (`examples/robots/talos`, example-robot-data) with its torso,
 //! arms and head locked at their half-sitting values (Pinocchio's reduced model, 90.3 kg);
-//! `talos_walk_legs` leaves the upper body out instead, which is the 48.7 kg model Crocoddyl's example
-//! walks.
+//! `talos_walk_legs` leaves the upper body out instead, which is the 48.7 kg model
+//! Crocoddyl's example walks.
 //!
 //! `cargo run --release --example talos_walk` solves both and writes `out/talos_walk/` and
 //! `out/talos_walk_legs/` (`--only talos_walk` or `--only talos_walk_legs` for one; the
-//! common flags after `--`).
+//! flags of `mcmotion::cli` after `--`).
 
+#[path = "common/mod.rs"]
 mod common;
 
+use mcmotion::problem::Problem;
+use mcmotion_core::dynamics::forward_kinematics;
+
+/// Half-sitting of the legs (example-robot-data's `talos.srdf`) and the base height that
+/// puts the soles on the ground.
+fn half_sitting(m: &mcmotion_core::Model) -> Vec<f64> {
+    let mut q = vec![0.0; m.nv()];
+    for side in ["left", "right"] {
+        for (k, v) in [
+            (3, -0.411354),
+            (4, 0.859395),
+            (5, -0.448041),
+            (6, -0.001708),
+        ] {
+            q[m.dof_id(&format!("leg_{side}_{k}_joint"))
+                .expect("a leg joint")] = v;
+        }
+    }
+    let sole = sole(m, &q, "left_sole_link");
+    q[2] = -sole[2];
+    q
+}
+
+fn sole(m: &mcmotion_core::Model, q: &[f64], frame: &str) -> [f64; 3] {
+    let kin = forward_kinematics(m, q);
+    let p = kin
+        .frame_pose(m, m.frame_id(frame).expect("a sole frame"))
+        .1;
+    [p.0[0], p.0[1], p.0[2]]
+}
+
+/// Talos without its upper body (Crocoddyl's model). Its legs are the locked model's legs,
+/// so it also says where the locked model's feet stand.
+fn talos_legs() -> mcmotion_core::Model {
+    let path = common::root().join("examples/robots/talos/talos_reduced.urdf");
+    mcmotion_core::Model::from_urdf_file(path, mcmotion_core::BaseKind::FreeFlyer)
+        .and_then(|m| m.without_subtree("torso_1_joint"))
+        .expect("talos_reduced.urdf, with a torso")
+}
+
+/// The walk on the locked (`legs == false`) or legs-only Talos: the feet where half-sitting
+/// puts them, the right foot 0.30 m ahead, then the left 0.60 m ahead, each swing 0.1 m up
+/// half-way.
+pub fn talos_walk(legs: bool) -> Problem {
+    let m = talos_legs();
+    let q = half_sitting(&m);
+    let [lx, ly, _] = sole(&m, &q, "left_sole_link");
+    let [rx, ry, _] = sole(&m, &q, "right_sole_link");
+    let (r_mid, r_end, l_mid, l_end) = (rx + 0.15, rx + 0.3, lx + 0.3, lx + 0.6);
+    let mut p = mcmotion::motion! {
+        name "talos_walk";
+        robot "../examples/robots/talos/talos_reduced.urdf" with free_flyer;
+        lock {
+            torso_1_joint: 0.0, torso_2_joint: 0.006761, head_1_joint: 0.0, head_2_joint: 0.0,
+            arm_left_1_joint: 0.25847, arm_left_2_joint: 0.173046, arm_left_3_joint: -0.0002,
+            arm_left_4_joint: -0.525366, arm_left_5_joint: 0.0, arm_left_6_joint: 0.0,
+            arm_left_7_joint: 0.1, gripper_left_joint: 0.0,
+            arm_right_1_joint: -0.25847, arm_right_2_joint: -0.173046,
+            arm_right_3_joint: 0.0002, arm_right_4_joint: -0.525366, arm_right_5_joint: 0.0,
+            arm_right_6_joint: 0.0, arm_right_7_joint: 0.1, gripper_right_joint: 0.0,
+        };
+        surface ground at (0.0, 0.0, 0.0) friction 0.7;
+        contact left_foot: left_sole_link on ground, points rectangle(0.205, 0.122),
+            at ({lx}, {ly}, 0.0);
+        contact right_foot: right_sole_link on ground, points rectangle(0.205, 0.122),
+            at ({rx}, {ry}, 0.0);
+        contact right_ahead: right_sole_link on ground, points rectangle(0.205, 0.122),
+            at ({r_end}, {ry}, 0.0);
+        phase start: 0.3 s, contacts [left_foot, right_foot];
+        phase right_up: 0.525 s, contacts [left_foot];
+        phase right_down: 0.525 s, contacts unchanged;
+        phase shift: 0.3 s, contacts [left_foot, right_ahead];
+        phase left_up: 0.525 s, contacts [right_ahead];
+        phase left_down: 0.525 s, contacts unchanged;
+        constraint rest at start of start;
+        constraint frame right_sole_link at end of right_up = ({r_mid}, _, 0.1);
+        constraint frame right_sole_link at end of right_down = ({r_end}, {ry}, 0.0);
+        constraint frame left_sole_link at end of left_up = ({l_mid}, _, 0.1);
+        constraint frame left_sole_link at end of left_down = ({l_end}, {ly}, 0.0);
+        cost { time: 0.0, torque: 1e-2, jerk: 1e-6 };
+    };
+    if legs {
+        // The same walk on the model without the upper body (every name it uses is a leg's).
+        p.model = std::sync::Arc::new(m);
+        p.name = "talos_walk_legs".into();
+    }
+    let q0 = half_sitting(&p.model);
+    p.initial_keyframes(q0);
+    p
+}
+
+#[allow(dead_code)]
 fn main() {
-    let args = common::args();
+    let flags = common::flags(&[]);
     for (legs, base) in [(false, "talos_walk"), (true, "talos_walk_legs")] {
-        if !args.wanted(base) {
+        if !flags.wanted(base) {
             continue;
         }
-        let spec = common::talos_walk(legs);
+        let spec = talos_walk(legs);
         println!(
             "{base}: Talos with {} dofs, {:.1} kg",
             spec.model.nv(),
             spec.model.total_mass()
         );
-        let (p, name) = common::mode(spec, base, &args);
-        common::run(&p, &name, &args);
+        let (p, name) = common::apply(spec, base, &flags);
+        common::run(&p, &name, &flags);
     }
 }

@@ -10,7 +10,9 @@
 //! iterations; `--only NAME` (repeatable) picks examples, `--max-iter N` and
 //! `--ipopt name=value` as for every example). Writes no files.
 
-mod common;
+mod all;
+
+use all::common;
 
 use mcmotion::problem::WorkingSet;
 use mcmotion::solve::{solve, Solution};
@@ -71,18 +73,18 @@ fn row(name: &str, mode: &str, sol: &Solution) {
 }
 
 fn main() {
-    let mut args = common::args();
-    args.quiet = true;
+    let mut flags = common::flags(&[]);
+    flags.quiet = true;
     println!(
         "| example | working set | rows to Ipopt (on: the first solve's) | Jacobian non-zeros to Ipopt (on: the first solve's) | iterations (first + refined) | Ipopt per iteration (s) | Hessian per iteration (s) | rounds | solve (s) | status | objective | verified worst per family | rows outside the set |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    for (name, p) in common::paper_examples(&args) {
-        let (p, name) = common::mode(p, name, &args);
+    for (name, p) in all::wanted(&flags) {
+        let (p, name) = common::apply(p, name, &flags);
         for (mode, ws) in [("off", WorkingSet::Off), ("on", WorkingSet::On)] {
             let mut p = p.clone();
             p.options.working_set = ws;
-            match solve(&p, &common::settings(&args)) {
+            match solve(&p, &flags.settings()) {
                 Ok(s) => row(&name, mode, &s),
                 Err(e) => {
                     eprintln!("{name} ({mode}): {e}");

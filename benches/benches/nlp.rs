@@ -7,7 +7,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mcmotion::ctrl;
 use mcmotion::nlp::{interval_input, interval_rows, Transcription};
 use mcmotion::problem::{At, ConstraintSpec, Contact, Duration, Phase, Problem, Surface};
-use mcmotion::working_set::can_leave_out;
+use mcmotion::solve::working_set::can_leave_out;
 use mcmotion_core::dual::DofOrder;
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::scalar::dual_variable;

@@ -45,6 +45,8 @@ pub use mcmotion_core as core;
 // crate too.
 extern crate self as mcmotion;
 
+pub mod check;
+pub mod cli;
 pub mod constraints;
 pub mod ctrl;
 pub mod custom;
@@ -55,7 +57,6 @@ pub mod layout;
 pub mod nlp;
 pub mod output;
 pub mod problem;
-pub mod refine;
 pub mod separating_planes;
 /// Plots and the viewer (the `mcmotion-report` crate).
 pub use mcmotion_report as report;
@@ -67,7 +68,5 @@ pub mod start;
 pub use mcmotion_ipopt as solver;
 pub mod summary;
 pub mod trajectory;
-pub mod verify;
-pub mod working_set;
 
 pub use mcmotion_macros::{constraint, motion};

@@ -3,8 +3,8 @@
 //! and the worst violated rows. `println!("{sol}")` prints it under the problem's name;
 //! [`Solution::table`] puts another title on it.
 
+use crate::solve::working_set::WorkingSetReport;
 use crate::solve::Solution;
-use crate::working_set::WorkingSetReport;
 use std::fmt;
 
 /// A [`Solution`]'s result table under a title (see [`Solution::table`]).

@@ -150,6 +150,14 @@ fn header(w: &mut String, t: &Transcription) {
             o.verifier_samples
         ),
     };
+    if let Some(p) = &t.projection {
+        let _ = writeln!(
+            w,
+            "start: moved onto the equality rows (worst row {:.1e} -> {:.1e} in {} steps, \
+             largest change {:.1e})",
+            p.before, p.after, p.steps, p.moved
+        );
+    }
 }
 
 /// Surfaces and contacts.

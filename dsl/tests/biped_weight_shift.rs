@@ -4,11 +4,11 @@
 
 mod common;
 
+use mcmotion::check::sample;
 use mcmotion::constraints::Family;
 use mcmotion::output::write_results;
 use mcmotion::problem::{Component, ProblemError};
 use mcmotion::solve::{default_solver, solve, SolveSettings};
-use mcmotion::verify::sample;
 
 #[test]
 fn weight_shift_balances_d2_within_friction_cones_without_drift() {

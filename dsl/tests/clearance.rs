@@ -4,11 +4,11 @@
 mod common;
 
 use common::pendulum_under_a_beam;
+use mcmotion::check::verify;
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{CollisionShape, ConstraintSpec, Obstacle, Problem, Scope};
-use mcmotion::verify::verify;
 
 fn transcription(p: &Problem) -> Transcription {
     Transcription::new(p.resolve().unwrap()).unwrap()

@@ -5,11 +5,11 @@
 
 mod common;
 
+use mcmotion::check::sample;
 use mcmotion::constraints::{friction_cones, Family, AT_END, AT_START};
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{At, ConstraintSpec, Duration, Phase, Problem};
 use mcmotion::solve::{solve, SolveSettings};
-use mcmotion::verify::sample;
 
 fn shift_then_lift() -> Problem {
     let mut p = common::biped_weight_shift(3);

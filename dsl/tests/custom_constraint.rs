@@ -123,7 +123,7 @@ fn a_name_missed_by_the_probe_fails_the_evaluation_without_panicking() {
     let e = t.evaluate(&t.start.x, true).unwrap_err();
     assert!(e.to_string().contains("not finite"), "{e}");
     // The verifier counts the NaN as a violation.
-    let report = mcmotion::verify::verify(&t, &t.start.x, 5);
+    let report = mcmotion::check::verify(&t, &t.start.x, 5);
     let f = report.family(Family::Custom).unwrap();
     assert_eq!(f.worst, f64::INFINITY);
     assert_eq!(f.at.as_ref().unwrap().item, "hidden_bad_name");

@@ -3,7 +3,7 @@
 //! stance's yaw rows repeat the other's; HRP-2's legs have one, and nothing is left out.
 
 mod common;
-#[path = "../../examples/common/mod.rs"]
+#[path = "../../examples/all/mod.rs"]
 mod examples;
 
 use mcmotion::constraints::{Family, KnotRow};

@@ -2,7 +2,7 @@
 //! the infeasibility and writes valid results (the full solves are the examples themselves:
 //! `cargo run --release --example NAME`).
 
-#[path = "../../examples/common/mod.rs"]
+#[path = "../../examples/all/mod.rs"]
 mod examples;
 
 use mcmotion::nlp::MotionNlp;
@@ -104,8 +104,8 @@ fn sit_spec_builds_and_starts_to_converge() {
 /// point (the full solves, which end with none, are `examples/working_set.rs`).
 #[test]
 fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
-    use mcmotion::working_set::{can_leave_out, relative_slack};
-    for (name, mut p) in examples::paper_examples(&examples::Args::default()) {
+    use mcmotion::solve::working_set::{can_leave_out, relative_slack};
+    for (name, mut p) in examples::paper_examples() {
         p.options.working_set = mcmotion::problem::WorkingSet::On;
         // The verifier's report is not what this checks: a few samples keep it short.
         p.options.verifier_samples = 10;

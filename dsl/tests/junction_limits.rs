@@ -5,7 +5,7 @@
 //! kept velocity row is the spline's velocity control point.
 
 mod common;
-#[path = "../../examples/common/mod.rs"]
+#[path = "../../examples/all/mod.rs"]
 mod examples;
 
 use mcmotion::constraints::{limit_rows, Family};

@@ -2,7 +2,7 @@
 //! frame targets there, with the centre of mass over the shared support, and a start point
 //! of the motion problem much closer to feasible than one posture held throughout.
 
-#[path = "../../examples/common/mod.rs"]
+#[path = "../../examples/all/mod.rs"]
 mod examples;
 
 use mcmotion::constraints::{Family, KnotRow, RowInfo};

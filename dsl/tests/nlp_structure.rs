@@ -4,7 +4,7 @@
 //! same order on every interval, and the same control-point rows touching the same variables.
 
 mod common;
-#[path = "../../examples/common/mod.rs"]
+#[path = "../../examples/all/mod.rs"]
 mod examples;
 
 use mcmotion::constraints::{limit_rows, Context, Family};
@@ -117,14 +117,8 @@ fn declared_structure_matches_evaluation_on_the_example_specs() {
         ("kick", examples::kick(false)),
         ("kick_hand", examples::kick(true)),
         ("sit", examples::sit()),
-        (
-            "table_lean_clear",
-            examples::clear_specs::table_lean_clear(),
-        ),
-        (
-            "platform_walk_clear",
-            examples::clear_specs::platform_walk_clear(None),
-        ),
+        ("table_lean_clear", examples::table_lean_clear()),
+        ("platform_walk_clear", examples::platform_walk_clear(None)),
     ];
     for (name, p) in specs {
         let families = check(&p, name);

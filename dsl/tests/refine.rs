@@ -8,7 +8,7 @@ use common::{biped_all_families, pendulum_under_a_beam};
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
-use mcmotion::refine::{self, phases_to_refine, refined};
+use mcmotion::solve::refine::{self, phases_to_refine, refined};
 use mcmotion::solve::{solve, SolveSettings};
 use mcmotion::trajectory::Trajectory;
 

@@ -2,8 +2,9 @@
 //! own status element (read from the dumped DOM) counts the frames it drew and the samples
 //! it knows, and a screenshot of it is a real picture.
 //!
-//! The mesh robot (`dsl/tests/data/mesh_robot/`) is drawn from its STL and OBJ meshes: the
-//! page reports the mesh faces it drew.
+//! The mesh robot (`dsl/tests/data/mesh_robot/`) is drawn from its STL and OBJ meshes, the
+//! Collada robot (`dsl/tests/data/collada_robot/`) from its `.dae` ones: the page reports the
+//! mesh faces it drew.
 //!
 //! Needs Chromium (`chromium`, or `chromium-browser` / `google-chrome` on PATH, or the path
 //! in `CHROMIUM`): when it is missing the test fails under `CI=true` and is skipped (with a
@@ -191,6 +192,27 @@ fn viewer_draws_the_mesh_robot_in_chromium() {
     assert_eq!(num_attr(&attrs, "data-mesh-faces"), 184, "{attrs:?}");
     assert!(num_attr(&attrs, "data-frames-rendered") > 1, "{attrs:?}");
     assert_eq!(num_attr(&attrs, "data-samples"), 41, "{attrs:?}");
+    if !keep {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn viewer_draws_the_collada_robot_in_chromium() {
+    let model = common::collada_robot();
+    let rec = common::swing_record(&model, 21);
+    let (dir, keep) = scratch("collada_viewer");
+    let page = dir.join("viewer.html");
+    let warnings =
+        write_viewer(&page, &rec, &model, &MeshSearch::new(vec![])).expect("viewer written");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let Some(exe) = chromium_or_skip() else {
+        return;
+    };
+    let attrs = rendered_status(&exe, &page.canonicalize().unwrap(), &dir);
+    // Cube 12 + pyramid 6 + pyramid 6, none culled.
+    assert_eq!(num_attr(&attrs, "data-mesh-faces"), 24, "{attrs:?}");
+    assert!(num_attr(&attrs, "data-frames-rendered") > 1, "{attrs:?}");
     if !keep {
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -1,6 +1,6 @@
 //! The viewer's meshes: `package://`, relative and `file://` names resolved by the stated
-//! rules through an explicit search path, STL and OBJ read, scale and budget applied, a
-//! missing mesh reported and its body drawn as a rod.
+//! rules through an explicit search path, STL, OBJ and Collada read, scale and budget
+//! applied, a missing mesh reported and its body drawn as a rod.
 
 mod common;
 
@@ -195,4 +195,50 @@ fn dense_meshes_are_decimated_to_the_page_budget() {
     let page = viewer_page(&rec, &model, &MeshSearch::new(Vec::new())).unwrap();
     assert!(page.html.len() < 2_000_000, "{} bytes", page.html.len());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn collada_meshes_are_read_with_their_units_nodes_and_polylists() {
+    let model = common::collada_robot();
+    let v = visual_meshes(&model, &MeshSearch::new(vec![]));
+    assert!(v.warnings.is_empty(), "{:?}", v.warnings);
+    let mesh = |l: &str| v.meshes.iter().find(|m| m.link == l).unwrap();
+    let tris = |l: &str| mesh(l).tris.len() / 3;
+    assert_eq!(tris("base"), 12, "the cube's <triangles>");
+    assert_eq!(
+        tris("arm"),
+        6,
+        "the pyramid's <polylist>, its square fanned"
+    );
+    assert_eq!(tris("tip"), 6);
+    let range = |l: &str, k: usize| {
+        let c: Vec<f64> = mesh(l).verts.iter().skip(k).step_by(3).copied().collect();
+        let lo = c.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let hi = c.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        (lo, hi)
+    };
+    let near =
+        |(lo, hi): (f64, f64), (a, b): (f64, f64)| (lo - a).abs() < 1e-6 && (hi - b).abs() < 1e-6;
+    // Centimetres to metres, and the node's 5 cm lift.
+    assert!(
+        near(range("base", 0), (-0.05, 0.05)),
+        "{:?}",
+        range("base", 0)
+    );
+    assert!(near(range("base", 2), (0.0, 0.1)), "{:?}", range("base", 2));
+    // The URDF's scale on top of the file's metres.
+    assert!(near(range("arm", 2), (0.0, 0.6)), "{:?}", range("arm", 2));
+    assert!(near(range("tip", 2), (0.0, 0.3)), "{:?}", range("tip", 2));
+    assert_eq!(mesh("base").colour, [0.55, 0.6, 0.7]);
+}
+
+#[test]
+fn a_broken_collada_file_is_a_warning_naming_it() {
+    let dir = std::env::temp_dir().join(format!("mcmotion_dae_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dae = dir.join("broken.dae");
+    std::fs::write(&dae, "<COLLADA><library_geometries><geometry").unwrap();
+    let e = mcmotion::report::mesh::read_mesh(&dae).unwrap_err();
+    assert!(e.contains("broken.dae") && e.contains("Collada"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -8,10 +8,10 @@ use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{Problem, WorkingSet, WORKING_SET_ROUNDS};
-use mcmotion::solve::{solve, Solution, SolveSettings};
-use mcmotion::working_set::{
+use mcmotion::solve::working_set::{
     can_leave_out, relative_slack, Fallback, WorkingSetReport, MIN_ROUND_ITERATIONS, STALLED_ROUNDS,
 };
+use mcmotion::solve::{solve, Solution, SolveSettings};
 
 fn on(mut p: Problem) -> Problem {
     p.options.working_set = WorkingSet::On;
@@ -255,7 +255,7 @@ fn rounds_that_stall_give_way_to_the_plain_solve_from_the_start() {
     assert!(e.contains("patience must be at least 1"), "{e}");
 }
 
-/// A refined solve of a working-set problem sends every row (`mcmotion::working_set`): the
+/// A refined solve of a working-set problem sends every row (`mcmotion::solve::working_set`): the
 /// beam pendulum's coarse solve leaves rows out and passes Ipopt but not the verifier; each
 /// refined solve is one round of every row, and the last holds.
 #[test]

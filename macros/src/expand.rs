@@ -256,6 +256,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             ("position_limits", o.position_limits),
             ("velocity_limits", o.velocity_limits),
             ("torque_limits", o.torque_limits),
+            ("project_start", o.project_start),
         ] {
             if let Some(v) = v {
                 let name = Ident::new(name, Span::call_site());

@@ -347,6 +347,8 @@ pub struct Options {
     pub velocity_limits: Option<bool>,
     /// URDF effort limits on or off.
     pub torque_limits: Option<bool>,
+    /// The start moved onto the equality rows, or not.
+    pub project_start: Option<bool>,
     /// Beta handling.
     pub beta: Option<Beta>,
     /// Verifier samples per interval.

@@ -49,6 +49,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "contact_rows",
     "working_set",
     "refine",
+    "project_start",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -688,6 +689,7 @@ fn options(input: ParseStream) -> Result<Options> {
             "position_limits" => o.position_limits = Some(boolean(v)?),
             "velocity_limits" => o.velocity_limits = Some(boolean(v)?),
             "torque_limits" => o.torque_limits = Some(boolean(v)?),
+            "project_start" => o.project_start = Some(boolean(v)?),
             "enclosure" => {
                 let i = v.call(Ident::parse_any)?;
                 o.enclosure = Some(match i.to_string().as_str() {

@@ -1,5 +1,8 @@
-//! Triangle meshes for the viewer: STL (binary and ASCII) and OBJ reading, and decimation by
-//! vertex clustering so a page stays small and a 2D canvas can draw it every frame.
+//! Triangle meshes for the viewer: STL (binary and ASCII) and OBJ reading, Collada through
+//! the mesh-loader crate (what the Rust URDF viewer urdf-viz reads it with: node transforms
+//! and the document's `<unit>` applied, `<triangles>`, `<polylist>` and `<polygons>`), and
+//! decimation by vertex clustering so a page stays small and a 2D canvas can draw it every
+//! frame.
 //!
 //! Budget: at most [`MESH_TRIANGLES`] triangles per mesh and [`PAGE_TRIANGLES`] per page
 //! (the page's share is split evenly over its meshes, at least [`MIN_MESH_TRIANGLES`] each).
@@ -61,7 +64,7 @@ impl Welder {
     }
 }
 
-/// Reads an `.stl` or `.obj` file (by its extension, any case).
+/// Reads an `.stl`, `.obj` or `.dae` file (by its extension, any case).
 pub fn read_mesh(path: &Path) -> Result<TriMesh, String> {
     let ext = path
         .extension()
@@ -71,8 +74,9 @@ pub fn read_mesh(path: &Path) -> Result<TriMesh, String> {
     let mesh = match ext.as_str() {
         "stl" => parse_stl(&bytes),
         "obj" => parse_obj(&String::from_utf8_lossy(&bytes)),
+        "dae" => parse_collada(&bytes, path),
         _ => Err(format!(
-            "unsupported format `.{ext}` (STL and OBJ are read)"
+            "unsupported format `.{ext}` (STL, OBJ and Collada are read)"
         )),
     }
     .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -80,6 +84,67 @@ pub fn read_mesh(path: &Path) -> Result<TriMesh, String> {
         return Err(format!("{}: no triangles", path.display()));
     }
     Ok(mesh)
+}
+
+/// Parses a Collada document (`path` resolves the files it names): every geometry its scene
+/// instances, placed by its nodes' transforms, in metres by its `<unit>`, welded into one
+/// mesh. `<up_axis>` is kept as written, as urdf-viz shows it.
+///
+/// mesh-loader (0.1.13) scales the vertices by `<unit>` but not its nodes' translations, so
+/// a file in centimetres with a `<translate>` comes out with the offset a hundred times too
+/// far; the unit is taken out of the document here and applied to the placed vertices.
+pub fn parse_collada(bytes: &[u8], path: &Path) -> Result<TriMesh, String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("Collada: not UTF-8 text: {e}"))?;
+    let (unit, text) = match collada_unit(text)? {
+        Some((unit, value)) => (
+            unit,
+            format!("{}1{}", &text[..value.start], &text[value.end..]),
+        ),
+        None => (1.0, text.to_string()),
+    };
+    let scene = mesh_loader::Loader::default()
+        .load_collada_from_slice(text.as_bytes(), path)
+        .map_err(|e| format!("Collada: {e}"))?;
+    let mut w = Welder::default();
+    for m in &scene.meshes {
+        for face in &m.faces {
+            let pts: Option<Vec<[f64; 3]>> = face
+                .iter()
+                .map(|&i| {
+                    m.vertices
+                        .get(i as usize)
+                        .map(|v| v.map(|c| f64::from(c) * unit))
+                })
+                .collect();
+            let pts = pts.ok_or_else(|| {
+                format!(
+                    "Collada: mesh `{}`: a face index beyond its vertices",
+                    m.name
+                )
+            })?;
+            w.polygon(&pts);
+        }
+    }
+    Ok(w.mesh)
+}
+
+/// The document's `<asset><unit meter>` (metres per unit) and where its value is written.
+fn collada_unit(text: &str) -> Result<Option<(f64, std::ops::Range<usize>)>, String> {
+    let doc = roxmltree::Document::parse(text).map_err(|e| format!("Collada: {e}"))?;
+    let unit = (doc.root_element().children())
+        .find(|n| n.has_tag_name("asset"))
+        .and_then(|a| a.children().find(|n| n.has_tag_name("unit")))
+        .and_then(|u| u.attributes().find(|a| a.name() == "meter"));
+    let Some(attr) = unit else {
+        return Ok(None);
+    };
+    match attr.value().trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(Some((v, attr.range_value()))),
+        _ => Err(format!(
+            "Collada: <unit meter=\"{}\"> is not a positive length",
+            attr.value()
+        )),
+    }
 }
 
 /// Parses a binary or an ASCII STL. Binary is recognised by its exact size (84 + 50 bytes

@@ -8,6 +8,7 @@ pub mod interval;
 pub mod intervals;
 mod plan;
 mod seeding;
+mod start_projection;
 
 pub use crate::constraints::knot_key;
 pub use dependent::{dependent_knot_rows, DependentKnots, DEPENDENT};
@@ -15,9 +16,10 @@ pub use describe::describe;
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
+pub use start_projection::StartProjection;
 
 use crate::layout::Layout;
-use crate::problem::{Hessian, Problem, ProblemError, Resolved};
+use crate::problem::{Hessian, InitialGuess, Problem, ProblemError, Resolved};
 use crate::solver::{EvalError, Nlp};
 use crate::start::Start;
 use std::sync::Arc;
@@ -48,6 +50,9 @@ pub struct Transcription {
     pub plan: Plan,
     /// Pattern of the exact Hessian (`None` with a limited-memory Hessian).
     pub hessian: Option<HessianPlan>,
+    /// How the start was moved onto the equality rows (`Options::project_start`; `None`
+    /// when it was not moved).
+    pub projection: Option<StartProjection>,
 }
 
 impl Transcription {
@@ -66,7 +71,7 @@ impl Transcription {
     /// Lays out and structures a resolved problem.
     pub fn new(mut resolved: Resolved) -> Result<Self, ProblemError> {
         let layout = Layout::new(&resolved);
-        let start = layout.initial(&resolved)?;
+        let mut start = layout.initial(&resolved)?;
         let mut plan = Plan::new(&resolved, &layout);
         check_start(&resolved, &layout, &plan, &start)?;
         if resolved.options.contact_rows.band().is_some() && resolved.dependent_knots.is_empty() {
@@ -76,6 +81,13 @@ impl Transcription {
                 plan = Plan::new(&resolved, &layout);
             }
         }
+        // After the dependent rows are left out: the rest can all be held at once.
+        let given = matches!(resolved.initial, InitialGuess::Warm(_));
+        let projection = if resolved.options.project_start && given {
+            start_projection::project_start(&resolved, &layout, &plan, &mut start)
+        } else {
+            None
+        };
         let hessian = (resolved.options.hessian == Hessian::Exact)
             .then(|| HessianPlan::new(&resolved, &layout, &plan));
         Ok(Transcription {
@@ -84,6 +96,7 @@ impl Transcription {
             start,
             plan,
             hessian,
+            projection,
         })
     }
 
@@ -184,7 +197,7 @@ pub struct MotionNlp {
     /// Starting multipliers (a warm start, e.g. a refined solve's); `None`: Ipopt's own.
     pub warm: Option<Duals>,
     /// Whether the working set's first round sends every row (a refined solve's; see
-    /// [`crate::working_set`]).
+    /// [`crate::solve::working_set`]).
     pub every_row: bool,
 }
 

@@ -26,11 +26,11 @@ pub use mcmotion_report::record::{
 use mcmotion_report::record::Motion;
 use mcmotion_report::ReportError;
 
+use crate::check::{sample, VerifierReport};
 use crate::problem::ProblemError;
-use crate::refine::Refinement;
 use crate::separating_planes::PlaneValue;
+use crate::solve::refine::Refinement;
 use crate::solve::{FloatingValue, Solution, SolveTiming, Violation};
-use crate::verify::{sample, VerifierReport};
 use serde::Serialize;
 use std::path::Path;
 

@@ -164,17 +164,24 @@ pub struct Options {
     /// while left-out rows are violated at its iterates before it is cut; after the second
     /// such round the exchange is given up and the plain solve (every row, from the start,
     /// a budget of its own) gives the result (default [`WORKING_SET_PATIENCE`]; at least 1;
-    /// `crate::working_set`).
+    /// `crate::solve::working_set`).
     pub working_set_patience: usize,
     /// Refinement rounds after a solve that passes Ipopt's test but not the verifier: the
     /// phases with violations get twice their intervals and are solved again from the same
-    /// motion ([`crate::refine`]; default [`REFINE_ROUNDS`], 0 turns it off; not in Grid
+    /// motion ([`crate::solve::refine`]; default [`REFINE_ROUNDS`], 0 turns it off; not in Grid
     /// mode).
     pub refine: usize,
     /// Wall-time bound of each refinement round (s): a round still running then stops at
     /// its next iteration and the best motion seen is returned (default `None`:
     /// [`REFINE_TIME_FACTOR`] times the first solve, at least [`REFINE_TIME_FLOOR`]).
     pub refine_time: Option<f64>,
+    /// Move a start given as a decision vector ([`InitialGuess::Warm`](crate::problem::InitialGuess::Warm): a user's point, a
+    /// jittered start) onto the equality rows (stance contacts at the knots, discrete
+    /// constraints) before the solve, by the least change of its control points and floating
+    /// components (default on; `nlp::start_projection`). mcmotion's own guesses (a posture,
+    /// a line, keyframes) are left as built: projecting them cost 21-58 % more iterations on
+    /// `table_lean`, `kick` and the Talos walk (docs/benchmarks.md).
+    pub project_start: bool,
 }
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
@@ -217,6 +224,7 @@ impl Default for Options {
             working_set_patience: WORKING_SET_PATIENCE,
             refine: REFINE_ROUNDS,
             refine_time: None,
+            project_start: true,
         }
     }
 }

@@ -1,18 +1,22 @@
-//! Solving a motion problem: transcription, Ipopt, then the dense verifier. Every solve
-//! returns Ipopt's status and the verifier's report; a failed solve also names the worst
-//! violated constraints at the last iterate.
+//! Solving a motion problem: transcription, Ipopt, then the check of the result
+//! ([`crate::check`]). Every solve returns Ipopt's status and the verifier's report; a failed
+//! solve also names the worst violated constraints at the last iterate. The ways to solve sit
+//! here together: the plain solve (this file), the working set ([`working_set`]), and the
+//! refinement rounds (`refinement.rs`) on refined problems ([`refine`]).
 
+pub mod refine;
 mod refinement;
+pub mod working_set;
 
+use crate::check::{verify_trajectory, VerifierReport};
 use crate::constraints::RowInfo;
 pub use crate::nlp::describe;
 use crate::nlp::{CallbackTime, Duals, MotionNlp, Transcription};
 use crate::problem::{Problem, ProblemError, COMPONENT_NAMES};
-use crate::refine::Refinement;
 use crate::separating_planes::{plane_values, PlaneValue};
+use crate::solve::refine::Refinement;
 use crate::solver::{IpoptSolver, IpoptStatus, Progress};
 use crate::trajectory::Trajectory;
-use crate::verify::{verify_trajectory, VerifierReport};
 use serde::Serialize;
 
 /// How to solve.
@@ -286,7 +290,7 @@ pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<V
 
 /// Validates, transcribes and solves `problem`, then verifies the result; where the verifier
 /// finds a Taylor-enclosed bound broken after Ipopt's success, refines those phases and
-/// solves again from the same motion, up to `Options::refine` rounds ([`crate::refine`];
+/// solves again from the same motion, up to `Options::refine` rounds ([`crate::solve::refine`];
 /// Bernstein and Extrema enclosures, not the Grid baseline).
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, ProblemError> {
     let t = Transcription::of(problem)?;
@@ -330,7 +334,7 @@ pub(crate) fn solve_from(
     };
     let (mut result, iterations, solve_time, lock_wait, exchange) =
         if nlp.t.resolved.options.working_set == crate::problem::WorkingSet::On {
-            let o = crate::working_set::solve(&mut nlp, &settings.solver, &mut progress)?;
+            let o = crate::solve::working_set::solve(&mut nlp, &settings.solver, &mut progress)?;
             (
                 o.result,
                 o.iterations,

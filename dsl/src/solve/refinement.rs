@@ -1,5 +1,5 @@
 //! The refinement rounds of [`super::solve`]: while the verifier finds a Taylor-enclosed
-//! bound broken after Ipopt's success, the failing phases are refined ([`crate::refine`])
+//! bound broken after Ipopt's success, the failing phases are refined ([`crate::solve::refine`])
 //! and solved again, warm, from the motion and multipliers of the round before.
 //!
 //! Refinement only improves: each round is bounded in wall time (`Options::refine_time`),
@@ -12,8 +12,8 @@ use super::{solve_from, Solution, SolveSettings, STAY_AT_START};
 use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
 use crate::problem::{Problem, ProblemError, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
-use crate::refine::{phases_to_refine, refined, refined_duals, Refinement};
-use crate::working_set::WARM_START_PUSHES;
+use crate::solve::refine::{phases_to_refine, refined, refined_duals, Refinement};
+use crate::solve::working_set::WARM_START_PUSHES;
 use std::cmp::Ordering;
 use std::time::Duration;
 
@@ -137,7 +137,7 @@ fn solve_round(
     r.chosen_intervals = last.transcription.resolved.chosen_intervals.clone();
     let t = Transcription::new(r)?;
     let duals = refined_duals(&last.transcription, &last.duals, &t, phases);
-    // With the working set on, every row from the start (see `crate::working_set`).
+    // With the working set on, every row from the start (see `crate::solve::working_set`).
     Ok((solve_from(t, settings, Some(duals), true)?, p))
 }
 

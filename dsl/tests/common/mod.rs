@@ -233,6 +233,16 @@ pub fn mesh_robot_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mesh_robot")
 }
 
+/// `dsl/tests/data/collada_robot/`: a 2-joint arm whose visuals are Collada meshes.
+pub fn collada_robot() -> Model {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/collada_robot");
+    Model::from_urdf_file(
+        dir.join("collada_robot_description/urdf/collada_robot.urdf"),
+        BaseKind::Fixed,
+    )
+    .unwrap()
+}
+
 /// The mesh robot (fixed base).
 pub fn mesh_robot() -> Model {
     Model::from_urdf_file(
@@ -309,7 +319,7 @@ pub fn synthetic_record(
         floating: Vec::new(),
         planes: Vec::new(),
         refinements: Vec::new(),
-        verifier: mcmotion::verify::VerifierReport {
+        verifier: mcmotion::check::VerifierReport {
             samples_per_interval: 0,
             families: Vec::new(),
             drift: Vec::new(),

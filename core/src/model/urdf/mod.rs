@@ -18,6 +18,8 @@
 //!   element, link or joint and its `line:column`.
 
 mod checks;
+#[cfg(feature = "urdf-rs")]
+mod from_urdf_rs;
 mod lenience;
 mod parse;
 mod tree;

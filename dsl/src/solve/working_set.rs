@@ -8,7 +8,7 @@
 //!   control-point limits), every equality, and the enclosure rows whose value at the start
 //!   point is within [`INITIAL_MARGIN`] of their bound, relative to the row's scale
 //!   ([`row_scale`]).
-//! - A refined solve ([`crate::refine`]) sends every row: it starts at a converged motion and
+//! - A refined solve ([`crate::solve::refine`]) sends every row: it starts at a converged motion and
 //!   is a short Newton-like descent, which the exchange's restarts would break up. Measured
 //!   on `kick_hand` (refined rounds after the same working-set first solve): every row,
 //!   76 + 42 iterations, 124-131 s (two runs); the coarse solve's final set carried to the

@@ -1,5 +1,5 @@
-//! The dense verifier: the proof that the solved motion satisfies its constraints for every
-//! t, not only where the optimiser looked. Every interval is resampled (default 200 points)
+//! The dense verifier: a check at many instants of every interval, not only where the
+//! optimiser looked (a check at samples, not a proof over every t). Every interval is resampled (default 200 points)
 //! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
 //! recomputed, and the worst violation of each family is reported with where it happens.
 
@@ -97,13 +97,13 @@ pub struct VerifierReport {
     /// With a working-set solve (`Options::working_set`): the rows Ipopt saw and the exact
     /// check of the others at the returned point (`None` when every row was sent).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub working_set: Option<crate::working_set::WorkingSetReport>,
+    pub working_set: Option<crate::solve::working_set::WorkingSetReport>,
     /// With refinement rounds after a working-set first solve: that solve's exchange (a
     /// refined solve sends every row, so `working_set` is then one round of every row).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub first_working_set: Option<crate::working_set::WorkingSetReport>,
+    pub first_working_set: Option<crate::solve::working_set::WorkingSetReport>,
     /// Every interval where a Taylor-enclosed family (torque, friction, bounds, custom,
-    /// clearance) is violated, with its worst (what refinement acts on, [`crate::refine`]).
+    /// clearance) is violated, with its worst (what refinement acts on, [`crate::solve::refine`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub violations: Vec<IntervalViolation>,
 }

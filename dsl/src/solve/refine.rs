@@ -20,12 +20,12 @@
 //! enclosures only: the Grid baseline promises nothing between its samples, and what it lets
 //! through there is what it is compared for.
 
+use crate::check::VerifierReport;
 use crate::constraints::{Family, RowInfo};
 use crate::ctrl;
 use crate::layout::Layout;
 use crate::nlp::{Duals, Transcription};
 use crate::problem::{Problem, ProblemError};
-use crate::verify::VerifierReport;
 use mcmotion_core::bspline::ClampedCubic;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -114,6 +114,9 @@ pub fn refined(
         }
     }
     p.warm_start(y);
+    // The refined start is a converged motion: its new knots lie within the contact band, and
+    // moving them onto the knot rows would undo what the warm multipliers were for.
+    p.options.project_start = false;
     Ok(p)
 }
 
