@@ -173,6 +173,8 @@ pub struct Guess {
 /// inverse kinematics with the phase's contacts, near the keyframes' blend and with the
 /// centre of mass on the blend of their targets. A posture Ipopt cannot make exact is used
 /// as Ipopt left it: it is only a guess.
+// Why long: the keyframe postures, the interior control points and the stance poses are
+// built in one pass over the phases, each from the ones before.
 pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
     let model = &r.model;
     let nv = model.nv();

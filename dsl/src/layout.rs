@@ -57,6 +57,8 @@ impl Layout {
     }
 
     /// Lays out the variables of a resolved problem.
+    // Why long: the variables are numbered in one pass in the order of the paper's
+    // Eq. 11; every block shares the running index.
     pub fn new(r: &Resolved) -> Layout {
         let nv = r.model.nv();
         let spans: Vec<usize> = r.phases.iter().map(|p| p.count()).collect();

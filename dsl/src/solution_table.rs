@@ -28,6 +28,7 @@ impl fmt::Display for Solution {
 }
 
 impl fmt::Display for SolutionTable<'_> {
+    // Why long: the table's sections in print order, one block each, on one formatter.
     fn fmt(&self, out: &mut fmt::Formatter<'_>) -> fmt::Result {
         let sol = self.sol;
         let t = &sol.transcription;

@@ -58,6 +58,8 @@ impl Start {
 
 impl Layout {
     /// The initial decision vector and the variable bounds.
+    // Why long: each block of the decision vector gets its start and bounds in layout
+    // order.
     pub fn initial(&self, r: &Resolved) -> Result<Start, ProblemError> {
         let mut x = vec![0.0; self.n];
         let mut lo = vec![f64::NEG_INFINITY; self.n];

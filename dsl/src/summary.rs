@@ -78,6 +78,7 @@ pub fn summary(t: &Transcription) -> String {
 }
 
 /// Problem, robot and options.
+// Why long: the summary's header lines in print order.
 fn header(w: &mut String, t: &Transcription) {
     let r = &t.resolved;
     let o = &r.options;
@@ -257,6 +258,7 @@ fn variables(w: &mut String, t: &Transcription) {
 }
 
 /// Row counts by family and phase, and the Hessian.
+// Why long: the summary's row counts, one line per family, in print order.
 fn constraint_rows(w: &mut String, t: &Transcription) {
     let r = &t.resolved;
     let o = &r.options;

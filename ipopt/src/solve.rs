@@ -89,6 +89,8 @@ impl IpoptSolver {
     }
 
     /// Runs a solve with this solver's options, then `extra` ones (which win).
+    // Why long: one scope owns the Ipopt problem, its options and the callback context
+    // from creation to free, which the SAFETY comments rely on.
     pub(super) fn run<'a, P: Nlp + ?Sized>(
         &self,
         nlp: &'a mut P,

@@ -7,6 +7,8 @@ use syn::spanned::Spanned;
 use syn::{FnArg, GenericParam, ItemFn, ReturnType};
 
 /// Checks the function's shape and generates its registration type.
+// Why long: `#[constraint]`'s checks of the function's shape and its expansion share the
+// parsed signature.
 pub fn expand(attr: TokenStream, item: TokenStream) -> syn::Result<TokenStream> {
     if !attr.is_empty() {
         return Err(syn::Error::new(

@@ -222,6 +222,7 @@ fn constraint(c: &Constraint) -> TokenStream {
     }
 }
 
+// Why long: one field per option key, as `parse::options` reads them.
 fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
     if cost.is_none() && o.is_none() {
         return None;
@@ -333,6 +334,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
 }
 
 /// The expression that builds the problem.
+// Why long: one quoted block per part of the problem, in the builder's order.
 pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
     let p = Ident::new("__motion_problem", Span::mixed_site());
     let robot = spec.robot.as_ref().expect("checked: the robot is present");

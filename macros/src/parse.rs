@@ -525,6 +525,7 @@ fn bound_tail(input: ParseStream) -> Result<(Range, Option<Vec<Name>>)> {
     Ok((range, during))
 }
 
+// Why long: one arm per constraint form of the DSL.
 fn constraint(input: ParseStream) -> Result<Constraint> {
     let head = input.call(Ident::parse_any).map_err(|_| {
         input.error("expected `rest`, `posture`, `base_wrench`, `com`, `frame`, `dof` or `custom`")
@@ -669,6 +670,8 @@ fn boolean(input: ParseStream) -> Result<bool> {
     Ok(b.value)
 }
 
+// Why long: one arm per option key of `options { }`, the table a spec is checked
+// against.
 fn options(input: ParseStream) -> Result<Options> {
     let mut o = Options::default();
     let mut seen: Vec<String> = Vec::new();
@@ -839,6 +842,7 @@ fn duplicate(span: Span, item: &str) -> syn::Error {
 }
 
 impl Parse for Spec {
+    // Why long: one arm per top-level statement of `motion!`.
     fn parse(input: ParseStream) -> Result<Self> {
         let mut spec = Spec::default();
         while !input.is_empty() {

@@ -229,6 +229,7 @@ fn custom_constraints_parse_check_and_expand() {
 }
 
 #[test]
+// Why long: one case per way a `#[constraint]` function can be malformed.
 fn constraint_attribute_checks_the_function_shape() {
     let ok = crate::attribute::expand(
         quote!(),

@@ -118,6 +118,7 @@ fn y_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
 }
 
 /// One time plot: curves, horizontal references, phase boundaries and a legend.
+// Why long: one chart: its axes, phase bands, series and legend.
 fn time_chart(
     rec: &dyn Motion,
     title: &str,
@@ -372,6 +373,7 @@ pub fn torques_svg(rec: &dyn Motion, model: &Model) -> Result<String, ReportErro
     torques_inner(rec, model).map_err(plot_err(TORQUES))
 }
 
+// Why long: one chart: its axes, limits, series and legend.
 fn torques_inner(rec: &dyn Motion, model: &Model) -> Result<String, String> {
     let n = model.joints.len();
     let cols = match n {

@@ -164,6 +164,8 @@ pub(super) fn colour_of(rgba: Option<[f64; 4]>, body: usize) -> [f64; 3] {
         .unwrap_or(COLOURS[body % COLOURS.len()])
 }
 
+// Why long: one pass over the samples builds every part of the page's scene (poses,
+// contact points, forces, bounds) from the same kinematics.
 fn scene(
     rec: &dyn Motion,
     model: &Model,

@@ -47,6 +47,7 @@ fn check(w: &WinDual, d: &DualDVec64, n: usize, what: &str) {
 }
 
 /// One random operation on operands picked from `pool`.
+// Why long: one arm per operation the property test draws.
 fn step(r: &mut Lcg, pool: &[Pair]) -> (Pair, &'static str) {
     let (a, da) = &pool[r.below(pool.len())];
     let (b, db) = &pool[r.below(pool.len())];

@@ -435,6 +435,8 @@ impl Sweep {
     /// reverse sweep skips nodes that depend on inputs before `j0` alone: what they receive
     /// flows only to those inputs. Adjoint tangents are taken (and so zeroed) as they are
     /// read, which leaves `bar` clean for the next block.
+    // Why long: the Hessian's inner kernel (a forward tangent sweep and a reverse sweep
+    // over one input block); split, its loops would lose the locality it is written for.
     fn block(
         &self,
         rec: &Recording,

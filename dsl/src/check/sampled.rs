@@ -97,11 +97,11 @@ pub struct VerifierReport {
     /// With a working-set solve (`Options::working_set`): the rows Ipopt saw and the exact
     /// check of the others at the returned point (`None` when every row was sent).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub working_set: Option<crate::solve::working_set::WorkingSetReport>,
+    pub working_set: Option<super::working_set::WorkingSetReport>,
     /// With refinement rounds after a working-set first solve: that solve's exchange (a
     /// refined solve sends every row, so `working_set` is then one round of every row).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub first_working_set: Option<crate::solve::working_set::WorkingSetReport>,
+    pub first_working_set: Option<super::working_set::WorkingSetReport>,
     /// Every interval where a Taylor-enclosed family (torque, friction, bounds, custom,
     /// clearance) is violated, with its worst (what refinement acts on, [`crate::solve::refine`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -255,6 +255,8 @@ pub fn verify(t: &Transcription, x: &[f64], samples: usize) -> VerifierReport {
 }
 
 /// [`verify`], given the motion `traj` that `x` encodes (`Trajectory::from_x(t, x)`).
+// Why long: every family is checked at each sample of each interval in one pass, which
+// shares the sample's dynamics.
 pub fn verify_trajectory(
     t: &Transcription,
     x: &[f64],

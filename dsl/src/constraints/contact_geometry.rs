@@ -129,6 +129,8 @@ fn rest_at(r: &Resolved, j: usize, end: bool) -> bool {
 /// per pose component, the rows of the chosen [`ContactRows`](crate::problem::ContactRows); item `slot * 6 + component`,
 /// index the coefficient (or the [`KnotRow`]); pose rows of a floating component subtract
 /// the stance's variable.
+// Why long: per slot and pose component, the rows of each contact-row mode, in
+// evaluation order.
 pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
     let band = r.options.contact_rows.band();
     let (knots, tol) = (band.is_some(), band.unwrap_or(r.options.contact_tolerance));

@@ -64,6 +64,8 @@ pub fn phase_bounds(r: &Resolved, j: usize) -> Vec<usize> {
 
 /// Evaluates phase `j`'s quantities at `q, qd, qdd` with force-distribution weights `betas`
 /// (one per active contact).
+// Why long: one Taylor pass over the interval in dependency order: splines, kinematics,
+// RNEA, contact forces, torques.
 pub fn quantities<T: Scalar>(
     r: &Resolved,
     j: usize,

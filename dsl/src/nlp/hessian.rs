@@ -76,6 +76,8 @@ fn tape_order(var_rank: &[usize], deps: &[usize]) -> Vec<usize> {
 
 impl HessianPlan {
     /// The pattern of `plan`'s program.
+    // Why long: the pattern, the tape order and each block's positions are built from
+    // one ranking of the variables.
     pub fn new(r: &Resolved, layout: &Layout, plan: &Plan) -> HessianPlan {
         let mut joints = Vec::new();
         if layout.duration.iter().any(Option::is_some) {

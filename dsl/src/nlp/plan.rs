@@ -65,6 +65,8 @@ fn position(deps: &[usize], v: usize) -> usize {
 
 impl Plan {
     /// Declares the structure of `r` laid out as `layout`.
+    // Why long: each interval's dependencies, their positions and its rows are declared
+    // in one pass, then the control-point rows.
     pub fn new(r: &Resolved, layout: &Layout) -> Plan {
         let nv = r.model.nv();
         let ctrl_deps = CtrlDeps::new(layout);

@@ -170,6 +170,37 @@ fn normal_equations(
     (a, b)
 }
 
+/// The point one step from `x`: the solution of `(a + damping I) dx = -b`, shortened to at
+/// most [`MAX_STEP`] per variable, within the variable bounds; `None` where the damped
+/// matrix is not positive definite.
+fn trial_point(
+    s: &Setup,
+    start: &Start,
+    x: &[f64],
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    damping: f64,
+) -> Option<Vec<f64>> {
+    let mut m = a.clone();
+    for i in 0..s.moving {
+        m[(i, i)] += damping;
+    }
+    let mut dx = m.cholesky()?.solve(&(-b));
+    // Short steps follow the least change; a long one leaves it for a far solution of the
+    // nonlinear rows.
+    let longest = dx.amax();
+    if longest > MAX_STEP {
+        dx *= MAX_STEP / longest;
+    }
+    let mut y = x.to_vec();
+    for (v, col) in s.column.iter().enumerate() {
+        if let Some(c) = col {
+            y[v] = (y[v] + dx[*c]).clamp(start.lower[v], start.upper[v]);
+        }
+    }
+    Some(y)
+}
+
 /// Moves `start.x` onto the equality rows (see the module comment); `None` when they
 /// already hold to [`STALL_LEVEL`] or there are none. A start at which an evaluation fails
 /// is left as it is (the transcription's start check reports it).
@@ -200,26 +231,7 @@ pub fn project_start(
         let scale = a.diagonal().max().max(f64::MIN_POSITIVE);
         // Raise the damping until a step lowers the residual.
         loop {
-            let mut m = a.clone();
-            for i in 0..s.moving {
-                m[(i, i)] += damping * scale;
-            }
-            let trial = m.cholesky().map(|c| {
-                let mut dx = c.solve(&(-&b));
-                // Short steps follow the least change; a long one leaves it for a far
-                // solution of the nonlinear rows.
-                let longest = dx.amax();
-                if longest > MAX_STEP {
-                    dx *= MAX_STEP / longest;
-                }
-                let mut y = x.clone();
-                for (v, col) in s.column.iter().enumerate() {
-                    if let Some(c) = col {
-                        y[v] = (y[v] + dx[*c]).clamp(start.lower[v], start.upper[v]);
-                    }
-                }
-                y
-            });
+            let trial = trial_point(&s, start, &x, &a, &b, damping * scale);
             let better = trial.and_then(|y| {
                 let ry = s.residual(&values(&y)?);
                 (sum_sq(&ry) < sum_sq(&res)).then_some((y, ry))

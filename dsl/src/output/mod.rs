@@ -128,6 +128,8 @@ fn arr(v: nalgebra::Vector3<f64>) -> [f64; 3] {
 }
 
 /// Samples the solution every `dt` seconds (and at the very end).
+// Why long: each sample's record (state, torques, forces, D2, frames) comes from one
+// evaluation at that instant.
 pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
     let t = &sol.transcription;
     let r = &t.resolved;

@@ -308,6 +308,8 @@ pub fn solve_transcription(
 
 /// Solves `t`, Ipopt starting from the multipliers `duals` when given (lengths `m`, `n`);
 /// with `every_row`, a working-set solve sends every row from its first round.
+// Why long: a solve's steps in order (progress lines, Ipopt or the working set, the
+// verifier, the report's parts), sharing the program and its timings.
 pub(crate) fn solve_from(
     t: Transcription,
     settings: &SolveSettings,

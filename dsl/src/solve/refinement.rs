@@ -42,6 +42,7 @@ impl Rank {
 }
 
 /// The refinement rounds after the first solve `sol` of `problem`.
+// Why long: the round loop carries the best motion, the totals and the rounds' records.
 pub(super) fn refine_while_violated(
     problem: &Problem,
     sol: Solution,

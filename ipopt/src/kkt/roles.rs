@@ -70,6 +70,8 @@ pub(crate) struct Roles {
 
 impl Roles {
     /// Reads the roles off the pattern and the current diagonal and pair values.
+    // Why long: the roles are read off in one order (leaves, their pairs, hub groups,
+    // equality-like nodes), each step on the arrays the ones before filled.
     pub fn new(p: &Pattern, diag: &[f64], pair: &[f64]) -> Roles {
         let n = p.n;
         let deg = |v: usize| p.neighbours(v).len();

@@ -43,6 +43,8 @@ fn link_ok(e: &mut Errors, model: &Model, n: &Name) -> bool {
 }
 
 /// Every check of the clearance items.
+// Why long: one check per rule of `avoid` and `collision`, each pointing at the user's
+// span.
 pub fn check(e: &mut Errors, spec: &Spec, model: &Model, names: &Names) {
     // Surfaces among themselves are checked with the surfaces.
     for (i, o) in spec.obstacles.iter().enumerate() {

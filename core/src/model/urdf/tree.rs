@@ -16,6 +16,8 @@ pub(super) struct Tree {
 
 impl Tree {
     /// Resolves names and checks that the links and joints form exactly one tree.
+    // Why long: every way a URDF can fail to be one tree is checked in order, each with
+    // its message.
     pub fn new(robot: &Robot) -> Result<Tree, Fail> {
         let links = unique_names("link", robot.links.iter().map(|l| (l.name.as_str(), l.pos)))?;
         unique_names(
