@@ -67,6 +67,11 @@ fn a_jittered_start_comes_to_ipopt_on_its_contacts_and_discrete_rows() {
     // Within Ipopt's constr_viol_tol; what is left sits on rows dependent at first order.
     assert!(p.after <= 1e-6, "{p:?}");
     assert!(p.steps >= 1 && p.steps <= 40, "{p:?}");
+    let summary = mcmotion::summary::summary(&u);
+    assert!(
+        summary.contains("start: moved onto the equality rows"),
+        "{summary}"
+    );
     let (held, _) = worst_equality(&u);
     assert!(held <= 1e-6, "an equality row is {held} beyond its bounds");
 

@@ -1,3 +1,5 @@
+//! Unit tests of the B-splines: basis, junctions, knot insertion and their derivatives.
+
 use super::*;
 use crate::scalar::{dual_gradient, dual_variable};
 use num_dual::DualDVec64;

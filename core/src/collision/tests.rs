@@ -1,3 +1,5 @@
+//! Unit tests of the collision balls and distances, and their derivatives.
+
 use super::*;
 use crate::model::{Geometry, Placement};
 use crate::scalar::{dual_gradient, dual_variable};

@@ -1,3 +1,5 @@
+//! Unit tests of the tape: recorded Hessians against differences of dual-number gradients.
+
 use super::*;
 use crate::scalar::{dual_gradient, dual_variable};
 use crate::Jet;

@@ -1,3 +1,5 @@
+//! Unit tests of the enclosure modes (Bernstein, Extrema, Grid) and their gradients.
+
 use super::*;
 use mcmotion_core::scalar::{dual_gradient, dual_variable};
 

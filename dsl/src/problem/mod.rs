@@ -53,6 +53,8 @@ pub enum InitialGuess {
 }
 
 /// A multi-contact motion problem, built step by step and checked by [`Problem::resolve`].
+/// The crate's front page has a runnable example (a UR5 built, solved and checked);
+/// [`crate::motion!`] writes the same builder calls from a spec.
 #[derive(Clone, Debug)]
 pub struct Problem {
     /// Name used in reports and output folders.

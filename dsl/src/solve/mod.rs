@@ -207,7 +207,8 @@ impl SolveTiming {
     }
 }
 
-/// Everything a solve produces.
+/// Everything a solve produces: status, motion, verifier report, timings, and the result
+/// table through `Display` (the crate's front page has a runnable example).
 #[derive(Clone, Debug)]
 pub struct Solution {
     /// The problem as transcribed.
@@ -291,7 +292,8 @@ pub fn worst_rows(t: &Transcription, g: &[f64], count: usize, tol: f64) -> Vec<V
 /// Validates, transcribes and solves `problem`, then verifies the result; where the verifier
 /// finds a Taylor-enclosed bound broken after Ipopt's success, refines those phases and
 /// solves again from the same motion, up to `Options::refine` rounds ([`crate::solve::refine`];
-/// Bernstein and Extrema enclosures, not the Grid baseline).
+/// Bernstein and Extrema enclosures, not the Grid baseline). The crate's front page has a
+/// runnable example; [`crate::cli::run`] adds the result table and the results folder.
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, ProblemError> {
     let t = Transcription::of(problem)?;
     let sol = solve_transcription(t, settings)?;
