@@ -87,17 +87,20 @@ fn is_equality(r: &Resolved, info: &RowInfo) -> bool {
     }
 }
 
-/// The equality rows and their targets, and which variables may move (owned control points
-/// and floating components; `None` for the others).
+/// The equality rows and their targets, which variables may move (owned control points and
+/// floating components; `None` for the others), and where each row's moving entries sit in
+/// the Jacobian (read off the plan once, not at every step).
 struct Setup {
     rows: Vec<(usize, f64)>,
     column: Vec<Option<usize>>,
     moving: usize,
+    /// Per equality row: `(position in Plan::jacobian_structure, moving column)`.
+    entries: Vec<Vec<(usize, usize)>>,
 }
 
 impl Setup {
     fn new(r: &Resolved, layout: &Layout, plan: &Plan, start: &Start) -> Setup {
-        let rows = plan
+        let rows: Vec<(usize, f64)> = plan
             .rows()
             .iter()
             .enumerate()
@@ -117,10 +120,20 @@ impl Setup {
                 moving += 1;
             }
         }
+        let offsets = plan.row_offsets();
+        let structure = plan.jacobian_structure();
+        let entries = (rows.iter())
+            .map(|&(row, _)| {
+                (offsets[row]..offsets[row + 1])
+                    .filter_map(|e| column[structure[e].1].map(|c| (e, c)))
+                    .collect()
+            })
+            .collect();
         Setup {
             rows,
             column,
             moving,
+            entries,
         }
     }
 
@@ -140,26 +153,17 @@ fn sum_sq(v: &[f64]) -> f64 {
 
 /// `J^T J` and `J^T r` over the moving variables, from a Jacobian in
 /// `Plan::jacobian_structure` order.
-fn normal_equations(
-    s: &Setup,
-    plan: &Plan,
-    jac: &[f64],
-    res: &[f64],
-) -> (DMatrix<f64>, DVector<f64>) {
-    let offsets = plan.row_offsets();
-    let structure = plan.jacobian_structure();
+fn normal_equations(s: &Setup, jac: &[f64], res: &[f64]) -> (DMatrix<f64>, DVector<f64>) {
     let mut a = DMatrix::zeros(s.moving, s.moving);
     let mut b = DVector::zeros(s.moving);
     let mut entries: Vec<(usize, f64)> = Vec::new();
-    for (&(row, _), &ri) in s.rows.iter().zip(res) {
+    for (row, &ri) in s.entries.iter().zip(res) {
         entries.clear();
-        for e in offsets[row]..offsets[row + 1] {
-            if let Some(c) = s.column[structure[e].1] {
-                if jac[e] != 0.0 {
-                    entries.push((c, jac[e]));
-                }
-            }
-        }
+        entries.extend(
+            (row.iter())
+                .filter(|&&(e, _)| jac[e] != 0.0)
+                .map(|&(e, c)| (c, jac[e])),
+        );
         for &(c, v) in &entries {
             b[c] += v * ri;
             for &(c2, v2) in &entries {
@@ -227,7 +231,7 @@ pub fn project_start(
         let Some(jac) = evaluate(r, layout, plan, &x, true).ok().and_then(|e| e.jac) else {
             break;
         };
-        let (a, b) = normal_equations(&s, plan, &jac, &res);
+        let (a, b) = normal_equations(&s, &jac, &res);
         let scale = a.diagonal().max().max(f64::MIN_POSITIVE);
         // Raise the damping until a step lowers the residual.
         loop {
