@@ -2,8 +2,10 @@
 //! interval counts, exact Hessian, the condensed KKT solver, refinement where the verifier
 //! asks for it), and the table the README shows: what Ipopt saw, how the solve went, where
 //! the time went, and what the verifier found. With `--starts N`, each example again from
-//! N jittered starts (first solves, `Start::jittered`, jitter `--jitter X`, default 0.01),
-//! with whether each was verified and how far its objective is from the best.
+//! N jittered starts (`Start::jittered`, jitter `--jitter X`, default 0.01; the default
+//! path from there, refinement included), with whether each was verified and how far its
+//! objective is from the default start's. Rows are printed as they come and the table is
+//! rewritten after every example.
 //!
 //! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,
 //! `--starts 5`). Writes `out/benchmark.md`; solves the examples, so run it alone.
@@ -13,7 +15,6 @@ mod all;
 use all::common;
 
 use mcmotion::solve::{solve, Solution};
-use std::fmt::Write as _;
 
 /// The table's header.
 const HEADER: &str = "| example | intervals (chosen) | rows / Jacobian nnz | rounds | iterations | factorisations per iteration | jets / Hessian / Ipopt (KKT) s | total (s) | objective | verified worst per family | drift (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
@@ -86,6 +87,17 @@ fn main() {
     let mut table = String::from(HEADER);
     let mut robust = String::new();
     print!("{HEADER}");
+    let path = common::root().join("out/benchmark.md");
+    let _ = std::fs::create_dir_all(common::root().join("out"));
+    // Written after every example, so that a stopped run keeps the rows it has.
+    let write = |table: &str, robust: &str| {
+        let text = if robust.is_empty() {
+            table.to_string()
+        } else {
+            format!("{table}{ROBUST_HEADER}{robust}")
+        };
+        mcmotion::report::atomic::write_atomic(&path, text.as_bytes())
+    };
     for (name, p) in all::wanted(&flags) {
         // The flags that change the problem (`--keep-start`, `--refine N`, ...), not its name.
         let (p, _) = common::apply(p, name, &flags);
@@ -100,24 +112,20 @@ fn main() {
         print!("{r}");
         table.push_str(&r);
         if let Some(n) = starts {
+            print!("{ROBUST_HEADER}");
             robust.push_str(&jittered(name, &p, &sol, n, jitter, &settings));
         }
+        if let Err(e) = write(&table, &robust) {
+            eprintln!("benchmark: {e}");
+        }
     }
-    if !robust.is_empty() {
-        let head = "\n| example | start | status | iterations | total (s) | objective | against the default start | verified |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-        print!("{head}{robust}");
-        table.push_str(head);
-        table.push_str(&robust);
-    }
-    let path = common::root().join("out/benchmark.md");
-    let _ = std::fs::create_dir_all(common::root().join("out"));
-    match mcmotion::report::atomic::write_atomic(&path, table.as_bytes()) {
-        Ok(()) => println!("\nwritten to {}", path.display()),
-        Err(e) => eprintln!("benchmark: {e}"),
-    }
+    println!("\nwritten to {}", path.display());
 }
 
-/// Rows of `n` first solves of `p` from jittered starts (its own chosen intervals).
+/// The robustness table's header.
+const ROBUST_HEADER: &str = "\n| example | start | status | iterations | total (s) | objective | against the default start | verified |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+
+/// Rows of `n` solves of `p` from jittered starts (its own chosen intervals).
 fn jittered(
     name: &str,
     p: &mcmotion::problem::Problem,
@@ -147,9 +155,8 @@ fn jittered(
         };
         let ok = s.succeeded() && s.report.holds();
         verified += usize::from(ok);
-        let _ = writeln!(
-            out,
-            "| {name} | jittered {seed} | {:?} | {} | {:.1} | {:.6} | {:+.2} % | {} |",
+        let line = format!(
+            "| {name} | jittered {seed} | {:?} | {} | {:.1} | {:.6} | {:+.2} % | {} |\n",
             s.status,
             s.iterations,
             s.solve_time,
@@ -157,7 +164,13 @@ fn jittered(
             100.0 * (s.objective - best.objective) / best.objective.abs().max(1e-12),
             if ok { "yes" } else { "**no**" }
         );
+        // Each row as it comes: a run of five slow starts is long.
+        print!("{line}");
+        let _ = std::io::Write::flush(&mut std::io::stdout());
+        out.push_str(&line);
     }
-    let _ = writeln!(out, "| {name} | {verified} of {n} verified | | | | | | |");
+    let last = format!("| {name} | {verified} of {n} verified | | | | | | |\n");
+    print!("{last}");
+    out.push_str(&last);
     out
 }

@@ -159,6 +159,14 @@ pub mod rules {
         Ok(())
     }
 
+    /// The flight tolerance (N and N m) is positive.
+    pub fn flight_tolerance(t: f64) -> Result<(), String> {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!("the flight tolerance must be positive, got {t:?}"));
+        }
+        Ok(())
+    }
+
     /// The contact coefficient tolerance is not negative.
     pub fn contact_tolerance(t: f64) -> Result<(), String> {
         if t.is_nan() || t < 0.0 {

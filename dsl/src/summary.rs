@@ -204,9 +204,14 @@ fn phases(w: &mut String, t: &Transcription) {
             .iter()
             .map(|&c| r.contacts[c].name.as_str())
             .collect();
+        let flight = if cs.is_empty() && r.model.base == BaseKind::FreeFlyer {
+            format!(" (flight: |D2| <= {} N, N m)", r.options.flight_tolerance)
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             w,
-            "  phase `{}`: {} intervals, duration {d}, contacts [{}]",
+            "  phase `{}`: {} intervals, duration {d}, contacts [{}]{flight}",
             p.name,
             p.count(),
             cs.join(", ")

@@ -272,6 +272,25 @@ fn fixed_base_without_contacts() {
 }
 
 #[test]
+fn a_flight_phase_between_stances_and_its_tolerance() {
+    let p = mcmotion::motion! {
+        robot "../tests/data/robots/hopper.urdf" with free_flyer;
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact foot: sole on ground, points rectangle(0.2, 0.2);
+        phase push: 0.5 s, contacts [foot];
+        phase air: 0.2 s, contacts [];
+        phase land: 0.5 s, contacts [foot];
+        options { flight_tolerance: 0.5 };
+    };
+    assert_eq!(p.options.flight_tolerance, 0.5);
+    let r = p.resolve().unwrap();
+    assert!(r.phase_contacts[1].is_empty());
+    let air: Vec<_> = r.bounds.iter().filter(|b| b.phases == [1]).collect();
+    assert_eq!(air.len(), 6);
+    assert!(air.iter().all(|b| b.lower == -0.5 && b.upper == 0.5));
+}
+
+#[test]
 fn initial_keyframes_sets_the_reference_posture() {
     let p = mcmotion::motion! {
         robot "../macros/ui/tests/ui/biped.urdf";

@@ -95,12 +95,13 @@ fn duration_bounds_must_be_positive_and_ordered() {
 }
 
 #[test]
-fn flight_phases_are_rejected_with_the_reason() {
+fn a_flight_phase_that_ends_the_motion_is_rejected_with_the_reason() {
     let mut p = base();
     p.phase(Phase::new("jump", Duration::Fixed(0.3), 2, &[]));
     let e = err(&p);
     assert!(
-        e.contains("phase `jump` has no active contact") && e.contains("flight"),
+        e.contains("phase `jump` has no active contact and ends the motion")
+            && e.contains("a flight phase goes between two phases with contacts"),
         "{e}"
     );
 }

@@ -453,7 +453,14 @@ fn phases(
                 }
             },
             PhaseContacts::List(list, span) => {
-                phase_contact_list(e, p, list, *span, prev, names, npoints)
+                let end = if j == 0 {
+                    Some("starts")
+                } else if j + 1 == spec.phases.len() {
+                    Some("ends")
+                } else {
+                    None
+                };
+                phase_contact_list(e, p, list, (*span, end), prev, names, npoints)
             }
         };
         phase_contacts.push(list);
@@ -478,12 +485,13 @@ fn duration(e: &mut Errors, p: &Phase) {
 }
 
 /// `contacts [..]`: distinct known contacts, a change from the previous phase, and (on a
-/// free-flyer) a stance of at least three points.
+/// free-flyer) a stance of at least three points or, between two phases, none (a flight
+/// phase). `end` says whether the phase starts or ends the motion.
 fn phase_contact_list(
     e: &mut Errors,
     p: &Phase,
     list: &[Name],
-    span: Span,
+    (span, end): (Span, Option<&str>),
     prev: Option<(&Phase, &Vec<String>)>,
     names: &Names,
     npoints: &HashMap<&str, usize>,
@@ -513,18 +521,28 @@ fn phase_contact_list(
         }
     }
     if names.base == Base::FreeFlyer {
-        stance(e, pname, list, span, npoints);
+        stance(e, pname, list, (span, end), npoints);
     }
     v
 }
 
-/// A free-flyer phase has contacts, with at least three points together.
-fn stance(e: &mut Errors, pname: &str, list: &[Name], span: Span, npoints: &HashMap<&str, usize>) {
+/// A free-flyer phase has contacts, with at least three points together, or none between
+/// two phases (a flight phase: a rest in the air at the motion's start or end could not
+/// last).
+fn stance(
+    e: &mut Errors,
+    pname: &str,
+    list: &[Name],
+    (span, end): (Span, Option<&str>),
+    npoints: &HashMap<&str, usize>,
+) {
     if list.is_empty() {
-        e.at(
-            span,
-            format!("phase `{pname}` has no contact: flight phases are not supported"),
-        );
+        if let Some(end) = end {
+            e.at(
+                span,
+                format!("phase `{pname}` has no contact and {end} the motion: a motion starts and ends in contact (a flight phase goes between two phases with contacts)"),
+            );
+        }
         return;
     }
     let total: usize = list
@@ -630,6 +648,11 @@ fn options(e: &mut Errors, o: &Options, total_intervals: usize) {
     }
     if let Some(t) = &o.contact_tolerance {
         if let Err(msg) = t.value().map_or(Ok(()), rules::contact_tolerance) {
+            e.sp(t.span(), msg);
+        }
+    }
+    if let Some(t) = &o.flight_tolerance {
+        if let Err(msg) = t.value().map_or(Ok(()), rules::flight_tolerance) {
             e.sp(t.span(), msg);
         }
     }

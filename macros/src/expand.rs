@@ -268,6 +268,10 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             let t = num(t);
             fields.push(quote!(contact_tolerance: #t));
         }
+        if let Some(t) = &o.flight_tolerance {
+            let t = num(t);
+            fields.push(quote!(flight_tolerance: #t));
+        }
         if let Some(enc) = &o.enclosure {
             let e = quote!(::mcmotion::enclosure::Enclosure);
             let v = match enc {

@@ -339,6 +339,8 @@ pub struct Options {
     pub ne: Option<(usize, Span)>,
     /// Band of the contact coefficient rows (m or rad).
     pub contact_tolerance: Option<Num>,
+    /// Band of the base wrench in a flight phase (N and N m).
+    pub flight_tolerance: Option<Num>,
     /// Enclosure mode.
     pub enclosure: Option<Enclosure>,
     /// URDF position limits on or off.

@@ -16,16 +16,20 @@
 //!
 //! so that `b` at the inputs is the block's columns of the Hessian. Constants are not
 //! recorded, `x + c` shares the node of `x` (same derivatives), and `acc += u * v` is one
-//! node `phi(u, v) + acc` with `acc` passed through, which keeps the tape short; nodes whose
-//! inputs all lie outside a block are skipped by its forward sweep. Because [`TVar`] implements [`Scalar`], every generic routine of the crate (jets,
-//! kinematics, RNEA, splines) runs on it unchanged.
+//! node `phi(u, v) + acc` with `acc` passed through, which keeps the tape short. The sweeps
+//! run on a compact program built from the tape (`sweep.rs`): accumulation chains carry
+//! their tangent in registers, and chains whose inputs all lie outside a block are
+//! skipped. Because [`TVar`] implements [`Scalar`], every generic routine of the crate
+//! (jets, kinematics, RNEA, splines) runs on it unchanged.
 
 mod ops;
+mod sweep;
 #[cfg(test)]
 mod tests;
 
 use crate::Scalar;
 use std::cell::RefCell;
+use sweep::Program;
 
 /// Index of "no operand": the value is a constant.
 const NONE: u32 = u32::MAX;
@@ -80,11 +84,6 @@ pub enum TapeError {
 pub struct Recording {
     nodes: Vec<Node>,
     inputs: usize,
-    /// Per node, the lowest and highest input it depends on: a block of inputs outside that
-    /// range has zero tangents there, which the sweeps skip. Inputs ordered so that nodes
-    /// depend on contiguous ranges (shared inputs first, then one group per branch of a
-    /// kinematic tree) make this effective.
-    range: Vec<[u32; 2]>,
 }
 
 /// Runs `f` with a fresh tape on this thread and returns its result and the recording.
@@ -118,30 +117,7 @@ pub fn record<R>(f: impl FnOnce() -> R) -> Result<(R, Recording), TapeError> {
         .iter()
         .take_while(|n| n.a == NONE && n.b == NONE)
         .count();
-    let mut range: Vec<[u32; 2]> = Vec::with_capacity(nodes.len());
-    for (k, nd) in nodes.iter().enumerate() {
-        let r = if k < inputs {
-            [k as u32; 2]
-        } else {
-            let mut r = range[nd.a as usize];
-            for o in [nd.b, nd.c] {
-                if o != NONE {
-                    let ro = range[o as usize];
-                    r = [r[0].min(ro[0]), r[1].max(ro[1])];
-                }
-            }
-            r
-        };
-        range.push(r);
-    }
-    Ok((
-        out,
-        Recording {
-            nodes,
-            inputs,
-            range,
-        },
-    ))
+    Ok((out, Recording { nodes, inputs }))
 }
 
 fn push(node: Node) -> u32 {
@@ -330,13 +306,12 @@ impl Recording {
                 adj[nd.c as usize] += s;
             }
         }
-        let sweep = Sweep::new(self, outputs);
+        let program = Program::new(self, outputs, &adj);
         let mut hessian = vec![0.0; n * n];
-        let mut tan = vec![[0.0; LANES]; len];
-        let mut bar = vec![[0.0; LANES]; len];
+        let (mut tan, mut bar) = program.buffers();
         for j0 in (0..n).step_by(LANES) {
-            sweep.block(self, j0, &adj, &mut tan, &mut bar);
-            // Rows from `j0` on are exact (see `Sweep::block`); the others come by symmetry.
+            program.block(j0, &mut tan, &mut bar);
+            // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
             for (i, b) in bar.iter_mut().enumerate().take(n).skip(j0) {
                 for (l, v) in b.iter().enumerate() {
                     if j0 + l < n {
@@ -355,182 +330,6 @@ impl Recording {
             n,
             gradient: adj[..n].to_vec(),
             hessian,
-        }
-    }
-}
-
-/// What the second-order sweeps visit: the nodes some weighted output depends on (the
-/// others, rows with a zero weight as a working set leaves out, neither need tangents nor
-/// receive adjoint tangents), and for each which blocks of [`LANES`] inputs it depends on.
-struct Sweep {
-    /// Needed non-input nodes, ascending.
-    needed: Vec<u32>,
-    /// Bit `b` of `mask[k]`: node `k` depends on an input of block `b` (at most 64 blocks;
-    /// beyond that `ranges` decide).
-    mask: Option<Vec<u64>>,
-}
-
-impl Sweep {
-    fn new(rec: &Recording, outputs: &[(TVar, f64)]) -> Sweep {
-        let (n, len) = (rec.inputs, rec.nodes.len());
-        let mut is_needed = vec![false; len];
-        for (y, w) in outputs {
-            if y.i != NONE && *w != 0.0 {
-                is_needed[y.i as usize] = true;
-            }
-        }
-        for k in (n..len).rev() {
-            if is_needed[k] {
-                let nd = &rec.nodes[k];
-                for o in [nd.a, nd.b, nd.c] {
-                    if o != NONE {
-                        is_needed[o as usize] = true;
-                    }
-                }
-            }
-        }
-        let needed: Vec<u32> = (n..len)
-            .filter(|&k| is_needed[k])
-            .map(|k| k as u32)
-            .collect();
-        let mask = (n.div_ceil(LANES) <= 64).then(|| {
-            let mut mask = vec![0u64; len];
-            for (k, m) in mask.iter_mut().enumerate().take(n) {
-                *m = 1 << (k / LANES);
-            }
-            for &k in &needed {
-                let nd = &rec.nodes[k as usize];
-                let mut m = mask[nd.a as usize];
-                for o in [nd.b, nd.c] {
-                    if o != NONE {
-                        m |= mask[o as usize];
-                    }
-                }
-                mask[k as usize] = m;
-            }
-            mask
-        });
-        Sweep { needed, mask }
-    }
-
-    /// Whether node `k` depends on block `b`, and whether on any block from `b` on.
-    #[inline]
-    fn live(&self, rec: &Recording, k: usize, b: usize) -> (bool, bool) {
-        match &self.mask {
-            Some(m) => (m[k] >> b & 1 == 1, m[k] >> b != 0),
-            None => {
-                let r = rec.range[k];
-                let (lo, hi) = ((b * LANES) as u32, (b * LANES + LANES - 1) as u32);
-                (r[0] <= hi && r[1] >= lo, r[1] >= lo)
-            }
-        }
-    }
-
-    /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`, leaving
-    /// `bar` of the inputs (the block's columns of the Hessian) and zero elsewhere.
-    ///
-    /// Tangents are written only for nodes that depend on the block (the others are zero
-    /// and never read: an operand outside the block counts as zero). Only rows `j0..` of
-    /// the block's columns are kept (the lower triangle and the diagonal block), so the
-    /// reverse sweep skips nodes that depend on inputs before `j0` alone: what they receive
-    /// flows only to those inputs. Adjoint tangents are taken (and so zeroed) as they are
-    /// read, which leaves `bar` clean for the next block.
-    // Why long: the Hessian's inner kernel (a forward tangent sweep and a reverse sweep
-    // over one input block); split, its loops would lose the locality it is written for.
-    fn block(
-        &self,
-        rec: &Recording,
-        j0: usize,
-        adj: &[f64],
-        tan: &mut [[f64; LANES]],
-        bar: &mut [[f64; LANES]],
-    ) {
-        let n = rec.inputs;
-        let b = j0 / LANES;
-        for (i, t) in tan.iter_mut().enumerate().take(n.min(j0 + LANES)).skip(j0) {
-            *t = [0.0; LANES];
-            t[i - j0] = 1.0;
-        }
-        let on = |k: u32| k != NONE && self.live(rec, k as usize, b).0;
-        for &k in &self.needed {
-            let k = k as usize;
-            if !self.live(rec, k, b).0 {
-                continue;
-            }
-            let nd = rec.nodes[k];
-            let mut t = [0.0; LANES];
-            if on(nd.a) {
-                let ta = tan[nd.a as usize];
-                for l in 0..LANES {
-                    t[l] = nd.da * ta[l];
-                }
-            }
-            if on(nd.b) {
-                let tb = tan[nd.b as usize];
-                for l in 0..LANES {
-                    t[l] += nd.db * tb[l];
-                }
-            }
-            if on(nd.c) {
-                let tc = tan[nd.c as usize];
-                for l in 0..LANES {
-                    t[l] += tc[l];
-                }
-            }
-            tan[k] = t;
-        }
-        for &k in self.needed.iter().rev() {
-            let k = k as usize;
-            let (live, ahead) = self.live(rec, k, b);
-            let g = std::mem::replace(&mut bar[k], [0.0; LANES]);
-            if !ahead {
-                continue;
-            }
-            let s = adj[k];
-            let nd = rec.nodes[k];
-            let quiet = g.iter().all(|v| *v == 0.0);
-            if nd.c != NONE && !quiet {
-                let bc = &mut bar[nd.c as usize];
-                for l in 0..LANES {
-                    bc[l] += g[l];
-                }
-            }
-            if !live || s == 0.0 {
-                if quiet {
-                    continue;
-                }
-                let ba = &mut bar[nd.a as usize];
-                for l in 0..LANES {
-                    ba[l] += nd.da * g[l];
-                }
-                if nd.b != NONE {
-                    let bb = &mut bar[nd.b as usize];
-                    for l in 0..LANES {
-                        bb[l] += nd.db * g[l];
-                    }
-                }
-                continue;
-            }
-            let zero = [0.0; LANES];
-            let ta = if on(nd.a) { tan[nd.a as usize] } else { zero };
-            if nd.b == NONE {
-                let ba = &mut bar[nd.a as usize];
-                for l in 0..LANES {
-                    ba[l] += nd.da * g[l] + s * nd.daa * ta[l];
-                }
-            } else {
-                let tb = if on(nd.b) { tan[nd.b as usize] } else { zero };
-                {
-                    let ba = &mut bar[nd.a as usize];
-                    for l in 0..LANES {
-                        ba[l] += nd.da * g[l] + s * (nd.daa * ta[l] + nd.dab * tb[l]);
-                    }
-                }
-                let bb = &mut bar[nd.b as usize];
-                for l in 0..LANES {
-                    bb[l] += nd.db * g[l] + s * (nd.dab * ta[l] + nd.dbb * tb[l]);
-                }
-            }
         }
     }
 }

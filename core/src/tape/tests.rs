@@ -128,3 +128,67 @@ fn outputs_with_zero_weight_change_nothing() {
         reference.hessian
     );
 }
+
+/// `sum_i x_i x_(i+1)` as one accumulation chain, plus `w / 2 * m^2` where `m` is the
+/// chain's partial sum after `cut` terms (so that link is used twice and must keep its own
+/// tangent), with the exact Hessian to compare.
+fn chain_and_partial(n: usize, cut: usize, w: f64) {
+    let x: Vec<f64> = (0..n).map(|i| 0.5 + 0.01 * (i % 17) as f64).collect();
+    let ((y, m), rec) = record(|| {
+        let v: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
+        let mut acc = TVar::constant(0.0);
+        let mut mid = TVar::constant(0.0);
+        for i in 0..n - 1 {
+            acc.add_mul_assign(&v[i], &v[i + 1]);
+            if i + 1 == cut {
+                mid = acc;
+            }
+        }
+        (acc, mid.sq())
+    })
+    .unwrap();
+    let so = rec.hessian(&[(y, 1.0), (m, 0.5 * w)]);
+    let partial: f64 = (0..cut).map(|i| x[i] * x[i + 1]).sum();
+    // Gradient of the partial sum.
+    let dm = |j: usize| {
+        let mut d = 0.0;
+        if j < cut {
+            d += x[j + 1];
+        }
+        if j >= 1 && j <= cut {
+            d += x[j - 1];
+        }
+        d
+    };
+    for i in 0..n {
+        for j in 0..n {
+            let near = if i.abs_diff(j) == 1 { 1.0 } else { 0.0 };
+            let inside = if i.abs_diff(j) == 1 && i.max(j) <= cut {
+                1.0
+            } else {
+                0.0
+            };
+            let exact = near + w * (dm(i) * dm(j) + partial * inside);
+            let h = so.hessian[i * n + j];
+            assert!(
+                (h - exact).abs() < 1e-12 * (1.0 + exact.abs()),
+                "n = {n}: H[{i}][{j}] = {h}, exact {exact}"
+            );
+        }
+    }
+    rec.recycle();
+}
+
+#[test]
+fn accumulation_chains_keep_a_link_that_is_used_twice() {
+    chain_and_partial(20, 7, 0.8);
+    // The link is also what a zero weight leaves unused.
+    chain_and_partial(20, 7, 0.0);
+}
+
+#[test]
+fn more_than_64_lane_blocks_use_input_ranges() {
+    // 530 inputs: 67 blocks of LANES, beyond the 64 a bit mask holds.
+    assert!(530usize.div_ceil(LANES) > 64);
+    chain_and_partial(530, 300, 0.3);
+}

@@ -30,7 +30,7 @@ use crate::interval::quantities::{quantities, Quantities};
 use crate::layout::Layout;
 use crate::problem::{Problem, ProblemError, Resolved};
 use mcmotion_core::bspline::span_poly_centred;
-use mcmotion_core::{Jet, Scalar};
+use mcmotion_core::{BaseKind, Jet, Scalar};
 
 /// Exact evaluations per interval for the check (both ends included).
 pub const SAMPLES: usize = 7;
@@ -41,6 +41,13 @@ pub const TAIL_SHARE: f64 = 0.5;
 pub const MOST: usize = 64;
 /// Relative width of the margin's floor (as in `constraints::enclosed`).
 const MARGIN_FLOOR: f64 = 1e-3;
+/// Fewest intervals of a flight phase and of the phases on either side of it. A phase's
+/// first three control points per dof come from its C2 junction with the phase before, so
+/// on two spans it keeps two free ones: too few for a landing that must stop the robot
+/// (measured on the hopper of `tests/flight_phases.rs`: Ipopt finds the problem infeasible
+/// on 2 intervals per phase; on 3 it solves it in 13 iterations to an objective of 117.72,
+/// on 4 in 14 to 113.20, and 4 leaves a humanoid's landing one more free point).
+pub const FLIGHT_FEWEST: usize = 4;
 
 /// `problem` with every phase's interval count: the given ones kept, the others chosen.
 pub fn with_intervals(problem: &Problem) -> Result<Problem, ProblemError> {
@@ -53,6 +60,15 @@ pub fn with_intervals(problem: &Problem) -> Result<Problem, ProblemError> {
     for ph in &mut p.phases {
         if ph.intervals.is_none() {
             ph.intervals = Some(ph.floor_count());
+        }
+    }
+    if p.model.base == BaseKind::FreeFlyer {
+        let flight: Vec<bool> = p.phases.iter().map(|ph| ph.contacts.is_empty()).collect();
+        for (j, ph) in p.phases.iter_mut().enumerate() {
+            let near = |i: Option<usize>| i.is_some_and(|i| flight.get(i) == Some(&true));
+            if auto[j] && (flight[j] || near(j.checked_sub(1)) || near(Some(j + 1))) {
+                ph.intervals = ph.intervals.map(|n| n.max(FLIGHT_FEWEST));
+            }
         }
     }
     if !auto.contains(&true) {

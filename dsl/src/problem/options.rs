@@ -182,6 +182,10 @@ pub struct Options {
     /// a line, keyframes) are left as built: projecting them cost 21-58 % more iterations on
     /// `table_lean`, `kick` and the Talos walk (docs/benchmarks.md).
     pub project_start: bool,
+    /// In a flight phase (no contact on a free-flyer), each component of the base wrench D2
+    /// stays within this of zero, in N and N m (default 1: on a 60 kg robot a force of 1 N
+    /// moves the centre of mass by under 1 mm over a 0.3 s flight).
+    pub flight_tolerance: f64,
 }
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
@@ -225,6 +229,7 @@ impl Default for Options {
             refine: REFINE_ROUNDS,
             refine_time: None,
             project_start: true,
+            flight_tolerance: 1.0,
         }
     }
 }

@@ -106,13 +106,8 @@ pub(super) fn phase(
                 .ok_or_else(|| unknown("contact", n, &names))
         })
         .collect::<Result<_, _>>()?;
-    if p.model.base == BaseKind::FreeFlyer {
-        if idx.is_empty() {
-            return Err(invalid(format!(
-                "phase `{}` has no active contact: flight phases are not supported (the base wrench would have to be zero)",
-                ph.name
-            )));
-        }
+    // No contact on a free-flyer is a flight phase (`flight.rs`).
+    if p.model.base == BaseKind::FreeFlyer && !idx.is_empty() {
         let pts: Vec<Vector3<f64>> = idx
             .iter()
             .flat_map(|&c| target_points(&contacts[c]))

@@ -3,6 +3,7 @@
 mod clearance;
 mod constraints;
 mod contacts;
+mod flight;
 
 pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction, PlaneOwner};
 
@@ -235,8 +236,10 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         .iter()
         .map(|ph| contacts::phase(p, &contacts, ph))
         .collect::<Result<_, _>>()?;
+    flight::ends(p, &phase_contacts)?;
     let (stances, stance_of) = contacts::stances(&phase_contacts);
-    let c = constraints::resolve(p)?;
+    let mut c = constraints::resolve(p)?;
+    c.bounds.extend(flight::bounds(p, &phase_contacts));
     initial(&p.initial, p.model.nv())?;
     Ok(Resolved {
         name: p.name.clone(),
@@ -265,6 +268,7 @@ fn options(o: &Options) -> Result<(), ProblemError> {
     rules::ne(o.ne, o.order).map_err(invalid)?;
     finite(|| "contact tolerance".to_string(), o.contact_tolerance)?;
     rules::contact_tolerance(o.contact_tolerance).map_err(invalid)?;
+    rules::flight_tolerance(o.flight_tolerance).map_err(invalid)?;
     if let ContactRows::Knots { band } = o.contact_rows {
         rules::contact_band(band).map_err(invalid)?;
     }

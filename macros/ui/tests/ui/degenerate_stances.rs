@@ -6,5 +6,6 @@ fn main() {
         contact heel: r_sole on ground, points [];
         phase fly: 0.3 s, 2 intervals, contacts [];
         phase tiptoe: 0.3 s, 2 intervals, contacts [toe];
+        phase drop: 0.3 s, 2 intervals, contacts [];
     };
 }

@@ -1,0 +1,358 @@
+//! The second-order sweeps of [`Recording::hessian`](super::Recording::hessian), run on a
+//! compact program built once per call from the recorded nodes.
+//!
+//! Most of a tape is accumulation chains: `acc += a * b` over the terms of a jet product or
+//! a matrix row records one node per term, each passing the previous one through as its
+//! accumulator (measured on `table_lean`'s intervals: 47 % of the nodes are such links, 63 %
+//! are products). A link used only by the next one needs no tangent and no adjoint tangent
+//! of its own: the chain's tangent is carried in registers and its adjoint tangent is the
+//! same for every link (the accumulator's derivative is 1). So the program stores one
+//! *chain* per visible node, with its terms in order, and tangent storage only for visible
+//! nodes. The sweeps are memory-bound (about 13 MB of tape and tangents per interval for a
+//! 36-dof humanoid, more than the cache holds); halving what they touch is what pays.
+//!
+//! The arithmetic is the one of the node-by-node sweeps, operation for operation, so the
+//! values do not depend on how the tape was grouped.
+
+use super::{Node, Recording, TVar, LANES, NONE};
+
+/// One term `phi(a, b)` of a chain, with `phi`'s first derivatives and where its second
+/// derivatives are (`curv`: 0 none, 1 `a b`, 2 `-a b`, `3 + i` the table's entry `i`).
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    a: u32,
+    b: u32,
+    curv: u32,
+    da: f64,
+    db: f64,
+}
+
+/// A visible node: `acc + sum of terms[start..end]`, its slot and its adjoint.
+#[derive(Clone, Copy, Debug)]
+struct Chain {
+    out: u32,
+    acc: u32,
+    start: u32,
+    end: u32,
+    adj: f64,
+}
+
+/// How a slot's dependence on the input blocks is stored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Deps {
+    /// Bit `b`: depends on an input of block `b` (at most 64 blocks).
+    Mask,
+    /// `lo | hi << 32`: the lowest and highest block (beyond 64 blocks).
+    Range,
+}
+
+/// The needed part of a recording as chains over slots (inputs first, then one slot per
+/// visible node).
+pub(super) struct Program {
+    inputs: usize,
+    slots: usize,
+    chains: Vec<Chain>,
+    terms: Vec<Term>,
+    /// Second derivatives `[phi_aa, phi_ab, phi_bb]` of the terms that are neither linear
+    /// nor a plain product.
+    table: Vec<[f64; 3]>,
+    kind: Deps,
+    deps: Vec<u64>,
+}
+
+impl Program {
+    /// The program of the nodes that some output with a non-zero weight depends on; `adj`
+    /// holds every node's first-order adjoint.
+    // Why long: one pass that finds the needed nodes, one that counts their uses, one that
+    // groups them into chains and numbers the slots; each needs the one before.
+    pub(super) fn new(rec: &Recording, outputs: &[(TVar, f64)], adj: &[f64]) -> Program {
+        let (n, len) = (rec.inputs, rec.nodes.len());
+        let mut uses = vec![0u32; len];
+        for (y, w) in outputs {
+            if y.i != NONE && *w != 0.0 {
+                uses[y.i as usize] += 1;
+            }
+        }
+        // Uses by needed nodes only: a node is needed when something needed uses it.
+        for k in (n..len).rev() {
+            if uses[k] > 0 {
+                let nd = &rec.nodes[k];
+                for o in [nd.a, nd.b, nd.c] {
+                    if o != NONE {
+                        uses[o as usize] += 1;
+                    }
+                }
+            }
+        }
+        let blocks = n.div_ceil(LANES);
+        let kind = if blocks <= 64 {
+            Deps::Mask
+        } else {
+            Deps::Range
+        };
+        let mut slot = vec![NONE; len];
+        let mut deps: Vec<u64> = (0..n)
+            .map(|i| match kind {
+                Deps::Mask => 1 << (i / LANES),
+                Deps::Range => ((i / LANES) as u64) * (1 + (1 << 32)),
+            })
+            .collect();
+        for (k, s) in slot.iter_mut().enumerate().take(n) {
+            *s = k as u32;
+        }
+        let join = |x: u64, y: u64| match kind {
+            Deps::Mask => x | y,
+            Deps::Range => (x & 0xffff_ffff).min(y & 0xffff_ffff) | (x >> 32).max(y >> 32) << 32,
+        };
+        let mut p = Program {
+            inputs: n,
+            slots: n,
+            chains: Vec::new(),
+            terms: Vec::new(),
+            table: Vec::new(),
+            kind,
+            deps: Vec::new(),
+        };
+        let mut dep: Option<u64> = None;
+        let mut acc = NONE;
+        let mut start = 0;
+        for k in n..len {
+            if uses[k] == 0 {
+                continue;
+            }
+            let nd = rec.nodes[k];
+            // A link continues the chain when its accumulator is the chain's last node.
+            let continues = nd.c != NONE && slot[nd.c as usize] == NONE && uses[nd.c as usize] > 0;
+            if !continues {
+                acc = if nd.c == NONE {
+                    NONE
+                } else {
+                    slot[nd.c as usize]
+                };
+                start = p.terms.len() as u32;
+                dep = (acc != NONE).then(|| deps[acc as usize]);
+            }
+            let mut d = dep;
+            let mut term = |o: u32| {
+                if o == NONE {
+                    return NONE;
+                }
+                let s = slot[o as usize];
+                d = Some(d.map_or(deps[s as usize], |x| join(x, deps[s as usize])));
+                s
+            };
+            let (a, b) = (term(nd.a), term(nd.b));
+            dep = d;
+            let curv = p.curvature(&nd);
+            p.terms.push(Term {
+                a,
+                b,
+                curv,
+                da: nd.da,
+                db: nd.db,
+            });
+            // Used once, by the next needed node as its accumulator: an inner link.
+            let next = (k + 1..len).find(|&j| uses[j] > 0);
+            let inner = uses[k] == 1 && next.is_some_and(|j| rec.nodes[j].c == k as u32);
+            if !inner {
+                slot[k] = p.slots as u32;
+                p.slots += 1;
+                deps.push(dep.expect("a needed node depends on an input"));
+                p.chains.push(Chain {
+                    out: slot[k],
+                    acc,
+                    start,
+                    end: p.terms.len() as u32,
+                    adj: adj[k],
+                });
+            }
+        }
+        p.deps = deps;
+        p
+    }
+
+    fn curvature(&mut self, nd: &Node) -> u32 {
+        match [nd.daa, nd.dab, nd.dbb] {
+            [0.0, 0.0, 0.0] => 0,
+            [0.0, 1.0, 0.0] => 1,
+            [0.0, -1.0, 0.0] => 2,
+            h => {
+                self.table.push(h);
+                2 + self.table.len() as u32
+            }
+        }
+    }
+
+    fn second(&self, curv: u32) -> [f64; 3] {
+        match curv {
+            0 => [0.0; 3],
+            1 => [0.0, 1.0, 0.0],
+            2 => [0.0, -1.0, 0.0],
+            i => self.table[i as usize - 3],
+        }
+    }
+
+    /// Whether slot `s` depends on block `b`, and whether on any block from `b` on.
+    #[inline]
+    fn live(&self, s: u32, b: usize) -> (bool, bool) {
+        let d = self.deps[s as usize];
+        match self.kind {
+            Deps::Mask => (d >> b & 1 == 1, d >> b != 0),
+            Deps::Range => {
+                let (lo, hi) = ((d & 0xffff_ffff) as usize, (d >> 32) as usize);
+                (lo <= b && b <= hi, hi >= b)
+            }
+        }
+    }
+
+    /// Tangent and adjoint-tangent buffers of the right size.
+    pub(super) fn buffers(&self) -> (Vec<[f64; LANES]>, Vec<[f64; LANES]>) {
+        (
+            vec![[0.0; LANES]; self.slots],
+            vec![[0.0; LANES]; self.slots],
+        )
+    }
+
+    /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`, leaving
+    /// `bar` of the inputs (the block's columns of the Hessian) and zero elsewhere.
+    ///
+    /// Tangents are written only for slots that depend on the block (the others are zero
+    /// and never read: an operand outside the block counts as zero). Only rows `j0..` of
+    /// the block's columns are kept (the lower triangle and the diagonal block), so the
+    /// reverse sweep skips chains and terms that depend on inputs before `j0` alone: what
+    /// they receive flows only to those inputs. Adjoint tangents are taken (and so zeroed)
+    /// as they are read, which leaves `bar` clean for the next block.
+    ///
+    /// On x86-64 with AVX2 (checked at run time) the same code is compiled for 4-wide
+    /// vectors; the lanes are independent, so the values are the same bit for bit.
+    pub(super) fn block(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.block_avx2(j0, tan, bar) };
+        }
+        self.block_generic(j0, tan, bar)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn block_avx2(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+        self.block_generic(j0, tan, bar)
+    }
+
+    // Why long: the Hessian's inner kernel (a forward tangent sweep and a reverse sweep
+    // over one input block); split, its loops would lose the locality it is written for.
+    #[inline(always)]
+    fn block_generic(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+        let n = self.inputs;
+        let b = j0 / LANES;
+        for (i, t) in tan.iter_mut().enumerate().take(n.min(j0 + LANES)).skip(j0) {
+            *t = [0.0; LANES];
+            t[i - j0] = 1.0;
+        }
+        let on = |s: u32| s != NONE && self.live(s, b).0;
+        for ch in &self.chains {
+            let terms = &self.terms[ch.start as usize..ch.end as usize];
+            if !self.live(ch.out, b).0 {
+                continue;
+            }
+            // The carried tangent, `None` while no live term or accumulator has added.
+            let mut carry: Option<[f64; LANES]> = on(ch.acc).then(|| tan[ch.acc as usize]);
+            for tm in terms {
+                let mut t = [0.0; LANES];
+                let mut any = false;
+                if on(tm.a) {
+                    let ta = &tan[tm.a as usize];
+                    for l in 0..LANES {
+                        t[l] = tm.da * ta[l];
+                    }
+                    any = true;
+                }
+                if on(tm.b) {
+                    let tb = &tan[tm.b as usize];
+                    for l in 0..LANES {
+                        t[l] += tm.db * tb[l];
+                    }
+                    any = true;
+                }
+                carry = match carry {
+                    Some(c) => {
+                        for l in 0..LANES {
+                            t[l] += c[l];
+                        }
+                        Some(t)
+                    }
+                    None => any.then_some(t),
+                };
+            }
+            tan[ch.out as usize] = carry.unwrap_or([0.0; LANES]);
+        }
+        for ch in self.chains.iter().rev() {
+            let g = std::mem::replace(&mut bar[ch.out as usize], [0.0; LANES]);
+            if !self.live(ch.out, b).1 {
+                continue;
+            }
+            let s = ch.adj;
+            let quiet = g.iter().all(|v| *v == 0.0);
+            let terms = &self.terms[ch.start as usize..ch.end as usize];
+            for (i, tm) in terms.iter().enumerate().rev() {
+                if i == 0 && ch.acc != NONE && !quiet {
+                    let bc = &mut bar[ch.acc as usize];
+                    for l in 0..LANES {
+                        bc[l] += g[l];
+                    }
+                }
+                let (la, aa) = if tm.a == NONE {
+                    (false, false)
+                } else {
+                    self.live(tm.a, b)
+                };
+                let (lb, ab) = if tm.b == NONE {
+                    (false, false)
+                } else {
+                    self.live(tm.b, b)
+                };
+                if !aa && !ab {
+                    continue;
+                }
+                if !(la || lb) || s == 0.0 || tm.curv == 0 {
+                    if quiet {
+                        continue;
+                    }
+                    let ba = &mut bar[tm.a as usize];
+                    for l in 0..LANES {
+                        ba[l] += tm.da * g[l];
+                    }
+                    if tm.b != NONE {
+                        let bb = &mut bar[tm.b as usize];
+                        for l in 0..LANES {
+                            bb[l] += tm.db * g[l];
+                        }
+                    }
+                    continue;
+                }
+                let [haa, hab, hbb] = self.second(tm.curv);
+                let zero = [0.0; LANES];
+                let ta = if la { tan[tm.a as usize] } else { zero };
+                if tm.b == NONE {
+                    let ba = &mut bar[tm.a as usize];
+                    for l in 0..LANES {
+                        ba[l] += tm.da * g[l] + s * haa * ta[l];
+                    }
+                } else {
+                    let tb = if lb { tan[tm.b as usize] } else { zero };
+                    {
+                        let ba = &mut bar[tm.a as usize];
+                        for l in 0..LANES {
+                            ba[l] += tm.da * g[l] + s * (haa * ta[l] + hab * tb[l]);
+                        }
+                    }
+                    let bb = &mut bar[tm.b as usize];
+                    for l in 0..LANES {
+                        bb[l] += tm.db * g[l] + s * (hab * ta[l] + hbb * tb[l]);
+                    }
+                }
+            }
+        }
+    }
+}
