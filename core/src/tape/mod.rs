@@ -285,6 +285,11 @@ impl Recording {
     /// Gradient and Hessian of `sum_k w_k y_k` for `(y_k, w_k)` in `outputs` with respect to
     /// the inputs. Constant outputs contribute nothing.
     pub fn hessian(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
+        self.second_order(outputs, false)
+    }
+
+    /// [`Recording::hessian`], with the portable sweep kernel where `generic`.
+    fn second_order(&self, outputs: &[(TVar, f64)], generic: bool) -> SecondOrder {
         let (n, len) = (self.inputs, self.nodes.len());
         let mut adj = vec![0.0; len];
         for (y, w) in outputs {
@@ -310,7 +315,7 @@ impl Recording {
         let mut hessian = vec![0.0; n * n];
         let (mut tan, mut bar) = program.buffers();
         for j0 in (0..n).step_by(LANES) {
-            program.block(j0, &mut tan, &mut bar);
+            program.block(j0, &mut tan, &mut bar, generic);
             // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
             for (i, b) in bar.iter_mut().enumerate().take(n).skip(j0) {
                 for (l, v) in b.iter().enumerate() {

@@ -225,12 +225,20 @@ impl Program {
     ///
     /// On x86-64 with AVX2 (checked at run time) the same code is compiled for 4-wide
     /// vectors; the lanes are independent, so the values are the same bit for bit.
-    pub(super) fn block(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+    /// `generic` forces the portable kernel (for the test that compares the two).
+    pub(super) fn block(
+        &self,
+        j0: usize,
+        tan: &mut [[f64; LANES]],
+        bar: &mut [[f64; LANES]],
+        generic: bool,
+    ) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
+        if !generic && std::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2, checked just above.
             return unsafe { self.block_avx2(j0, tan, bar) };
         }
+        let _ = generic;
         self.block_generic(j0, tan, bar)
     }
 

@@ -192,3 +192,19 @@ fn more_than_64_lane_blocks_use_input_ranges() {
     assert!(530usize.div_ceil(LANES) > 64);
     chain_and_partial(530, 300, 0.3);
 }
+
+#[test]
+fn the_vector_kernel_gives_the_portable_kernels_bits() {
+    // 19 inputs through jets: three lane blocks, chains, every kind of term.
+    let x: Vec<f64> = (0..19).map(|i| 0.05 * i as f64 - 0.3).collect();
+    let ((a, b), rec) = record(|| {
+        let v: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
+        (g(&v), f(&v[4..7]))
+    })
+    .unwrap();
+    let outputs = [(a, 0.7), (b, -1.3)];
+    let (fast, portable) = (rec.hessian(&outputs), rec.second_order(&outputs, true));
+    assert_eq!(fast.gradient, portable.gradient);
+    assert_eq!(fast.hessian, portable.hessian);
+    assert!(fast.hessian.iter().any(|h| *h != 0.0));
+}
