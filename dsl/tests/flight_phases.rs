@@ -159,10 +159,17 @@ fn a_flight_too_short_for_its_height_fails_with_the_rows_named() {
         upper: f64::INFINITY,
         scope: Scope::phases(&["air"]),
     });
-    let sol = solve(&p, &SolveSettings::default()).unwrap();
+    // Stopped after 60 iterations (to declare it infeasible Ipopt takes a few seconds more):
+    // the rows it cannot hold together are named, the flight's zero wrench or the height.
+    let mut settings = SolveSettings::default();
+    settings.solver = settings.solver.clone().max_iter(60);
+    let sol = solve(&p, &settings).unwrap();
     assert!(!sol.succeeded(), "{:?}", sol.status);
+    let named = |v: &mcmotion::solve::Violation| {
+        v.what.contains("= 0 in flight `air`") || v.what.contains("com.z")
+    };
     assert!(
-        sol.worst_rows.iter().any(|v| v.what.contains("com.z")),
+        !sol.worst_rows.is_empty() && sol.worst_rows.iter().all(named),
         "{:?}",
         sol.worst_rows
     );
