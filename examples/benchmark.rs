@@ -4,7 +4,9 @@
 //! the time went, and what the verifier found. With `--starts N`, each example again from
 //! N jittered starts (`Start::jittered`, jitter `--jitter X`, default 0.01; the default
 //! path from there, refinement included), with whether each was verified and how far its
-//! objective is from the default start's. Rows are printed as they come and the table is
+//! objective is from the default start's. A second table gives the proof over every t: each
+//! family's verdict, its sampled worst and proved bound (relative to its limit), and the
+//! seconds of the samples and of the proof. Rows are printed as they come and the tables are
 //! rewritten after every example.
 //!
 //! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,
@@ -58,6 +60,34 @@ fn row(name: &str, sol: &Solution) -> String {
     )
 }
 
+/// The proof table's header.
+const PROOF_HEADER: &str = "\n| example | samples / proof (s) | per family: verdict (sampled worst / proved bound) |\n| --- | --- | --- |\n";
+
+/// One row of the proof table.
+fn proof_row(name: &str, sol: &Solution) -> String {
+    let r = &sol.report;
+    let families: Vec<String> = (r.families.iter())
+        .map(|f| {
+            let bound = f
+                .proved
+                .as_ref()
+                .map_or("-".into(), |p| format!("{:.1e}", p.bound));
+            format!(
+                "{} {} ({:.1e} / {bound})",
+                short(&f.family),
+                f.verdict.label(),
+                f.worst
+            )
+        })
+        .collect();
+    format!(
+        "| {name} | {:.2} / {:.2} | {} |\n",
+        r.sampled_seconds,
+        r.proof_seconds,
+        families.join(", ")
+    )
+}
+
 /// A family's name in a table cell: `torque limits` -> `torque`.
 fn short(family: &str) -> &str {
     match family {
@@ -85,17 +115,17 @@ fn main() {
         .unwrap_or(0.01);
     let settings = flags.settings();
     let mut table = String::from(HEADER);
+    let mut proof = String::new();
     let mut robust = String::new();
     print!("{HEADER}");
     let path = common::root().join("out/benchmark.md");
     let _ = std::fs::create_dir_all(common::root().join("out"));
     // Written after every example, so that a stopped run keeps the rows it has.
-    let write = |table: &str, robust: &str| {
-        let text = if robust.is_empty() {
-            table.to_string()
-        } else {
-            format!("{table}{ROBUST_HEADER}{robust}")
-        };
+    let write = |table: &str, proof: &str, robust: &str| {
+        let mut text = format!("{table}{PROOF_HEADER}{proof}");
+        if !robust.is_empty() {
+            text.push_str(&format!("{ROBUST_HEADER}{robust}"));
+        }
         mcmotion::report::atomic::write_atomic(&path, text.as_bytes())
     };
     for (name, p) in all::wanted(&flags) {
@@ -111,11 +141,14 @@ fn main() {
         let r = row(name, &sol);
         print!("{r}");
         table.push_str(&r);
+        let pr = proof_row(name, &sol);
+        print!("{PROOF_HEADER}{pr}");
+        proof.push_str(&pr);
         if let Some(n) = starts {
             print!("{ROBUST_HEADER}");
             robust.push_str(&jittered(name, &p, &sol, n, jitter, &settings));
         }
-        if let Err(e) = write(&table, &robust) {
+        if let Err(e) = write(&table, &proof, &robust) {
             eprintln!("benchmark: {e}");
         }
     }

@@ -8,6 +8,7 @@
 //! - [`jet`]: truncated Taylor series [`Jet`] over any scalar;
 //! - [`bspline`]: clamped uniform cubic B-splines, span polynomials, C2 junctions;
 //! - [`tape`]: [`TVar`], a recording scalar for exact Hessians (forward-over-reverse);
+//! - [`rigorous`]: [`TaylorModel`], rigorous polynomial-plus-interval enclosures over time;
 //! - [`collision`]: balls covering link shapes, boxes, ball-ball distances and
 //!   separating-plane rows for clearance, the exact ball-box distance;
 //! - [`caps`] and [`vocabulary`]: sizes, names and option rules shared with `motion!`;
@@ -23,6 +24,7 @@ pub mod dual;
 pub mod dynamics;
 pub mod jet;
 pub mod model;
+pub mod rigorous;
 pub mod scalar;
 pub mod spatial;
 pub mod tape;
@@ -33,5 +35,6 @@ pub use jet::Jet;
 pub use model::{
     BaseKind, Inertia, Joint, JointKind, Limits, Model, ModelError, Placement, UrdfOptions,
 };
+pub use rigorous::{Iv, TaylorModel};
 pub use scalar::Scalar;
 pub use tape::TVar;

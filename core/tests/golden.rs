@@ -5,7 +5,7 @@
 //! angles and their rates. The test converts each sample with
 //! `mcmotion_core::dynamics::pinocchio` and compares `T^T tau_pin`, `T^T M_pin T`, and so on.
 
-mod support;
+use crate::support;
 
 use mcmotion_core::dynamics::pinocchio::{base_from_pinocchio, base_velocity_map};
 use mcmotion_core::dynamics::{center_of_mass, crba, forward_kinematics, nonlinear_effects, rnea};

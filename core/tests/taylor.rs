@@ -1,7 +1,7 @@
 //! Jet dynamics: RNEA on Taylor series reproduces the reference Taylor coefficients of tau
 //! (`taylor_case.json`, UR5), and RNEA on jets of duals gives their exact gradients.
 
-mod support;
+use crate::support;
 
 use mcmotion_core::dynamics::{forward_kinematics, rnea};
 use mcmotion_core::scalar::{dual_gradient, dual_variable};

@@ -1,6 +1,6 @@
 //! URDF reader against Pinocchio 4.1.0 reference data (see `tests/data/README.md`).
 
-mod support;
+use crate::support;
 
 use mcmotion_core::model::{Frame, JointKind};
 use mcmotion_core::{BaseKind, Model, Placement};

@@ -134,15 +134,27 @@ impl fmt::Display for SolutionTable<'_> {
         }
         write!(
             out,
-            "verifier ({} samples per interval): worst violation per family (<= 0 holds):",
-            sol.report.samples_per_interval
+            "verifier ({} samples per interval, {:.2} s; proof {:.2} s): worst violation per \
+             family relative to its bound (<= 0 holds), at the samples and proved over every t:",
+            sol.report.samples_per_interval, sol.report.sampled_seconds, sol.report.proof_seconds
         )?;
         for f in &sol.report.families {
             let at =
                 f.at.as_ref()
                     .map(|w| format!(" at {} t={:.3}s {}", w.phase, w.t, w.item))
                     .unwrap_or_default();
-            write!(out, "\n  {:24} {:>12.3e}{at}", f.family, f.worst)?;
+            let bound = f
+                .proved
+                .as_ref()
+                .map_or("-".to_string(), |p| format!("{:.3e}", p.bound));
+            write!(
+                out,
+                "\n  {:24} {:>11.3e} {:>11} {:16}{at}",
+                f.family,
+                f.worst,
+                bound,
+                f.verdict.label()
+            )?;
         }
         for c in &sol.report.clearance {
             let at =

@@ -3,7 +3,7 @@
 //! every interval; the same problem with a three-sample grid lets them overshoot between
 //! samples.
 
-mod common;
+use crate::common;
 
 use common::arm;
 use mcmotion::constraints::Family;

@@ -2,7 +2,7 @@
 //! the left foot. The solve is verified densely: the contact forces supply D2, the friction
 //! cones and limits hold, the feet do not drift; the results are written and read back.
 
-mod common;
+use crate::common;
 
 use mcmotion::check::sample;
 use mcmotion::constraints::Family;

@@ -1,7 +1,7 @@
 //! Clearance rows (`avoid`): a grid of samples lets a link through an obstacle between its
 //! samples where Bernstein enclosures do not; the self-collision default pairs; bad input.
 
-mod common;
+use crate::common;
 
 use common::pendulum_under_a_beam;
 use mcmotion::check::verify;

@@ -2,7 +2,7 @@
 //! the solver settings, a program's own flags are read back, and a flag that cannot be read
 //! is an error that names it.
 
-mod common;
+use crate::common;
 
 use mcmotion::cli::{Flags, Intervals};
 use mcmotion::enclosure::Enclosure;

@@ -3,7 +3,7 @@
 //! hold at the lift-off instant itself (exact, no series), and the verifier, which samples
 //! both ends of every interval, finds every friction facet inside at that instant.
 
-mod common;
+use crate::common;
 
 use mcmotion::check::sample;
 use mcmotion::constraints::{friction_cones, Family, AT_END, AT_START};

@@ -4,7 +4,7 @@
 //! deficient. Checked on the two-phase biped (one stance per foot across both phases, a
 //! floating component, rest at both ends).
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::{Family, KnotRow};
 use mcmotion::nlp::Transcription;

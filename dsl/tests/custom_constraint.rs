@@ -2,7 +2,7 @@
 //! resolve time, exact Jacobians, every Taylor order, and a solve in which a bound on the
 //! right knee (an "injured knee", as in the paper's injured-walk study) is verified.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::{Context, Family};
 use mcmotion::core::Scalar;

@@ -2,9 +2,8 @@
 //! test biped's legs have no yaw joint, so both soles' yaw at a knot is the base's yaw and one
 //! stance's yaw rows repeat the other's; HRP-2's legs have one, and nothing is left out.
 
-mod common;
-#[path = "../../examples/all/mod.rs"]
-mod examples;
+use crate::common;
+use crate::examples;
 
 use mcmotion::constraints::{Family, KnotRow};
 use mcmotion::nlp::{dependent_knot_rows, knot_key, Transcription};

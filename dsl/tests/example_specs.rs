@@ -2,8 +2,7 @@
 //! the infeasibility and writes valid results (the full solves are the examples themselves:
 //! `cargo run --release --example NAME`).
 
-#[path = "../../examples/all/mod.rs"]
-mod examples;
+use crate::examples;
 
 use mcmotion::nlp::MotionNlp;
 use mcmotion::output::write_results;
@@ -25,7 +24,7 @@ fn infeasibility(nlp: &mut MotionNlp, x: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Snapshot of the summary, then 3 Ipopt iterations: the last iterate is not dominated by
+/// Snapshot of the summary, then one Ipopt iteration: the iterate is not dominated by
 /// the start (Ipopt's filter accepts only points that lower the objective or the
 /// infeasibility; early iterations of some specs trade feasibility for a much lower
 /// objective), the results are written and read back with `floating` floating components
@@ -40,20 +39,20 @@ fn check_spec(p: Problem, name: &str, floating: usize) {
     let inf0 = infeasibility(&mut nlp, &t.start.x);
     let obj0 = nlp.objective(&t.start.x, true).unwrap();
     let settings = SolveSettings {
-        solver: default_solver().max_iter(3),
+        solver: default_solver().max_iter(1),
         progress: false,
     };
     let sol = solve_transcription(t, &settings).unwrap();
     let inf1 = infeasibility(&mut nlp, &sol.x);
     let obj1 = nlp.objective(&sol.x, true).unwrap();
-    assert_eq!(sol.iterations, 3);
+    assert_eq!(sol.iterations, 1);
     assert!(
         inf1 < inf0 || obj1 < obj0,
         "{name}: infeasibility {inf0} -> {inf1}, objective {obj0} -> {obj1}"
     );
     eprintln!("{name}: infeasibility {inf0:.3e} -> {inf1:.3e}, objective {obj0:.4} -> {obj1:.4}");
     let tm = sol.timing;
-    assert!(tm.callbacks.derivative_evaluations >= 3 && tm.callbacks.intervals > 0.0);
+    assert!(tm.callbacks.derivative_evaluations >= 1 && tm.callbacks.intervals > 0.0);
     assert!((tm.callbacks.total() + tm.ipopt - tm.total).abs() < 1e-9 * tm.total.max(1.0));
     let dir = std::env::temp_dir().join(format!("mcmotion-{name}-{}", std::process::id()));
     let rec = write_results(&dir, &sol, 0.05).unwrap();

@@ -3,7 +3,7 @@
 //! tolerance at every sample, no contact carries a force, and the centre of mass follows
 //! the ballistic arc; a motion that starts in the air is refused with the phase named.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::Family;
 use mcmotion::output::record;

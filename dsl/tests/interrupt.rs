@@ -1,7 +1,7 @@
 //! Ctrl-C and cancels at the level of a motion solve: the last iterate is verified and
 //! recorded as interrupted; a real SIGINT cancels, a second one exits at once.
 
-mod common;
+use crate::common;
 
 use mcmotion::solve::{default_solver, solve, SolveSettings};
 use mcmotion::solver::{sigint_token, CancelToken, IpoptStatus};
@@ -54,7 +54,12 @@ fn sigint_child() {
 #[test]
 fn sigint_twice_cancels_then_exits() {
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "sigint_child", "--ignored", "--nocapture"])
+        .args([
+            "--exact",
+            "interrupt::sigint_child",
+            "--ignored",
+            "--nocapture",
+        ])
         .env("MCMOTION_SIGINT_CHILD", "1")
         .output()
         .unwrap();

@@ -4,9 +4,8 @@
 //! away from its start: the points left without rows equal rows that are kept, and every
 //! kept velocity row is the spline's velocity control point.
 
-mod common;
-#[path = "../../examples/all/mod.rs"]
-mod examples;
+use crate::common;
+use crate::examples;
 
 use mcmotion::constraints::{limit_rows, Family};
 use mcmotion::core::bspline::ClampedCubic;

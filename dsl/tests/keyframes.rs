@@ -2,8 +2,7 @@
 //! frame targets there, with the centre of mass over the shared support, and a start point
 //! of the motion problem much closer to feasible than one posture held throughout.
 
-#[path = "../../examples/all/mod.rs"]
-mod examples;
+use crate::examples;
 
 use mcmotion::constraints::{Family, KnotRow, RowInfo};
 use mcmotion::interval::quantities::contact_pose_of;

@@ -1,7 +1,7 @@
 //! Every constraint family's Jacobian and the cost gradient equal central finite differences
 //! at perturbed points, and Ipopt's own derivative checker agrees.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;

@@ -1,7 +1,7 @@
 //! Interval evaluation in parallel gives bitwise the same program values and derivatives as
 //! on one thread.
 
-mod common;
+use crate::common;
 
 use mcmotion::nlp::Transcription;
 

@@ -3,7 +3,7 @@
 //! construction (lower triangle); thread-count independence; Ipopt's second-order derivative
 //! checker.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::{Context, Family};
 use mcmotion::core::Scalar;
@@ -216,7 +216,8 @@ fn clearance_rows_match_differences_of_the_gradient() {
 
 #[test]
 fn the_arm_with_a_free_duration_matches_differences_of_the_gradient() {
-    let p = common::arm(Enclosure::Bernstein);
+    // Two intervals: the finite differences take one gradient per variable and step.
+    let p = common::arm_with(Enclosure::Bernstein, 2);
     assert_all("arm", &per_family(&p), &[Family::Torque, Family::Discrete]);
 }
 
@@ -256,7 +257,8 @@ fn limited_memory_transcriptions_have_no_hessian() {
 /// separately, and on the biped (one interval per phase) it took 155 of the suite's seconds.
 #[test]
 fn ipopt_second_order_derivative_checker_passes_on_the_arm() {
-    let p = common::arm(Enclosure::Bernstein);
+    // Two intervals: the finite differences take one gradient per variable and step.
+    let p = common::arm_with(Enclosure::Bernstein, 2);
     let mut nlp = MotionNlp::new(Transcription::new(p.resolve().unwrap()).unwrap());
     // Tolerance 1e-3 rather than Ipopt's 1e-4: the checker's one-sided differences of the
     // Jacobian were off by ~2e-4 on the biped's torque rows (it reported entries (6, 15)

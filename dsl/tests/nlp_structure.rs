@@ -3,9 +3,8 @@
 //! spec, in every enclosure mode: the same rows (origin, bounds, subtracted variable) in the
 //! same order on every interval, and the same control-point rows touching the same variables.
 
-mod common;
-#[path = "../../examples/all/mod.rs"]
-mod examples;
+use crate::common;
+use crate::examples;
 
 use mcmotion::constraints::{limit_rows, Context, Family};
 use mcmotion::core::Scalar;

@@ -1,6 +1,6 @@
 //! Bad input gives a clear error that names the culprit, never a panic.
 
-mod common;
+use crate::common;
 
 use mcmotion::problem::{
     At, Component, ConstraintSpec, Contact, Duration, Phase, Problem, ProblemError, Surface,

@@ -2,7 +2,7 @@
 //! bound broken after Ipopt's success are halved by knot insertion, which keeps the motion
 //! exactly, and the problem is solved again from it.
 
-mod common;
+use crate::common;
 
 use common::{biped_all_families, pendulum_under_a_beam};
 use mcmotion::enclosure::Enclosure;

@@ -1,7 +1,7 @@
 //! The four SVG plots of a (short, bounded) two-phase biped solve: written, SVG, titled, and
 //! the torque plot has one curve per joint.
 
-mod common;
+use crate::common;
 
 use mcmotion::output::fz_bounds;
 use mcmotion::output::{record, MotionRecord};

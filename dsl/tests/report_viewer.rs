@@ -10,7 +10,7 @@
 //! in `CHROMIUM`): when it is missing the test fails under `CI=true` and is skipped (with a
 //! notice) otherwise. `MCMOTION_REPORT_DIR` keeps the page and screenshot there.
 
-mod common;
+use crate::common;
 
 use mcmotion::output::{record, MotionRecord};
 use mcmotion::problem::{Duration, Phase};

@@ -2,7 +2,7 @@
 //! checked before the solve, written whole and swapped in, no temporary left behind, and
 //! stale temporaries of dead processes swept.
 
-mod common;
+use crate::common;
 
 use mcmotion::output::{sweep_stale, write_atomic, OutputDir, ResultsOptions};
 use mcmotion::problem::ProblemError;

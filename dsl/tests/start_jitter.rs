@@ -1,7 +1,7 @@
 //! Jittered starts (`Start::jittered`, used by `examples/robustness.rs`): only owned control
 //! points move, by at most the scale, within their bounds, the same on every call.
 
-mod common;
+use crate::common;
 
 use common::biped_all_families;
 use mcmotion::nlp::Transcription;

@@ -2,7 +2,7 @@
 //! the stance contacts and the discrete constraints comes to Ipopt holding them, changed
 //! only in its control points and floating components, and only by what the repair needs.
 
-mod common;
+use crate::common;
 
 use common::biped_all_families;
 use mcmotion::constraints::{Family, KnotRow, RowInfo};

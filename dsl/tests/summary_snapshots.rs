@@ -1,7 +1,7 @@
 //! Snapshots of what each test specification generates (`mcmotion::summary`): a change to a
 //! spec's variables, rows, enclosures or cost shows up as a snapshot diff.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::Context;
 use mcmotion::core::Scalar;

@@ -2,7 +2,7 @@
 //! rules through an explicit search path, STL, OBJ and Collada read, scale and budget
 //! applied, a missing mesh reported and its body drawn as a rod.
 
-mod common;
+use crate::common;
 
 use mcmotion::report::mesh::{budget_per_mesh, MESH_TRIANGLES};
 use mcmotion::report::viewer::{viewer_page, visual_meshes};

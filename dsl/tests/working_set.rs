@@ -2,7 +2,7 @@
 //! left-out row is checked exactly at the returned point, and the result satisfies every row
 //! of the full problem, like the plain solve.
 
-mod common;
+use crate::common;
 
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;

@@ -1,9 +1,10 @@
 //! The dense verifier: a check at many instants of every interval, not only where the
-//! optimiser looked (a check at samples, not a proof over every t). Every interval is resampled (default 200 points)
-//! with plain f64 B-spline evaluation and f64 dynamics (no Taylor series), every constraint is
-//! recomputed, and the worst violation of each family is reported with where it happens.
+//! optimiser looked. Every interval is resampled (default 200 points) with plain f64 B-spline
+//! evaluation and f64 dynamics (no Taylor series), every constraint is recomputed, and the
+//! worst violation of each family is reported with where it happens. The proof over every t
+//! ([`super::proved`]) then gives each family its verdict.
 
-use crate::constraints::{continuous, BoxMeasure, Continuous, Family};
+use crate::constraints::{continuous, BoxMeasure, Continuous, ContinuousSpec, Family};
 use crate::interval::quantities::{quantities, Quantities};
 use crate::nlp::Transcription;
 use crate::problem::{Component, DiscreteKind, Resolved};
@@ -43,6 +44,10 @@ pub struct FamilyReport {
     pub at: Option<Where>,
     /// Number of checked values.
     pub checked: usize,
+    /// The proved bound over every t (`None`: the family has no enclosure).
+    pub proved: Option<super::ProvedBound>,
+    /// Proved, holds at samples, or violated.
+    pub verdict: super::Verdict,
 }
 
 /// How far a contact's points moved from their targets.
@@ -83,6 +88,10 @@ pub struct ClearanceReport {
 pub struct VerifierReport {
     /// Samples per interval.
     pub samples_per_interval: usize,
+    /// Time the samples took (s, wall clock).
+    pub sampled_seconds: f64,
+    /// Time the proof took (s, wall clock, parallel over intervals).
+    pub proof_seconds: f64,
     /// Per family.
     pub families: Vec<FamilyReport>,
     /// Per contact and phase.
@@ -192,6 +201,8 @@ impl Acc {
                     worst_abs: f64::NEG_INFINITY,
                     at: None,
                     checked: 0,
+                    proved: None,
+                    verdict: super::Verdict::HoldsAtSamples,
                 });
                 self.fams.len() - 1
             }
@@ -263,6 +274,7 @@ pub fn verify_trajectory(
     traj: &Trajectory,
     samples: usize,
 ) -> VerifierReport {
+    let clock = std::time::Instant::now();
     let r = &t.resolved;
     let names = r.model.dof_names();
     let base = r.model.base.ndof();
@@ -331,8 +343,10 @@ pub fn verify_trajectory(
         }
     }
     discrete_at(&mut acc, t, traj);
-    VerifierReport {
+    let mut report = VerifierReport {
         samples_per_interval: samples,
+        sampled_seconds: clock.elapsed().as_secs_f64(),
+        proof_seconds: 0.0,
         families: acc.fams,
         drift,
         balance_residual: balance,
@@ -341,7 +355,11 @@ pub fn verify_trajectory(
         working_set: None,
         first_working_set: None,
         violations: acc.violations,
-    }
+    };
+    let clock = std::time::Instant::now();
+    super::proved::prove(t, x, traj, &mut report);
+    report.proof_seconds = clock.elapsed().as_secs_f64();
+    report
 }
 
 /// Each clearance pair's smallest row at `x` (left `None` if `x` does not evaluate).
@@ -397,34 +415,24 @@ fn continuous_at(
 ) {
     // Against boxes the exact distance, not the planes: the proof is about the geometry.
     for Continuous { spec: c, value } in continuous(r, j, qty, BoxMeasure::Exact) {
-        let (label, scale) = match c.family {
-            Family::Torque => (names[c.item].clone(), 1.0),
+        let label = item_label(r, j, &c, names);
+        let scale = match c.family {
             Family::FrictionCone => {
                 // Relative to the normal force's own cone radius where it exceeds the point's
                 // weight share (`record` divides by at least 1; cone rows are scaled by
                 // F_ref^2, pyramid rows by F_ref).
                 let (point, facet) = crate::constraints::friction_point(r, c.item);
                 let fz = qty.forces[point].0[2];
-                let slot = qty
-                    .slot_points
-                    .iter()
-                    .position(|rg| rg.contains(&point))
-                    .unwrap_or(0);
+                let slot = slot_of(qty, point);
                 let mu = r.contacts[r.phase_contacts[j][slot]].mu;
                 let radius = mu * fz / crate::constraints::reference_force(r, j);
-                let name = &r.contacts[r.phase_contacts[j][slot]].name;
-                let p = point - qty.slot_points[slot].start;
-                match facet {
-                    None => (format!("{name} point {p}"), radius.powi(2)),
-                    Some(f) => (
-                        format!("{name} point {p} {}", crate::constraints::facet_name(f)),
-                        radius,
-                    ),
+                if facet.is_none() {
+                    radius.powi(2)
+                } else {
+                    radius
                 }
             }
-            Family::Custom => (r.customs[c.item].label.clone(), 1.0),
-            Family::Clearance => (r.clearance.label(c.item), 1.0),
-            _ => (r.bounds[c.item].label.clone(), 1.0),
+            _ => 1.0,
         };
         // A NaN (a custom constraint asking for an unknown name) is a violation.
         let v = if value.is_nan() { f64::INFINITY } else { value };
@@ -443,6 +451,43 @@ fn continuous_at(
         if rel > 0.0 {
             acc.violated(c.family, rel, at(String::new()));
         }
+    }
+}
+
+/// The slot (active contact) of point `point` of a phase.
+fn slot_of<T>(qty: &Quantities<T>, point: usize) -> usize {
+    (qty.slot_points.iter())
+        .position(|rg| rg.contains(&point))
+        .unwrap_or(0)
+}
+
+/// The name reports give item `c` of phase `j`: a dof, a contact point (and facet), a bound.
+pub fn item_label(r: &Resolved, j: usize, c: &ContinuousSpec, names: &[String]) -> String {
+    match c.family {
+        Family::Torque => names[c.item].clone(),
+        Family::FrictionCone => {
+            let (point, facet) = crate::constraints::friction_point(r, c.item);
+            let mut start = 0;
+            for &contact in &r.phase_contacts[j] {
+                let rc = &r.contacts[contact];
+                if point < start + rc.points.len() {
+                    let p = point - start;
+                    return match facet {
+                        None => format!("{} point {p}", rc.name),
+                        Some(f) => format!(
+                            "{} point {p} {}",
+                            rc.name,
+                            crate::constraints::facet_name(f)
+                        ),
+                    };
+                }
+                start += rc.points.len();
+            }
+            format!("point {point}")
+        }
+        Family::Custom => r.customs[c.item].label.clone(),
+        Family::Clearance => r.clearance.label(c.item),
+        _ => r.bounds[c.item].label.clone(),
     }
 }
 

@@ -138,13 +138,15 @@ macro_rules! scalar_kinds {
 
 jet_orders!(K3 = 3, K4 = 4, K5 = 5, K6 = 6, K7 = 7, K8 = 8);
 
-// Every scalar the library evaluates constraints on: the verifier's `f64`, and `Jet<S, K>`
-// for each `S` the interval is evaluated on (nlp/eval.rs: plain values and dual gradients;
-// nlp/hessian.rs: the recording scalar of second derivatives).
+// Every scalar the library evaluates constraints on: the verifier's `f64`, the proof's Taylor
+// models (check/proved.rs), and `Jet<S, K>` for each `S` the interval is evaluated on
+// (nlp/eval.rs: plain values and dual gradients; nlp/hessian.rs: the recording scalar of
+// second derivatives).
 // Adding a scalar is one line here.
 scalar_kinds! {
     plain {
         F64: f64,
+        Proved: mcmotion_core::rigorous::ProofModel,
     }
     jets {
         JetF64: f64,

@@ -163,6 +163,11 @@ pub const ALL_FAMILIES: [mcmotion::constraints::Family; 8] = {
 /// The UR5 moving point to point, rest to rest, with a free duration; velocity limits off so
 /// the torques are the binding limit.
 pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
+    arm_with(mode, 5)
+}
+
+/// [`arm`] on `intervals` intervals.
+pub fn arm_with(mode: mcmotion::enclosure::Enclosure, intervals: usize) -> Problem {
     let model =
         Model::from_urdf_file(data().join("robots/ur5_robot.urdf"), BaseKind::Fixed).unwrap();
     let mut p = Problem::new(model);
@@ -182,7 +187,7 @@ pub fn arm(mode: mcmotion::enclosure::Enclosure) -> Problem {
     ];
     p.named("ur5_point_to_point")
         .with_options(o)
-        .phase(Phase::new("move", Duration::free(0.2, 3.0), 5, &[]));
+        .phase(Phase::new("move", Duration::free(0.2, 3.0), intervals, &[]));
     rest_to_rest(&mut p, "move", &names, &start, &end);
     p
 }
@@ -321,6 +326,8 @@ pub fn synthetic_record(
         refinements: Vec::new(),
         verifier: mcmotion::check::VerifierReport {
             samples_per_interval: 0,
+            sampled_seconds: 0.0,
+            proof_seconds: 0.0,
             families: Vec::new(),
             drift: Vec::new(),
             balance_residual: 0.0,
