@@ -58,7 +58,11 @@ fn a_solved_spec_gets_its_table_and_its_whole_folder() {
         "ipopt: {:?} after {} iterations",
         sol.status, sol.iterations
     )));
-    assert!(lines[3].starts_with("time: interval jets "), "{}", lines[3]);
+    // Another test's solve in this process may have held the solve lock: the table says so.
+    let waited = lines[3].starts_with("waited ");
+    assert_eq!(waited, sol.timing.lock_wait > 0.05, "{}", lines[3]);
+    let time = lines[3 + usize::from(waited)];
+    assert!(time.starts_with("time: interval jets "), "{time}");
     assert_eq!(
         lines.iter().filter(|l| l.starts_with("phase ")).count(),
         sol.trajectory.phases.len()
