@@ -383,7 +383,9 @@ fn a_solve_that_waits_for_the_lock_reports_the_wait_apart() {
         b.elapsed,
         b.lock_wait
     );
-    assert!(a.lock_wait < Duration::from_millis(100));
+    // A's pause is A's own solve time (A may have waited too: the other tests of this binary
+    // solve in the same process).
+    assert!(a.elapsed >= Duration::from_millis(300), "{:?}", a.elapsed);
 }
 
 /// Hs071 from a given point, with optional starting multipliers.
