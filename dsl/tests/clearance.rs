@@ -4,7 +4,7 @@
 use crate::common;
 
 use common::pendulum_under_a_beam;
-use mcmotion::check::verify;
+use mcmotion::check::{verify, Verdict};
 use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
@@ -191,6 +191,13 @@ fn a_bernstein_solve_clears_the_beam_and_a_grid_solve_goes_through_it() {
             s.trajectory.duration()
         );
         out.push((mode, d, s.trajectory.duration(), s.report.worst(), top));
+        // The proof bounds the separating-plane rows, which are at most the distance.
+        let verdict = s.report.family(Family::Clearance).unwrap().verdict;
+        match mode {
+            Enclosure::Bernstein => assert_eq!(verdict, Verdict::Proved, "{mode:?}"),
+            Enclosure::Grid(1) => assert_eq!(verdict, Verdict::Violated, "{mode:?}"),
+            _ => {}
+        }
         if mode == Enclosure::Bernstein {
             // The rows hold, and bound the sampled distance from below: the plane is exact
             // facing the beam, so what is left between them is the enclosure's (a few mm).

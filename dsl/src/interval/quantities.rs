@@ -1,6 +1,7 @@
 //! Everything a constraint or the cost needs at one configuration, generic over the scalar:
 //! on `Jet<Dual, K>` it gives Taylor series with exact gradients (the optimiser), on `f64` the
-//! plain values at one instant (the dense verifier).
+//! plain values at one instant (the dense verifier), on Taylor models enclosures over a
+//! window of an interval (the proof).
 
 use super::contact_forces::{distribute, world_force, ContactPoint};
 use crate::problem::{Resolved, ResolvedQuantity};
