@@ -413,7 +413,7 @@ fn continuous_at(
     names: &[String],
     at: &dyn Fn(String) -> Where,
 ) {
-    // Against boxes the exact distance, not the planes: the proof is about the geometry.
+    // Against boxes the exact distance, not the planes: the samples check the geometry itself.
     for Continuous { spec: c, value } in continuous(r, j, qty, BoxMeasure::Exact) {
         let label = item_label(r, j, &c, names);
         let scale = match c.family {

@@ -18,8 +18,8 @@
 //! one generic kernel: `c_p = sum_i W[p][i] (a_i w^i)` with an `f64` weight matrix `W`.
 //!
 //! The polynomial is a truncated Taylor series; the constraint layer adds a smooth margin for
-//! the omitted tail (`constraints::margin`). That is an estimate only: the dense verifier on
-//! the true trajectory is the proof of feasibility.
+//! the omitted tail (`constraints::margin`). That is an estimate only: the verifier checks the
+//! true trajectory at samples, and its proof (`check/proved.rs`) bounds it over every t.
 
 mod bernstein;
 mod extrema;
