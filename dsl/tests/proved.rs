@@ -90,6 +90,13 @@ fn the_torque_limited_arm_is_proved_tightly_and_a_peak_between_samples_is_not() 
     );
     let all = verify_trajectory(&t, &sol.x, &sol.trajectory, 200);
     assert_eq!(verdict(&all, Family::Torque), Verdict::Violated);
+    // As `motion.json` has them.
+    let json = serde_json::to_string(&few).unwrap();
+    assert!(
+        json.contains(r#""verdict":"holds_at_samples""#),
+        "{json:.300}"
+    );
+    assert!(json.contains(r#""verdict":"proved""#), "{json:.300}");
 }
 
 /// Every continuous constraint's model on every quarter of every interval of a solved biped
