@@ -6,6 +6,7 @@
 
 use super::ClampedCubic;
 use crate::Scalar;
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `B[i][j]`: coefficient of `x^i` (normalised local time) multiplying control point `j` of
 /// the span's 4 active ones, so that `q = sum_i sum_j B[i][j] x^i P_{k+j}`.
@@ -66,52 +67,64 @@ impl ClampedCubic {
 
     /// Cox-de Boor recursion on polynomials in `u` over the normalised knots, for span `k`.
     pub fn derive_span_matrix(&self, k: usize) -> SpanMatrix {
+        self.derive_span_matrix_in(k, |v| v)
+    }
+
+    /// [`Self::derive_span_matrix`] in any number type `T` that `lift` maps the (whole)
+    /// knots into, e.g. intervals that enclose the exact rationals the f64 matrix rounds.
+    pub fn derive_span_matrix_in<T>(&self, k: usize, lift: impl Fn(f64) -> T) -> [[T; 4]; 4]
+    where
+        T: Copy
+            + Add<Output = T>
+            + Sub<Output = T>
+            + Mul<Output = T>
+            + Div<Output = T>
+            + Neg<Output = T>,
+    {
         assert!(
             k < self.n_spans,
             "span {k} out of range 0..{}",
             self.n_spans
         );
         let tau = |i: usize| self.unit_knot(i);
+        let (zero, one) = (lift(0.0), lift(1.0));
         // Normalised time x = x0 + u.
-        let x0 = k as f64;
+        let x0 = lift(k as f64);
         // nb[j]: N_{k+j, p} as coefficients in u; nb[4] (N_{k+4, p}) stays zero on span k.
-        let mut nb = [[0.0; 4]; 5];
-        nb[3][0] = 1.0; // N_{k+3, 0} is the indicator of span k
+        let mut nb = [[zero; 4]; 5];
+        nb[3][0] = one; // N_{k+3, 0} is the indicator of span k
         for p in 1..=3 {
-            let mut next = [[0.0; 4]; 5];
+            let mut next = [[zero; 4]; 5];
             for j in 3 - p..=3 {
                 let i = k + j;
-                let d1 = tau(i + p) - tau(i);
-                if d1 > 0.0 {
-                    add_linear_times(&mut next[j], (x0 - tau(i)) / d1, 1.0 / d1, &nb[j]);
+                // Knots are whole numbers: their gaps are exact in f64.
+                if tau(i + p) > tau(i) {
+                    let d1 = lift(tau(i + p)) - lift(tau(i));
+                    let a = (x0 - lift(tau(i))) / d1;
+                    add_linear_times(&mut next[j], a, one / d1, &nb[j]);
                 }
-                let d2 = tau(i + p + 1) - tau(i + 1);
-                if d2 > 0.0 {
-                    let a = (tau(i + p + 1) - x0) / d2;
-                    add_linear_times(&mut next[j], a, -1.0 / d2, &nb[j + 1]);
+                if tau(i + p + 1) > tau(i + 1) {
+                    let d2 = lift(tau(i + p + 1)) - lift(tau(i + 1));
+                    let a = (lift(tau(i + p + 1)) - x0) / d2;
+                    add_linear_times(&mut next[j], a, -(one / d2), &nb[j + 1]);
                 }
             }
             nb = next;
         }
-        let mut b = [[0.0; 4]; 4];
-        for (i, row) in b.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate() {
-                *v = nb[j][i];
-            }
-        }
-        b
+        std::array::from_fn(|i| std::array::from_fn(|j| nb[j][i]))
     }
 }
 
 /// `acc += (a + b u) * poly` for polynomials of degree <= 3 (the top term of `poly` is zero
 /// whenever `b` would push it out, since the recursion raises the degree by one per level).
-fn add_linear_times(acc: &mut [f64; 4], a: f64, b: f64, poly: &[f64; 4]) {
+fn add_linear_times<T>(acc: &mut [T; 4], a: T, b: T, poly: &[T; 4])
+where
+    T: Copy + Add<Output = T> + Mul<Output = T>,
+{
     for d in 0..4 {
-        acc[d] += a * poly[d];
+        acc[d] = acc[d] + a * poly[d];
         if d + 1 < 4 {
-            acc[d + 1] += b * poly[d];
-        } else {
-            debug_assert!(b == 0.0 || poly[d] == 0.0);
+            acc[d + 1] = acc[d + 1] + b * poly[d];
         }
     }
 }

@@ -10,13 +10,13 @@
 //! distance branches on the nearest feature) keeps an infinite bound and so, at best, holds
 //! at samples.
 
-use super::sampled::{item_label, VerifierReport, EQUALITY_TOLERANCE};
+use super::sampled::{item_label, limit_items, VerifierReport, EQUALITY_TOLERANCE};
 use crate::constraints::{
-    continuous, continuous_specs, BoxMeasure, Continuous, ContinuousSpec, Family,
+    bound_scale, continuous, continuous_specs, BoxMeasure, Continuous, ContinuousSpec, Family,
 };
 use crate::interval::quantities::quantities;
 use crate::nlp::Transcription;
-use crate::problem::{DiscreteKind, Obstruction, Resolved};
+use crate::problem::{DiscreteKind, Obstruction};
 use crate::trajectory::{PhaseSpline, Trajectory};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::rigorous::{Iv, ProofModel};
@@ -185,24 +185,18 @@ fn interval_items(
     let names = r.model.dof_names();
     let specs = continuous_specs(r, j);
     let limits = limit_items(r);
-    let scale = |lo: f64, hi: f64| {
-        [lo, hi]
-            .into_iter()
-            .filter(|v| v.is_finite())
-            .fold(1.0, |m: f64, v| m.max(v.abs()))
-    };
     let mut items: Vec<Item> = (limits.iter())
         .map(|&(family, dof, lo, hi)| Item {
             family,
             label: names[dof].clone(),
             excess: f64::INFINITY,
-            scale: scale(lo, hi),
+            scale: bound_scale(lo, hi),
         })
         .chain(specs.iter().map(|c| Item {
             family: c.family,
             label: item_label(r, j, c, &names),
             excess: f64::INFINITY,
-            scale: scale(c.lower, c.upper),
+            scale: bound_scale(c.lower, c.upper),
         }))
         .collect();
     let tight = (items.iter())
@@ -228,22 +222,6 @@ fn interval_items(
         it.excess = e.0;
     }
     items
-}
-
-/// The URDF limits the verifier checks: family, dof, lower and upper.
-fn limit_items(r: &Resolved) -> Vec<(Family, usize, f64, f64)> {
-    let base = r.model.base.ndof();
-    let mut out = Vec::new();
-    for (d, joint) in r.model.joints.iter().enumerate() {
-        let l = joint.limits;
-        if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
-            out.push((Family::PositionLimit, base + d, lo, hi));
-        }
-        if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
-            out.push((Family::VelocityLimit, base + d, -v, v));
-        }
-    }
-    out
 }
 
 /// The proved excess of every item on the window `w` of the interval and how loose it may be,
@@ -393,7 +371,9 @@ fn excess(m: &Tm, lo: f64, hi: f64) -> (f64, f64) {
 /// q, q', q'' of every dof on the window `w` of span `k`, as models in `tau in [0, 1]`
 /// (`u = w.0 + (w.1 - w.0) tau`, `u` the span's normalised time).
 fn span_models(ph: &PhaseSpline, k: usize, w: (f64, f64)) -> (Vec<Tm>, Vec<Tm>, Vec<Tm>) {
-    let b = span_matrix_iv(ph, k);
+    // The span matrix in interval arithmetic: the f64 matrices round `1/6` and the end spans'
+    // quotients, the enclosure holds the exact rationals.
+    let b = ph.spline.derive_span_matrix_in(k, Iv::point);
     let u = Tm::from_iv_coeffs(&[Iv::point(w.0), Iv::point(w.1) - Iv::point(w.0)]);
     // 1/h = n / T, enclosed.
     let inv_h = Iv::point(ph.spline.n_spans() as f64) / Iv::point(ph.duration);
@@ -418,46 +398,6 @@ fn span_models(ph: &PhaseSpline, k: usize, w: (f64, f64)) -> (Vec<Tm>, Vec<Tm>, 
         qdd.push(horner(&d2).scale_iv(inv_h * inv_h));
     }
     (q, qd, qdd)
-}
-
-/// The span matrix of span `k` (coefficient of `u^i` times control point `k + j`) by the
-/// Cox-de Boor recursion in interval arithmetic: the f64 matrices round `1/6` and the end
-/// spans' quotients, the enclosure holds the exact rationals.
-fn span_matrix_iv(ph: &PhaseSpline, k: usize) -> [[Iv; 4]; 4] {
-    let s = &ph.spline;
-    let tau = |i: usize| Iv::point(s.unit_knot(i));
-    let x0 = Iv::point(k as f64);
-    let mut nb = [[Iv::ZERO; 4]; 5];
-    nb[3][0] = Iv::point(1.0);
-    for p in 1..=3 {
-        let mut next = [[Iv::ZERO; 4]; 5];
-        for jj in 3 - p..=3 {
-            let i = k + jj;
-            // Knot gaps are whole numbers: a zero gap encloses 0, a positive one is >= 1.
-            let d1 = tau(i + p) - tau(i);
-            if d1.lo > 0.0 {
-                let (a, b) = ((x0 - tau(i)) / d1, Iv::point(1.0) / d1);
-                add_linear_times(&mut next[jj], a, b, &nb[jj]);
-            }
-            let d2 = tau(i + p + 1) - tau(i + 1);
-            if d2.lo > 0.0 {
-                let (a, b) = ((tau(i + p + 1) - x0) / d2, -(Iv::point(1.0) / d2));
-                add_linear_times(&mut next[jj], a, b, &nb[jj + 1]);
-            }
-        }
-        nb = next;
-    }
-    std::array::from_fn(|i| std::array::from_fn(|jj| nb[jj][i]))
-}
-
-/// `acc += (a + b u) * poly` on cubics (the recursion never pushes a term past `u^3`).
-fn add_linear_times(acc: &mut [Iv; 4], a: Iv, b: Iv, poly: &[Iv; 4]) {
-    for d in 0..4 {
-        acc[d] = acc[d] + a * poly[d];
-        if d + 1 < 4 {
-            acc[d + 1] = acc[d + 1] + b * poly[d];
-        }
-    }
 }
 
 /// The separating planes of interval `k` of phase `j` as constants, scaled down where needed

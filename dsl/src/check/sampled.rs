@@ -387,21 +387,31 @@ fn joint_limits_at(
     st: &State,
     at: &dyn Fn(String) -> Where,
 ) {
+    for (family, dof, lo, hi) in limit_items(r) {
+        let v = if family == Family::PositionLimit {
+            st.q[dof]
+        } else {
+            st.qd[dof]
+        };
+        acc.record(family, v, lo, hi, 1.0, || at(names[dof].clone()));
+    }
+}
+
+/// The URDF limits the verifier checks (the samples and the proof): family, dof, lower and
+/// upper.
+pub(super) fn limit_items(r: &Resolved) -> Vec<(Family, usize, f64, f64)> {
     let base = r.model.base.ndof();
+    let mut out = Vec::new();
     for (d, joint) in r.model.joints.iter().enumerate() {
-        let dof = base + d;
         let l = joint.limits;
         if let (true, Some((lo, hi))) = (r.options.position_limits, l.position()) {
-            acc.record(Family::PositionLimit, st.q[dof], lo, hi, 1.0, || {
-                at(names[dof].clone())
-            });
+            out.push((Family::PositionLimit, base + d, lo, hi));
         }
         if let (true, Some(v)) = (r.options.velocity_limits, l.velocity_limit()) {
-            acc.record(Family::VelocityLimit, st.qd[dof], -v, v, 1.0, || {
-                at(names[dof].clone())
-            });
+            out.push((Family::VelocityLimit, base + d, -v, v));
         }
     }
+    out
 }
 
 /// Every continuous family (torque, friction, bounds, custom) at one sample of phase `j`.
