@@ -6,8 +6,9 @@
 //! path from there, refinement included), with whether each was verified and how far its
 //! objective is from the default start's. A second table gives the proof over every t: each
 //! family's verdict, its sampled worst and proved bound (relative to its limit), and the
-//! seconds of the samples and of the proof. Rows are printed as they come and the tables are
-//! rewritten after every example.
+//! seconds of the samples and of the proof. A third compares the Taylor rows' margins with
+//! the proved tails of their series (`check::tail`). Rows are printed as they come and the
+//! tables are rewritten after every example.
 //!
 //! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,
 //! `--starts 5`). Writes `out/benchmark.md`; solves the examples, so run it alone.
@@ -88,6 +89,30 @@ fn proof_row(name: &str, sol: &Solution) -> String {
     )
 }
 
+/// The margin table's header.
+const TAIL_HEADER: &str = "\n| example | per family: functions, tail above the margin, of them where the rows' room is smaller, largest tail / margin (where) |\n| --- | --- |\n";
+
+/// One row of the margin table: the Taylor rows' margins against the proved tails.
+fn tail_row(name: &str, sol: &Solution) -> String {
+    let tails = mcmotion::check::margin_against_tail(&sol.transcription, &sol.x, &sol.trajectory);
+    let families: Vec<String> = (tails.iter())
+        .map(|f| {
+            let at =
+                f.at.as_ref()
+                    .map_or(String::new(), |(p, k)| format!(" ({p} {k})"));
+            format!(
+                "{} {}, {}, {}, {:.2}{at}",
+                short(&f.family),
+                f.functions,
+                f.above,
+                f.could_hide,
+                f.worst_ratio
+            )
+        })
+        .collect();
+    format!("| {name} | {} |\n", families.join("; "))
+}
+
 /// A family's name in a table cell: `torque limits` -> `torque`.
 fn short(family: &str) -> &str {
     match family {
@@ -116,13 +141,14 @@ fn main() {
     let settings = flags.settings();
     let mut table = String::from(HEADER);
     let mut proof = String::new();
+    let mut tails = String::new();
     let mut robust = String::new();
     print!("{HEADER}");
     let path = common::root().join("out/benchmark.md");
     let _ = std::fs::create_dir_all(common::root().join("out"));
     // Written after every example, so that a stopped run keeps the rows it has.
-    let write = |table: &str, proof: &str, robust: &str| {
-        let mut text = format!("{table}{PROOF_HEADER}{proof}");
+    let write = |table: &str, proof: &str, tails: &str, robust: &str| {
+        let mut text = format!("{table}{PROOF_HEADER}{proof}{TAIL_HEADER}{tails}");
         if !robust.is_empty() {
             text.push_str(&format!("{ROBUST_HEADER}{robust}"));
         }
@@ -144,11 +170,14 @@ fn main() {
         let pr = proof_row(name, &sol);
         print!("{PROOF_HEADER}{pr}");
         proof.push_str(&pr);
+        let tr = tail_row(name, &sol);
+        print!("{TAIL_HEADER}{tr}");
+        tails.push_str(&tr);
         if let Some(n) = starts {
             print!("{ROBUST_HEADER}");
             robust.push_str(&jittered(name, &p, &sol, n, jitter, &settings));
         }
-        if let Err(e) = write(&table, &proof, &robust) {
+        if let Err(e) = write(&table, &proof, &tails, &robust) {
             eprintln!("benchmark: {e}");
         }
     }

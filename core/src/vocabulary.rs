@@ -151,10 +151,10 @@ pub mod rules {
         Ok(())
     }
 
-    /// The band of the knot-mode contact rows is positive and finite.
-    pub fn contact_band(b: f64) -> Result<(), String> {
+    /// The contact drift tolerance (m) is positive and finite.
+    pub fn contact_drift(b: f64) -> Result<(), String> {
         if !(b.is_finite() && b > 0.0) {
-            return Err(format!("the contact band must be positive, got {b:?}"));
+            return Err(format!("the contact drift must be positive, got {b:?}"));
         }
         Ok(())
     }

@@ -38,6 +38,7 @@ pub const USAGE: &str = "\
   --keep-start        start Ipopt from the guess as given (no projection onto the contacts)
   --max-iter N        Ipopt's iteration limit (default 500)
   --refine N          at most N refinement rounds (0: none)
+  --drift M           the contact points' drift tolerance, in m (default 3e-4)
   --ipopt NAME=VALUE  any Ipopt option (repeatable)
   --intervals A,B,..  each phase's interval count (`floor`: the duration floor)
   --only NAME         in a program of several motions, solve NAME (repeatable)
@@ -90,6 +91,8 @@ pub struct Flags {
     pub max_iter: Option<i32>,
     /// Refinement rounds (`Options::refine`).
     pub refine: Option<usize>,
+    /// Contact drift tolerance (`Options::drift`, m).
+    pub drift: Option<f64>,
     /// Ipopt options, name and value as given.
     pub ipopt: Vec<(String, String)>,
     /// Interval counts.
@@ -118,6 +121,7 @@ impl Default for Flags {
             stall_stop: false,
             keep_start: false,
             max_iter: None,
+            drift: None,
             refine: None,
             ipopt: vec![],
             intervals: None,
@@ -164,6 +168,7 @@ impl Flags {
                 "--keep-start" => f.keep_start = true,
                 "--max-iter" => f.max_iter = Some(number(&flag, it.next(), "a whole number")?),
                 "--refine" => f.refine = Some(number(&flag, it.next(), "a whole number")?),
+                "--drift" => f.drift = Some(number(&flag, it.next(), "a length in m")?),
                 "--ipopt" => match it.next().as_deref().and_then(|v| v.split_once('=')) {
                     Some((k, v)) => f.ipopt.push((k.to_string(), v.to_string())),
                     None => return Err(FlagError("--ipopt takes NAME=VALUE".into())),
@@ -267,6 +272,9 @@ impl Flags {
         }
         if let Some(n) = self.refine {
             o.refine = n;
+        }
+        if let Some(d) = self.drift {
+            o.drift = d;
         }
         o.project_start &= !self.keep_start;
         Ok((p, name))

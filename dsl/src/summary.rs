@@ -105,16 +105,17 @@ fn header(w: &mut String, t: &Transcription) {
             "Taylor order {}, Ne {} (contact rows on coefficients 0..={}), contact tolerance {}",
             o.order, o.ne, o.ne, o.contact_tolerance
         ),
-        ContactRows::Knots { band } => {
+        ContactRows::Knots => {
             let left_out = match t.resolved.dependent_knots.len() {
                 0 => String::new(),
                 n => format!("; {n} left out, imposed by the others at the start"),
             };
             writeln!(
                 w,
-                "Taylor order {}, contact rows at the knots (within +-{:e}{left_out}), band {band}",
+                "Taylor order {}, contact rows at the knots (within +-{:e}{left_out}), drift {} m",
                 o.order,
                 crate::constraints::KNOT_SLACK,
+                o.drift,
             )
         }
     };
@@ -307,12 +308,14 @@ fn constraint_rows(w: &mut String, t: &Transcription) {
                     "Taylor coefficients 0..={}, band +-{}",
                     o.ne, o.contact_tolerance
                 ),
-                ContactRows::Knots { band } => format!(
-                    "at the stance's knots and ends within +-{:e}, band +-{band}: {}",
+                ContactRows::Knots => format!(
+                    "at the stance's knots and ends within +-{:e}, bands for a drift of {} m: {}",
                     crate::constraints::KNOT_SLACK,
+                    o.drift,
                     enclosure_name(o.enclosure, o.order)
                 ),
             },
+            Family::ContactDrift => format!("through the contact bands, drift {} m", o.drift),
             Family::Discrete => "at an instant".to_string(),
             Family::SeparatingPlane => {
                 "|n|^2 <= 1, one per link shape, box and interval".to_string()

@@ -6,6 +6,7 @@
 
 use crate::common;
 
+use mcmotion::check::{verify_trajectory, Verdict};
 use mcmotion::constraints::{Family, KnotRow};
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{ContactRows, Problem};
@@ -82,24 +83,45 @@ fn a_velocity_row_is_kept_where_no_rest_pins_it() {
 }
 
 #[test]
-fn the_band_bounds_the_drift_of_a_solved_motion() {
-    // The floating-foot weight shift with a 0.1 mm (0.1 mrad) band: the verifier's
-    // densely sampled drift of every contact point stays within what the band allows, the
-    // position band plus the foot's rotation band times the corners' lever (<= 0.09 m), on
-    // each of three axes.
-    let band = 1e-4;
+fn the_bands_bound_the_drift_of_a_solved_motion_and_the_verifier_proves_it() {
+    // The floating-foot weight shift with a 0.1 mm drift tolerance: every contact point's
+    // distance from its place, densely sampled, stays within it, and the drift family is
+    // proved over every t.
+    let drift = 1e-4;
     let mut p = common::biped_weight_shift(3);
     p.contacts[1].target[0] = mcmotion::problem::Component::Floating {
         lower: -0.08,
         upper: 0.08,
         init: 0.06,
     };
-    p.options.contact_rows = ContactRows::Knots { band };
+    p.options.drift = drift;
     let sol = mcmotion::solve::solve(&p, &mcmotion::solve::SolveSettings::default()).unwrap();
     assert!(sol.succeeded(), "{:?}: {:?}", sol.status, sol.worst_rows);
-    let allowed_mm = 3f64.sqrt() * (1.0 + 0.09) * band * 1e3;
     for d in &sol.report.drift {
-        assert!(d.max_mm <= allowed_mm, "{d:?} beyond {allowed_mm} mm");
+        assert!(d.max_mm <= drift * 1e3, "{d:?} beyond {drift} m");
     }
-    assert!(sol.report.max_drift_mm() > 0.0);
+    let fam = sol
+        .report
+        .family(Family::ContactDrift)
+        .expect("drift checked");
+    assert_eq!(fam.verdict, Verdict::Proved, "{fam:?}");
+    let largest = sol.report.max_drift_mm() * 1e-3;
+    assert!(largest > 0.0);
+    // The family's worst is the largest drift's excess over the tolerance (m).
+    assert!(
+        (fam.worst_abs - (largest - drift)).abs() < 1e-12,
+        "{fam:?} vs {largest}"
+    );
+    let bound = fam.proved.as_ref().unwrap().bound_abs;
+    assert!(bound >= fam.worst_abs && bound - fam.worst_abs < 1e-3 * drift);
+
+    // A tolerance below the drift found: violated at the samples, and so not proved.
+    let mut t = sol.transcription.clone();
+    let mut r = (*t.resolved).clone();
+    r.options.drift = 0.5 * largest;
+    t.resolved = std::sync::Arc::new(r);
+    let tighter = verify_trajectory(&t, &sol.x, &sol.trajectory, 200);
+    let fam = tighter.family(Family::ContactDrift).unwrap();
+    assert_eq!(fam.verdict, Verdict::Violated, "{fam:?}");
+    assert!((fam.worst_abs - 0.5 * largest).abs() < 1e-12);
 }

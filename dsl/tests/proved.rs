@@ -1,11 +1,12 @@
 //! The proof over every t: Taylor-model enclosures of the solved motion hold every dense
 //! sample, prove the families that hold, and refuse to prove a violation hiding between
-//! samples.
+//! samples; the proved tails of the rows' series hold their series' error.
 
 use crate::common;
 
 use mcmotion::check::proved::interval_models;
-use mcmotion::check::{sample, verify_trajectory, Verdict, VerifierReport};
+use mcmotion::check::tail::interval_comparisons;
+use mcmotion::check::{margin_against_tail, sample, verify_trajectory, Verdict, VerifierReport};
 use mcmotion::constraints::{continuous, BoxMeasure, Family};
 use mcmotion::enclosure::Enclosure;
 use mcmotion::solve::{solve, Solution, SolveSettings};
@@ -145,4 +146,49 @@ fn biped_enclosures_hold_every_dense_sample() {
         }
     }
     assert!(checked > 1000, "{checked}");
+    tails_hold_the_series_error(&sol);
+}
+
+/// On every interval of `sol`, each bounded constraint's proved tail is at least the
+/// distance of the f64 value from its order-4 series at 101 samples, and the per-family
+/// report counts every function.
+fn tails_hold_the_series_error(sol: &Solution) {
+    let t = &sol.transcription;
+    let traj = &sol.trajectory;
+    let mut functions = 0;
+    let mut above = 0;
+    for (j, ph) in traj.phases.iter().enumerate() {
+        let h = ph.duration / t.layout.spans[j] as f64;
+        for k in 0..t.layout.spans[j] {
+            let comps = interval_comparisons(t, &sol.x, traj, j, k);
+            assert!(!comps.is_empty());
+            functions += comps.len();
+            above += comps.iter().filter(|c| c.tail > c.margin).count();
+            for i in 0..=100 {
+                let u = i as f64 / 100.0;
+                let q = sample(t, &sol.x, j, &traj.state_in(j, h * (k as f64 + u))).unwrap();
+                let values = continuous(&t.resolved, j, &q, BoxMeasure::Exact);
+                let s = h * (u - 0.5);
+                for c in &comps {
+                    let v = values
+                        .iter()
+                        .find(|v| v.spec.family == c.family && v.spec.item == c.item)
+                        .expect("the same constraint");
+                    let p = c.series.iter().rev().fold(0.0, |acc, a| acc * s + a);
+                    let err = (v.value - p).abs();
+                    assert!(c.tail.is_finite() && c.margin > 0.0, "{c:?}");
+                    assert!(
+                        err <= c.tail + 1e-9 * v.value.abs().max(1.0),
+                        "{:?} item {} phase {j} interval {k} u {u}: |g - p| {err} above {}",
+                        c.family,
+                        c.item,
+                        c.tail
+                    );
+                }
+            }
+        }
+    }
+    let report = margin_against_tail(t, &sol.x, traj);
+    assert_eq!(report.iter().map(|f| f.functions).sum::<usize>(), functions);
+    assert_eq!(report.iter().map(|f| f.above).sum::<usize>(), above);
 }

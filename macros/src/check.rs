@@ -641,9 +641,9 @@ fn options(e: &mut Errors, o: &Options, total_intervals: usize) {
     if let Some((ne, s)) = o.ne {
         rule(e, s, rules::ne(ne, o.order.map_or(4, |o| o.0)));
     }
-    if let Some(ContactRows::Knots(Some(b))) = &o.contact_rows {
-        if let Err(msg) = b.value().map_or(Ok(()), rules::contact_band) {
-            e.sp(b.span(), msg);
+    if let Some(d) = &o.drift {
+        if let Err(msg) = d.value().map_or(Ok(()), rules::contact_drift) {
+            e.sp(d.span(), msg);
         }
     }
     if let Some(t) = &o.contact_tolerance {

@@ -272,6 +272,10 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             let t = num(t);
             fields.push(quote!(flight_tolerance: #t));
         }
+        if let Some(d) = &o.drift {
+            let d = num(d);
+            fields.push(quote!(drift: #d));
+        }
         if let Some(enc) = &o.enclosure {
             let e = quote!(::mcmotion::enclosure::Enclosure);
             let v = match enc {
@@ -303,11 +307,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
         if let Some(c) = &o.contact_rows {
             let cs = quote!(::mcmotion::problem::ContactRows);
             let v = match c {
-                ContactRows::Knots(None) => quote!(#cs::KNOTS),
-                ContactRows::Knots(Some(b)) => {
-                    let b = num(b);
-                    quote!(#cs::Knots { band: #b })
-                }
+                ContactRows::Knots => quote!(#cs::Knots),
                 ContactRows::Coefficients => quote!(#cs::Coefficients),
             };
             fields.push(quote!(contact_rows: #v));

@@ -114,12 +114,12 @@ fn manifest_dir() -> PathBuf {
 ///                  [during [..]]   (without `pairs`: every pair of links with shapes that
 ///                                   are not on one body or parent and child; min 0)
 /// cost        { time: NUM, torque: NUM, jerk: NUM }                   (any subset)
-/// options     { order: N, ne: N, contact_tolerance: NUM, flight_tolerance: NUM,
+/// options     { order: N, ne: N, contact_tolerance: NUM, flight_tolerance: NUM, drift: NUM,
 ///               enclosure: bernstein | extrema | grid(N),
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
 ///               torque_limits: BOOL, verifier_samples: N,
 ///               hessian: exact | limited_memory, friction: cone | pyramid,
-///               contact_rows: knots [(band)] | coefficients,
+///               contact_rows: knots | coefficients,
 ///               working_set: off | on, refine: N, project_start: BOOL }  (any subset)
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)
 /// initial     keyframes { DOF: NUM, ... }    (static postures at the phase boundaries by

@@ -302,12 +302,12 @@ pub enum Friction {
     Pyramid,
 }
 
-/// `contact_rows: knots [(band)] | coefficients`.
+/// `contact_rows: knots | coefficients`.
 #[derive(Clone, Debug)]
 pub enum ContactRows {
-    /// Rows at the knots (within 1e-8) plus a band over every interval (default band if
-    /// absent); the default.
-    Knots(Option<Num>),
+    /// Rows at the knots (within 1e-8) plus the drift's enclosure over every interval; the
+    /// default.
+    Knots,
     /// The paper's Taylor-coefficient rows.
     Coefficients,
 }
@@ -341,6 +341,8 @@ pub struct Options {
     pub contact_tolerance: Option<Num>,
     /// Band of the base wrench in a flight phase (N and N m).
     pub flight_tolerance: Option<Num>,
+    /// Largest distance of a stance contact's points from their place (m).
+    pub drift: Option<Num>,
     /// Enclosure mode.
     pub enclosure: Option<Enclosure>,
     /// URDF position limits on or off.

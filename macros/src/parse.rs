@@ -39,6 +39,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "ne",
     "contact_tolerance",
     "flight_tolerance",
+    "drift",
     "enclosure",
     "position_limits",
     "velocity_limits",
@@ -689,6 +690,7 @@ fn options(input: ParseStream) -> Result<Options> {
             "ne" => o.ne = Some(count(v, "the number of contact coefficients")?),
             "contact_tolerance" => o.contact_tolerance = Some(num(v)?),
             "flight_tolerance" => o.flight_tolerance = Some(num(v)?),
+            "drift" => o.drift = Some(num(v)?),
             "verifier_samples" => o.verifier_samples = Some(count(v, "the number of samples")?),
             "refine" => o.refine = Some(count(v, "the number of refinement rounds")?),
             "position_limits" => o.position_limits = Some(boolean(v)?),
@@ -739,16 +741,18 @@ fn options(input: ParseStream) -> Result<Options> {
                 let i = v.call(Ident::parse_any)?;
                 o.contact_rows = Some(match i.to_string().as_str() {
                     "knots" if v.peek(syn::token::Paren) => {
-                        let content;
-                        parenthesized!(content in v);
-                        ContactRows::Knots(Some(num(&content)?))
+                        return Err(syn::Error::new(
+                            i.span(),
+                            "`knots` takes no band: the contact points' drift is the option \
+                             `drift: NUM` (m)",
+                        ))
                     }
-                    "knots" => ContactRows::Knots(None),
+                    "knots" => ContactRows::Knots,
                     "coefficients" => ContactRows::Coefficients,
                     _ => {
                         return Err(syn::Error::new(
                             i.span(),
-                            "expected `knots`, `knots(band)` or `coefficients`",
+                            "expected `knots` or `coefficients`",
                         ))
                     }
                 });

@@ -6,7 +6,9 @@
 
 pub mod proved;
 mod sampled;
+pub mod tail;
 pub mod working_set;
 
 pub use proved::{ProvedBound, Verdict};
 pub use sampled::*;
+pub use tail::{margin_against_tail, TailReport};

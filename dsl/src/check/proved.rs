@@ -10,7 +10,9 @@
 //! distance branches on the nearest feature) keeps an infinite bound and so, at best, holds
 //! at samples.
 
-use super::sampled::{item_label, limit_items, VerifierReport, EQUALITY_TOLERANCE};
+use super::sampled::{
+    item_label, limit_items, target_placement, VerifierReport, EQUALITY_TOLERANCE,
+};
 use crate::constraints::{
     bound_scale, continuous, continuous_specs, BoxMeasure, Continuous, ContinuousSpec, Family,
 };
@@ -20,6 +22,7 @@ use crate::problem::{DiscreteKind, Obstruction};
 use crate::trajectory::{PhaseSpline, Trajectory};
 use mcmotion_core::dynamics::forward_kinematics;
 use mcmotion_core::rigorous::{Iv, ProofModel};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -85,6 +88,8 @@ struct Item {
     excess: f64,
     /// `max(1, |limit|)`.
     scale: f64,
+    /// What [`TIGHT`] is a fraction of: `scale`, or for the drift its tolerance.
+    tight_scale: f64,
 }
 
 /// Proves what can be proved of the motion `traj` (encoded by `x`) and fills in the verdict
@@ -166,6 +171,8 @@ struct Job<'a> {
     limits: Vec<(Family, usize, f64, f64)>,
     /// The continuous constraints of the phase.
     specs: Vec<ContinuousSpec>,
+    /// Each contact point of the phase (slot, point of the contact) and its place.
+    places: Vec<(usize, usize, Vector3<f64>)>,
     /// Per item (limits, then specs): [`TIGHT`] times its scale; bisect while its excess is
     /// above minus this or may be looser than this (`+inf`: never).
     tight: Vec<f64>,
@@ -185,24 +192,33 @@ fn interval_items(
     let names = r.model.dof_names();
     let specs = continuous_specs(r, j);
     let limits = limit_items(r);
+    let places = places(t, x, j);
+    let item = |family, label, scale| Item {
+        family,
+        label,
+        excess: f64::INFINITY,
+        scale,
+        tight_scale: scale,
+    };
     let mut items: Vec<Item> = (limits.iter())
-        .map(|&(family, dof, lo, hi)| Item {
-            family,
-            label: names[dof].clone(),
-            excess: f64::INFINITY,
-            scale: bound_scale(lo, hi),
-        })
-        .chain(specs.iter().map(|c| Item {
-            family: c.family,
-            label: item_label(r, j, c, &names),
-            excess: f64::INFINITY,
-            scale: bound_scale(c.lower, c.upper),
+        .map(|&(family, dof, lo, hi)| item(family, names[dof].clone(), bound_scale(lo, hi)))
+        .chain(specs.iter().map(|c| {
+            let label = item_label(r, j, c, &names);
+            item(c.family, label, bound_scale(c.lower, c.upper))
+        }))
+        .chain(places.iter().map(|&(slot, p, _)| Item {
+            tight_scale: r.options.drift,
+            ..item(
+                Family::ContactDrift,
+                format!("{} point {p}", r.contacts[r.phase_contacts[j][slot]].name),
+                bound_scale(f64::NEG_INFINITY, r.options.drift),
+            )
         }))
         .collect();
     let tight = (items.iter())
         .map(|it| {
             if refine(it.family) {
-                TIGHT * it.scale
+                TIGHT * it.tight_scale
             } else {
                 f64::INFINITY
             }
@@ -216,6 +232,7 @@ fn interval_items(
         k,
         limits,
         specs,
+        places,
         tight,
     };
     for (it, e) in items.iter_mut().zip(window_excess(&job, (0.0, 1.0), 0)) {
@@ -269,8 +286,9 @@ fn window_once(job: &Job, w: (f64, f64)) -> Vec<(f64, f64)> {
             excess(m, lo, hi)
         })
         .collect();
-    let Some(values) = values else {
-        out.extend(job.specs.iter().map(|_| (f64::INFINITY, f64::INFINITY)));
+    let Some((values, moved)) = values else {
+        let n = job.specs.len() + job.places.len();
+        out.extend((0..n).map(|_| (f64::INFINITY, f64::INFINITY)));
         return out;
     };
     for c in values {
@@ -284,11 +302,44 @@ fn window_once(job: &Job, w: (f64, f64)) -> Vec<(f64, f64)> {
             (f64::INFINITY, f64::INFINITY)
         });
     }
+    out.extend(moved.iter().map(|m| drift_excess(m, r.options.drift)));
     out
 }
 
-/// q, q' and every continuous constraint (`None` where the dynamics do not evaluate) of the
-/// window `w` of interval `k` of phase `j`, as models in `tau in [0, 1]`.
+/// Each contact point of phase `j` (slot, point of the contact) and its place in the world.
+fn places(t: &Transcription, x: &[f64], j: usize) -> Vec<(usize, usize, Vector3<f64>)> {
+    let r = &t.resolved;
+    (r.phase_contacts[j].iter().enumerate())
+        .flat_map(|(slot, &c)| {
+            let target = target_placement(t, x, r.stance_of[j][slot]);
+            (r.contacts[c].points.iter().enumerate())
+                .map(move |(p, pl)| (slot, p, target.rot * pl + target.trans))
+        })
+        .collect()
+}
+
+/// The excess of a point's distance from its place over `drift`, from the model of its
+/// squared distance (and how loose it may be, as [`excess`] says): `sqrt` is increasing, so
+/// the root of a bound of the square bounds the distance.
+fn drift_excess(squared: &Tm, drift: f64) -> (f64, f64) {
+    let d2 = drift * drift;
+    let (e, loose) = excess(squared, f64::NEG_INFINITY, d2);
+    if !e.is_finite() {
+        return (f64::INFINITY, f64::INFINITY);
+    }
+    // One ulp of the sum and a few of the root, upwards.
+    let root_up = |v: f64| (v.max(0.0) * (1.0 + 4.0 * f64::EPSILON)).sqrt() * (1.0 + f64::EPSILON);
+    let bound = root_up(e + d2) - drift;
+    let seen = ((e - loose) + d2).max(0.0).sqrt() - drift;
+    (bound, (bound - seen).max(0.0))
+}
+
+/// The models of one window: q, q', and (`None` where the dynamics do not evaluate) every
+/// continuous constraint and each contact point's squared distance from its place.
+type WindowModels = (Vec<Tm>, Vec<Tm>, Option<(Vec<Continuous<Tm>>, Vec<Tm>)>);
+
+/// The [`WindowModels`] of the window `w` of interval `k` of phase `j`, as models in
+/// `tau in [0, 1]`.
 fn window_models(
     t: &Transcription,
     x: &[f64],
@@ -296,7 +347,7 @@ fn window_models(
     j: usize,
     k: usize,
     w: (f64, f64),
-) -> (Vec<Tm>, Vec<Tm>, Option<Vec<Continuous<Tm>>>) {
+) -> WindowModels {
     let r = &t.resolved;
     let (q, qd, qdd) = span_models(ph, k, w);
     let betas: Vec<Tm> = (t.layout.betas(j, x).into_iter())
@@ -304,7 +355,16 @@ fn window_models(
         .collect();
     let values = quantities(r, j, &q, &qd, &qdd, &betas).ok().map(|qty| {
         let planes = planes_on(t, x, j, k);
-        continuous(r, j, &qty, BoxMeasure::Planes(&planes))
+        let moved = (places(t, x, j).into_iter())
+            .map(|(slot, p, place)| {
+                let at = &qty.points[qty.slot_points[slot].start + p].p;
+                (0..3).fold(Tm::constant(0.0), |s, a| {
+                    let d = at.0[a] - Tm::constant(place[a]);
+                    s + d * d
+                })
+            })
+            .collect();
+        (continuous(r, j, &qty, BoxMeasure::Planes(&planes)), moved)
     });
     (q, qd, values)
 }
@@ -321,7 +381,7 @@ pub fn interval_models(
     k: usize,
     w: (f64, f64),
 ) -> Option<Vec<Continuous<ProofModel>>> {
-    window_models(t, x, &traj.phases[j], j, k, w).2
+    window_models(t, x, &traj.phases[j], j, k, w).2.map(|v| v.0)
 }
 
 /// Upper bound of `max(m - hi, lo - m)` over the window: a cheap bound first, the adaptive

@@ -326,7 +326,7 @@ pub fn verify_trajectory(
                 };
                 continuous_at(&mut acc, r, j, &qty, &names, &at);
                 balance = balance.max(balance_residual(&qty));
-                drift_at(r, j, &qty, &targets, time, &mut slot_drift);
+                drift_at(&mut acc, r, j, &qty, &targets, &mut slot_drift, &at);
                 let tau2: f64 = qty.tau[base..].iter().map(|v| v * v).sum();
                 let jerk2: f64 = st.jerk.iter().map(|v| v * v).sum();
                 integrand.push(cw.b * tau2 + cw.c * jerk2);
@@ -513,23 +513,31 @@ fn balance_residual(qty: &Quantities<f64>) -> f64 {
         .max((w.f.re() - d2.f.re()).abs().max())
 }
 
-/// The largest distance (mm) of each active contact's points from their targets so far.
+/// The contact drift family at one sample (each point's distance from its place, against
+/// `Options::drift`), and the largest distance (mm) of each active contact's points so far.
 fn drift_at(
+    acc: &mut Acc,
     r: &Resolved,
     j: usize,
     qty: &Quantities<f64>,
     targets: &[Placement],
-    time: f64,
     slot_drift: &mut [(f64, f64)],
+    at: &dyn Fn(String) -> Where,
 ) {
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
         let rc = &r.contacts[c];
         for (pi, pl) in rc.points.iter().enumerate() {
             let robot = qty.points[qty.slot_points[slot].start + pi].p.re();
             let target = targets[slot].rot * pl + targets[slot].trans;
-            let dmm = (robot - target).norm() * 1000.0;
-            if dmm > slot_drift[slot].0 {
-                slot_drift[slot] = (dmm, time);
+            let d = (robot - target).norm();
+            let label = || at(format!("{} point {pi}", rc.name));
+            let (lo, hi) = (f64::NEG_INFINITY, r.options.drift);
+            let rel = acc.record(Family::ContactDrift, d, lo, hi, 1.0, label);
+            if rel > 0.0 {
+                acc.violated(Family::ContactDrift, rel, label());
+            }
+            if 1000.0 * d > slot_drift[slot].0 {
+                slot_drift[slot] = (1000.0 * d, label().t);
             }
         }
     }

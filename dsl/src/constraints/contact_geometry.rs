@@ -16,7 +16,9 @@
 //!   interval to its left), so no knot is constrained twice across intervals or phases. A
 //!   velocity row is left out where a `rest` constraint holds at that instant: zero joint
 //!   velocities already give `X' = 0`, and the row would duplicate them. On every interval
-//!   the band's enclosure rows bound `|X(t) - X^e|` in between.
+//!   the band's enclosure rows bound `|X(t) - X^e|` in between, each component's band
+//!   chosen so that the contact's points stay within `Options::drift` of their place
+//!   ([`component_band`]).
 //! - **Coefficients** (the paper's): Taylor coefficients `0..=Ne` of `X_k(t) - X^e_k` on
 //!   every interval, each row `a_i w^i` (in metres or radians) within
 //!   `+-Options::contact_tolerance`. Exact equalities (tolerance 0) are the paper's form, but
@@ -28,7 +30,7 @@
 //!   singular value 1.5e-8), which is what slowed Ipopt's convergence.
 //!
 //! Coefficient rows pin `X` at finitely many points and leave the drift in between to the
-//! verifier's report; knot rows bound it by the band, and the verifier reports it too.
+//! verifier; knot rows bound it by the band, and the verifier checks it too.
 
 use super::{enclosed_at_scale, enclosure_bounds, ContinuousSpec, Family, Row, RowInfo};
 use crate::interval::quantities::Quantities;
@@ -68,6 +70,32 @@ pub const KNOT_SLACK: f64 = 1e-8;
 /// Row index of the first band row (the four knot rows come first).
 const BAND: usize = 4;
 
+/// How far (per pose component, m or rad) a knot row may be off at Ipopt's solution: its
+/// `constr_viol_tol`, far above the rows' own `KNOT_SLACK`.
+pub const KNOT_ACCURACY: f64 = 1e-6;
+
+/// The band (m or rad) of pose component `comp` (0-2 position, 3-5 ZYX angles) of a contact
+/// with `points` that keeps each point within `drift` (m) of its place. A point `p` of the
+/// contact frame is off by at most `|dT| + |dR| |p|`, with `|dT| <= sqrt(3) b_t` and, the
+/// rotation a product of three axis rotations each within `b_r` of its target,
+/// `|dR| <= 3 b_r`. The knots' own error (each component within [`KNOT_ACCURACY`]) is
+/// taken off `drift` (at most half of it), and half of the rest goes to each term:
+/// `b_t = d / (2 sqrt 3)`, `b_r = d / (6 r)`, `r` the farthest point (at least 1 cm, so that
+/// a point contact's angles keep a finite band).
+///
+/// Measured on `table_lean` and `kick` (docs/benchmarks.md, "Contact drift"): the points
+/// then drift by 20-80 % of `drift`. Rows on each point's world coordinates instead (three
+/// per point, twice the rows for a four-point sole) took as many iterations or more.
+pub fn component_band(drift: f64, points: &[nalgebra::Vector3<f64>], comp: usize) -> f64 {
+    let r = points.iter().map(|p| p.norm()).fold(1e-2, f64::max);
+    let d = (drift - (3f64.sqrt() + 3.0 * r) * KNOT_ACCURACY).max(0.5 * drift);
+    if comp < 3 {
+        d / (2.0 * 3f64.sqrt())
+    } else {
+        d / (6.0 * r)
+    }
+}
+
 impl KnotRow {
     /// The row kind of a knot-mode row index.
     pub fn of(index: usize) -> KnotRow {
@@ -105,7 +133,9 @@ impl KnotRow {
 
 /// The key of a knot equality row (a pose or velocity row, not the band).
 pub fn knot_key(r: &Resolved, info: &RowInfo) -> Option<KnotKey> {
-    r.options.contact_rows.band()?;
+    if !r.options.contact_rows.knots() {
+        return None;
+    }
     let contact = matches!(
         info.family,
         Family::ContactGeometry | Family::FloatingContact
@@ -132,15 +162,18 @@ fn rest_at(r: &Resolved, j: usize, end: bool) -> bool {
 // Why long: per slot and pose component, the rows of each contact-row mode, in
 // evaluation order.
 pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<RowInfo> {
-    let band = r.options.contact_rows.band();
-    let (knots, tol) = (band.is_some(), band.unwrap_or(r.options.contact_tolerance));
-    let band_rows = enclosure_bounds(
-        r.options.enclosure,
-        r.options.order,
-        -tol,
-        tol,
-        BAND_MARGIN_SCALE * tol,
-    );
+    let knots = r.options.contact_rows.knots();
+    let tol = r.options.contact_tolerance;
+    let band_rows = |points: &[nalgebra::Vector3<f64>], comp: usize| {
+        let b = component_band(r.options.drift, points, comp);
+        enclosure_bounds(
+            r.options.enclosure,
+            r.options.order,
+            -b,
+            b,
+            BAND_MARGIN_SCALE * b,
+        )
+    };
     let last = k + 1 == layout.spans[j];
     let mut out = Vec::new();
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
@@ -162,12 +195,14 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
             .into_iter()
             .filter_map(|(kind, on)| on.then_some(kind))
             .collect();
-            v.extend((0..band_rows.len()).map(KnotRow::Band));
+            // Every component has as many band rows (their bounds scale with the band).
+            v.extend((0..band_rows(&[], 0).len()).map(KnotRow::Band));
             v
         } else {
             Vec::new()
         };
         for (comp, target) in r.contacts[c].target.iter().enumerate() {
+            let bounds = band_rows(&r.contacts[c].points, comp);
             let floating = match target {
                 Component::Fixed(_) => None,
                 Component::Floating { .. } => Some(layout.floating[stance][comp]),
@@ -192,7 +227,7 @@ pub fn contact_specs(r: &Resolved, layout: &Layout, j: usize, k: usize) -> Vec<R
                 for kind in &knot_rows {
                     match kind {
                         KnotRow::Band(e) => {
-                            let (lo, hi) = band_rows[*e];
+                            let (lo, hi) = bounds[*e];
                             push(kind.index(), lo, hi, true);
                         }
                         KnotRow::StartPose | KnotRow::EndPose => {
@@ -234,24 +269,25 @@ pub fn contact_rows<S: Scalar, const K: usize>(
         wi.push(wi[i - 1].mul_ref(w));
     }
     let start = -w.clone();
-    let band = r.options.contact_rows.band();
+    let knots = r.options.contact_rows.knots();
     // The band's rows of the current item, computed at its first band row.
     let mut cached: Option<(usize, Vec<Row<S>>)> = None;
     for info in contact_specs(r, layout, j, k) {
         let (slot, comp, i) = (info.item / 6, info.item % 6, info.index);
         let x = &q.contact_pose[slot][comp];
-        let target = match r.contacts[r.phase_contacts[j][slot]].target[comp] {
+        let c = r.phase_contacts[j][slot];
+        let target = match r.contacts[c].target[comp] {
             Component::Fixed(v) => v,
             Component::Floating { .. } => 0.0,
         };
-        let Some(tol) = band else {
+        if !knots {
             let t = x.coeff(i).mul_ref(&wi[i]);
             out.push(Row {
                 info,
                 value: if i == 0 { t - target } else { t },
             });
             continue;
-        };
+        }
         let value = match KnotRow::of(i) {
             KnotRow::StartPose => x.eval(&start) - target,
             KnotRow::EndPose => x.eval(w) - target,
@@ -259,6 +295,7 @@ pub fn contact_rows<S: Scalar, const K: usize>(
             KnotRow::EndVelocity => x.derivative().eval(w).mul_ref(w),
             KnotRow::Band(e) => {
                 if cached.as_ref().is_none_or(|(item, _)| *item != info.item) {
+                    let tol = component_band(r.options.drift, &r.contacts[c].points, comp);
                     let spec = ContinuousSpec {
                         family: info.family,
                         item: info.item,

@@ -23,7 +23,9 @@ pub use clearance::{
     clearance_specs, clearances, plane_rows, plane_specs, term_distance, BoxMeasure,
 };
 pub use contact_changes::{instant_rows, instant_specs, stance_changes, AT_END, AT_START};
-pub use contact_geometry::{contact_rows, contact_specs, knot_key, KnotRow, KNOT_SLACK};
+pub use contact_geometry::{
+    component_band, contact_rows, contact_specs, knot_key, KnotRow, KNOT_ACCURACY, KNOT_SLACK,
+};
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
 pub use enclosed::{
@@ -67,6 +69,9 @@ pub enum Family {
     /// The norm row `|n|^2 <= 1` of a separating plane on an interval (item: index in
     /// `Resolved::clearance.pairs`).
     SeparatingPlane,
+    /// A stance contact point's distance from its place, checked by the verifier; the solve
+    /// bounds it through the contact bands (`ContactGeometry`, `FloatingContact`).
+    ContactDrift,
 }
 
 impl Family {
@@ -84,6 +89,7 @@ impl Family {
             Family::Custom => "custom constraints",
             Family::Clearance => "clearance",
             Family::SeparatingPlane => "separating planes",
+            Family::ContactDrift => "contact drift",
         }
     }
 }

@@ -28,7 +28,7 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
                 ContactRows::Coefficients => {
                     format!("{} {comp} coefficient {}", c.name, row.index)
                 }
-                ContactRows::Knots { .. } => {
+                ContactRows::Knots => {
                     format!("{} {comp} {}", c.name, KnotRow::of(row.index).name())
                 }
             }
@@ -36,6 +36,7 @@ pub fn describe(t: &Transcription, row: &RowInfo) -> String {
         Family::Bound => r.bounds[row.item].label.clone(),
         Family::Discrete => r.discrete[row.item].label.clone(),
         Family::Custom => r.customs[row.item].label.clone(),
+        Family::ContactDrift => format!("contact drift item {}", row.item),
         Family::Clearance => r.clearance.label(row.item),
         Family::SeparatingPlane => r.clearance.plane_label(row.item),
     };

@@ -10,7 +10,7 @@ use crate::interval::cost::interval_cost;
 use crate::interval::quantities::{quantities, EvalFailure};
 use crate::layout::Layout;
 use crate::problem::Resolved;
-use mcmotion_core::bspline::{span_poly_centred, SpanMatrix};
+use mcmotion_core::bspline::{span_poly_centred, SpanMatrix, SpanPoly};
 use mcmotion_core::{Jet, Scalar};
 
 /// The local parameters of one interval.
@@ -39,24 +39,33 @@ pub struct IntervalRows<S> {
     pub cost: S,
 }
 
-/// Evaluates span `k` of phase `j` with Taylor order `K`. `span` is the span's centred basis
-/// matrix.
-pub fn evaluate<S: Scalar, const K: usize>(
-    r: &Resolved,
-    layout: &Layout,
-    j: usize,
-    k: usize,
+/// The motion of one interval as series in `s = t - t_mid`, `s in [-w, w]`: q, q', q'' of
+/// every dof as order-`K` jets, and each dof's span polynomial.
+pub struct IntervalMotion<S, const K: usize> {
+    /// Half the interval's length.
+    pub w: S,
+    /// Positions.
+    pub q: Vec<Jet<S, K>>,
+    /// Velocities.
+    pub qd: Vec<Jet<S, K>>,
+    /// Accelerations.
+    pub qdd: Vec<Jet<S, K>>,
+    /// The cubic span polynomials.
+    pub polys: Vec<SpanPoly<S>>,
+}
+
+/// The [`IntervalMotion`] of an interval of a phase of `n` intervals from its local
+/// parameters; `span` is the interval's centred basis matrix.
+pub fn interval_motion<S: Scalar, const K: usize>(
+    n: usize,
     span: &SpanMatrix,
     input: &IntervalInput<S>,
-) -> Result<IntervalRows<S>, EvalFailure> {
-    let nv = r.model.nv();
-    let n = layout.spans[j];
+) -> IntervalMotion<S, K> {
+    let nv = input.ctrl.len();
     let h = input.duration.clone() / n as f64;
-    let w = h.clone() * 0.5;
     let mut q = Vec::with_capacity(nv);
     let mut qd = Vec::with_capacity(nv);
     let mut qdd = Vec::with_capacity(nv);
-    let mut jerk = Vec::with_capacity(nv);
     let mut polys = Vec::with_capacity(nv);
     for d in 0..nv {
         let p = span_poly_centred(span, &input.ctrl[d], &h);
@@ -69,9 +78,37 @@ pub fn evaluate<S: Scalar, const K: usize>(
         qdd.push(Jet::<S, K>::from_fn(|i| {
             p.ddq.get(i).cloned().unwrap_or_else(S::zero)
         }));
-        jerk.push(p.jerk());
         polys.push(p);
     }
+    IntervalMotion {
+        w: h * 0.5,
+        q,
+        qd,
+        qdd,
+        polys,
+    }
+}
+
+/// Evaluates span `k` of phase `j` with Taylor order `K`. `span` is the span's centred basis
+/// matrix.
+pub fn evaluate<S: Scalar, const K: usize>(
+    r: &Resolved,
+    layout: &Layout,
+    j: usize,
+    k: usize,
+    span: &SpanMatrix,
+    input: &IntervalInput<S>,
+) -> Result<IntervalRows<S>, EvalFailure> {
+    let n = layout.spans[j];
+    let IntervalMotion {
+        w,
+        q,
+        qd,
+        qdd,
+        polys,
+    } = interval_motion::<S, K>(n, span, input);
+    let h = w.clone() * 2.0;
+    let jerk: Vec<S> = polys.iter().map(|p| p.jerk()).collect();
     let betas: Vec<Jet<S, K>> = input
         .betas
         .iter()

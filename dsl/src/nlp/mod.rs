@@ -74,7 +74,7 @@ impl Transcription {
         let mut start = layout.initial(&resolved)?;
         let mut plan = Plan::new(&resolved, &layout);
         check_start(&resolved, &layout, &plan, &start)?;
-        if resolved.options.contact_rows.band().is_some() && resolved.dependent_knots.is_empty() {
+        if resolved.options.contact_rows.knots() && resolved.dependent_knots.is_empty() {
             // Derivatives that fail here fail Ipopt's first call too, which reports them.
             if let Ok(d) = dependent_knot_rows(&resolved, &layout, &plan, &start) {
                 resolved.dependent_knots = d.left_out;

@@ -25,8 +25,8 @@ pub use environment::Surface;
 pub(crate) use error::finite;
 pub use error::ProblemError;
 pub use options::{
-    Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, REFINE_ROUNDS,
-    REFINE_TIME_FACTOR, REFINE_TIME_FLOOR, WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
+    Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, DEFAULT_DRIFT,
+    REFINE_ROUNDS, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR, WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
 };
 pub use phase::{Duration, Phase, AUTO_FEWEST, AUTO_WIDTH};
 pub use resolve::{

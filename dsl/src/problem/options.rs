@@ -64,7 +64,7 @@ pub enum Friction {
 }
 
 /// How the contact equalities (paper Eq. 3-5) become rows (default [`ContactRows::KNOTS`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ContactRows {
     /// The paper's form: Taylor coefficients `0..=ne` of every interval within
     /// `+-contact_tolerance` (those of neighbouring intervals are nearly dependent, and the
@@ -74,33 +74,28 @@ pub enum ContactRows {
     /// at the stance's first and last instant within `+-KNOT_SLACK` (1e-8; left out where a
     /// `rest` constraint already pins every velocity, or where the other rows impose them),
     /// as many as a cubic spline has coefficients, so independent within a stance; and on
-    /// every interval the enclosure of `|X(t) - X^e| <= band` (m or rad), so the drift is
-    /// bounded over the whole stance.
-    Knots {
-        /// Half-width of the band (m or rad, > 0).
-        band: f64,
-    },
-}
-
-impl Default for ContactRows {
-    fn default() -> Self {
-        ContactRows::KNOTS
-    }
+    /// every interval the enclosure of each contact point's motion since the interval's
+    /// start knot (`constraints::contact_drift`), so the points stay within
+    /// [`Options::drift`] of their place over the whole stance.
+    #[default]
+    Knots,
 }
 
 impl ContactRows {
-    /// Knot rows with the default band, 1e-3 (measured on `table_lean`: 53 iterations,
-    /// against 105 with 1e-4; docs/measurements.md).
-    pub const KNOTS: ContactRows = ContactRows::Knots { band: 1e-3 };
+    /// Knot rows (the default).
+    pub const KNOTS: ContactRows = ContactRows::Knots;
 
-    /// The band of knot rows (`None` for coefficient rows).
-    pub fn band(self) -> Option<f64> {
-        match self {
-            ContactRows::Knots { band } => Some(band),
-            ContactRows::Coefficients => None,
-        }
+    /// Whether these are knot rows.
+    pub fn knots(self) -> bool {
+        self == ContactRows::Knots
     }
 }
+
+/// Default of [`Options::drift`]: 0.3 mm. Measured (docs/benchmarks.md, "Contact drift"):
+/// `table_lean` in 52 iterations as with the old 1 mm bands, 84 with 0.1 mm; `kick` in 91
+/// (73 with the old bands, 122 with 0.1 mm held by rows on the points); the points then
+/// drift by at most 0.074 mm.
+pub const DEFAULT_DRIFT: f64 = 3e-4;
 
 /// What Ipopt sees of the enclosure rows (`solve::working_set`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -128,8 +123,12 @@ pub const WORKING_SET_PATIENCE: usize = 100;
 pub struct Options {
     /// Order of the per-interval Taylor series (default 4; 3 to 8).
     pub order: usize,
-    /// How the contact equalities become rows (default knots with a 1e-3 band).
+    /// How the contact equalities become rows (default knots).
     pub contact_rows: ContactRows,
+    /// Largest distance (m) of a stance contact's points from their place at any instant of
+    /// the stance (default [`DEFAULT_DRIFT`], 0.3 mm): a verified family, enclosed in the
+    /// solve with knot rows (coefficient rows pin the pose at finitely many points only).
+    pub drift: f64,
     /// With [`ContactRows::Coefficients`]: contact equalities hold on Taylor coefficients
     /// `0..=ne` (default 2).
     pub ne: usize,
@@ -209,6 +208,7 @@ impl Default for Options {
         Options {
             order: 4,
             contact_rows: ContactRows::KNOTS,
+            drift: DEFAULT_DRIFT,
             ne: 2,
             contact_tolerance: 1e-4,
             enclosure: Enclosure::Bernstein,

@@ -105,7 +105,7 @@ pub fn can_leave_out(row: &RowInfo, contact_rows: ContactRows) -> bool {
             | Family::Custom
             | Family::Clearance => row.subtract.is_none(),
             Family::ContactGeometry | Family::FloatingContact => {
-                contact_rows.band().is_some() && matches!(KnotRow::of(row.index), KnotRow::Band(_))
+                contact_rows.knots() && matches!(KnotRow::of(row.index), KnotRow::Band(_))
             }
             _ => false,
         }

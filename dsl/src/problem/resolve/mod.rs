@@ -8,8 +8,7 @@ mod flight;
 pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction, PlaneOwner};
 
 use super::{
-    finite, Beta, Component, ContactRows, InitialGuess, Options, Phase, Problem, ProblemError,
-    Surface,
+    finite, Beta, Component, InitialGuess, Options, Phase, Problem, ProblemError, Surface,
 };
 use crate::custom::{CustomConstraint, Names};
 use crate::enclosure::Enclosure;
@@ -269,9 +268,7 @@ fn options(o: &Options) -> Result<(), ProblemError> {
     finite(|| "contact tolerance".to_string(), o.contact_tolerance)?;
     rules::contact_tolerance(o.contact_tolerance).map_err(invalid)?;
     rules::flight_tolerance(o.flight_tolerance).map_err(invalid)?;
-    if let ContactRows::Knots { band } = o.contact_rows {
-        rules::contact_band(band).map_err(invalid)?;
-    }
+    rules::contact_drift(o.drift).map_err(invalid)?;
     if let Enclosure::Grid(k) = o.enclosure {
         rules::grid_samples(k).map_err(invalid)?;
     }

@@ -1,0 +1,10 @@
+fn main() {
+    let _ = mcmotion::motion! {
+        robot "tests/ui/biped.urdf" with free_flyer;
+        surface ground at (0.0, 0.0, 0.0) friction 0.8;
+        contact left_foot: l_sole on ground, points rectangle(0.16, 0.08), at (0.0, 0.1, 0.0);
+        contact right_foot: r_sole on ground, points rectangle(0.16, 0.08), at (0.0, -0.1, 0.0);
+        phase stand: 0.8 s, 6 intervals, contacts [left_foot, right_foot];
+        options { contact_rows: knots(0.001) };
+    };
+}
