@@ -30,6 +30,8 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
         "0",
         "--max-iter",
         "7",
+        "--drift",
+        "2e-4",
         "--ipopt",
         "mu_init=1e-3",
         "--intervals",
@@ -52,6 +54,7 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
     assert_eq!(o.contact_rows, ContactRows::Coefficients);
     assert_eq!(o.working_set, WorkingSet::On);
     assert_eq!(o.refine, 0);
+    assert_eq!(o.drift, 2e-4);
     assert!(!o.project_start);
     let counts: Vec<_> = p.phases.iter().map(|ph| ph.intervals).collect();
     assert_eq!(counts, vec![Some(3), Some(5)]);
@@ -89,6 +92,7 @@ fn a_flag_that_cannot_be_read_is_named() {
         (&["--frobnicate"][..], "`--frobnicate`"),
         (&["--max-iter", "x"][..], "--max-iter takes a whole number"),
         (&["--max-iter"][..], "--max-iter takes a whole number"),
+        (&["--drift", "thin"][..], "--drift takes a length in m"),
         (&["--ipopt", "tol"][..], "--ipopt takes NAME=VALUE"),
         (&["--intervals", "2,x"][..], "--intervals takes counts"),
         (&["--starts"][..], "--starts takes a value"),
