@@ -1,7 +1,8 @@
 //! The proof over every t: each interval's motion as Taylor models (a polynomial in local time
 //! plus a rigorous remainder, [`mcmotion_core::rigorous`]) run through the same generic code as
 //! the optimiser and the dense verifier, so that every quantity's enclosure holds for every
-//! instant of the interval, rounding included.
+//! instant of the interval, rounding included. Items: the URDF limits, every continuous
+//! constraint, and each contact point's distance from its place (the drift).
 //!
 //! An interval whose bound cannot decide is bisected (at most [`DECIDE_DEPTH`] levels, and
 //! [`MAX_DEPTH`] where a bound near its limit only needs to be tight): the models of a
@@ -173,7 +174,7 @@ struct Job<'a> {
     specs: Vec<ContinuousSpec>,
     /// Each contact point of the phase (slot, point of the contact) and its place.
     places: Vec<(usize, usize, Vector3<f64>)>,
-    /// Per item (limits, then specs): [`TIGHT`] times its scale; bisect while its excess is
+    /// Per item (limits, specs, then places): [`TIGHT`] times its scale; bisect while its excess is
     /// above minus this or may be looser than this (`+inf`: never).
     tight: Vec<f64>,
 }

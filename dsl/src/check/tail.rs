@@ -33,9 +33,9 @@ pub struct TailReport {
     /// Of those, functions whose rows' room (the enclosure's distance to its bound) is less
     /// than the excess: where the rows could hold over a violation.
     pub could_hide: usize,
-    /// Largest proved tail over its margin, and where (phase, interval).
+    /// Largest proved tail over its margin.
     pub worst_ratio: f64,
-    /// Where the largest ratio is.
+    /// Where the largest ratio is: phase, interval.
     pub at: Option<(String, usize)>,
 }
 

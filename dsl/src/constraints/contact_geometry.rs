@@ -83,8 +83,8 @@ pub const KNOT_ACCURACY: f64 = 1e-6;
 /// `b_t = d / (2 sqrt 3)`, `b_r = d / (6 r)`, `r` the farthest point (at least 1 cm, so that
 /// a point contact's angles keep a finite band).
 ///
-/// Measured on `table_lean` and `kick` (docs/benchmarks.md, "Contact drift"): the points
-/// then drift by 20-80 % of `drift`. Rows on each point's world coordinates instead (three
+/// Measured on every example (docs/benchmarks.md, "Contact drift (stop 39)"): the points
+/// then drift by 19-27 % of `drift`. Rows on each point's world coordinates instead (three
 /// per point, twice the rows for a four-point sole) took as many iterations or more.
 pub fn component_band(drift: f64, points: &[nalgebra::Vector3<f64>], comp: usize) -> f64 {
     let r = points.iter().map(|p| p.norm()).fold(1e-2, f64::max);
