@@ -276,7 +276,7 @@ fn window_excess(job: &Job, w: (f64, f64), depth: usize) -> Vec<(f64, f64)> {
 /// refinement: `+inf` where the window does not evaluate.
 fn window_once(job: &Job, w: (f64, f64)) -> Vec<(f64, f64)> {
     let r = &job.t.resolved;
-    let (q, qd, values) = window_models(job.t, job.x, job.ph, job.j, job.k, w);
+    let (q, qd, values) = window_models(job.t, job.x, job.ph, (job.j, job.k), w, &job.places);
     let mut out: Vec<(f64, f64)> = (job.limits.iter())
         .map(|&(f, dof, lo, hi)| {
             let m = if f == Family::PositionLimit {
@@ -340,14 +340,14 @@ fn drift_excess(squared: &Tm, drift: f64) -> (f64, f64) {
 type WindowModels = (Vec<Tm>, Vec<Tm>, Option<(Vec<Continuous<Tm>>, Vec<Tm>)>);
 
 /// The [`WindowModels`] of the window `w` of interval `k` of phase `j`, as models in
-/// `tau in [0, 1]`.
+/// `tau in [0, 1]`, with the squared distances of the contact points `places` ([`places`]).
 fn window_models(
     t: &Transcription,
     x: &[f64],
     ph: &PhaseSpline,
-    j: usize,
-    k: usize,
+    (j, k): (usize, usize),
     w: (f64, f64),
+    places: &[(usize, usize, Vector3<f64>)],
 ) -> WindowModels {
     let r = &t.resolved;
     let (q, qd, qdd) = span_models(ph, k, w);
@@ -356,8 +356,8 @@ fn window_models(
         .collect();
     let values = quantities(r, j, &q, &qd, &qdd, &betas).ok().map(|qty| {
         let planes = planes_on(t, x, j, k);
-        let moved = (places(t, x, j).into_iter())
-            .map(|(slot, p, place)| {
+        let moved = (places.iter())
+            .map(|&(slot, p, place)| {
                 let at = &qty.points[qty.slot_points[slot].start + p].p;
                 (0..3).fold(Tm::constant(0.0), |s, a| {
                     let d = at.0[a] - Tm::constant(place[a]);
@@ -382,7 +382,9 @@ pub fn interval_models(
     k: usize,
     w: (f64, f64),
 ) -> Option<Vec<Continuous<ProofModel>>> {
-    window_models(t, x, &traj.phases[j], j, k, w).2.map(|v| v.0)
+    window_models(t, x, &traj.phases[j], (j, k), w, &[])
+        .2
+        .map(|v| v.0)
 }
 
 /// Upper bound of `max(m - hi, lo - m)` over the window: a cheap bound first, the adaptive

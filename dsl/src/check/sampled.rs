@@ -326,7 +326,7 @@ pub fn verify_trajectory(
                 };
                 continuous_at(&mut acc, r, j, &qty, &names, &at);
                 balance = balance.max(balance_residual(&qty));
-                drift_at(&mut acc, r, j, &qty, &targets, &mut slot_drift, &at);
+                drift_at(&mut acc, r, j, &qty, &targets, (time, &mut slot_drift), &at);
                 let tau2: f64 = qty.tau[base..].iter().map(|v| v * v).sum();
                 let jerk2: f64 = st.jerk.iter().map(|v| v * v).sum();
                 integrand.push(cw.b * tau2 + cw.c * jerk2);
@@ -521,7 +521,7 @@ fn drift_at(
     j: usize,
     qty: &Quantities<f64>,
     targets: &[Placement],
-    slot_drift: &mut [(f64, f64)],
+    (time, slot_drift): (f64, &mut [(f64, f64)]),
     at: &dyn Fn(String) -> Where,
 ) {
     for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
@@ -537,7 +537,7 @@ fn drift_at(
                 acc.violated(Family::ContactDrift, rel, label());
             }
             if 1000.0 * d > slot_drift[slot].0 {
-                slot_drift[slot] = (1000.0 * d, label().t);
+                slot_drift[slot] = (1000.0 * d, time);
             }
         }
     }
