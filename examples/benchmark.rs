@@ -6,7 +6,8 @@
 //! path from there, refinement included), with whether each was verified and how far its
 //! objective is from the default start's. A second table gives the proof over every t: each
 //! family's verdict, its sampled worst and proved bound (relative to its limit), and the
-//! seconds of the samples and of the proof. A third compares the Taylor rows' margins with
+//! seconds of the samples and of the proof, and at the changes of stance the largest jump
+//! of a contact point's force and the fastest touch-down (`check::transition`). A third compares the Taylor rows' margins with
 //! the proved tails of their series (`check::tail`). Rows are printed as they come and the
 //! tables are rewritten after every example.
 //!
@@ -62,7 +63,7 @@ fn row(name: &str, sol: &Solution) -> String {
 }
 
 /// The proof table's header.
-const PROOF_HEADER: &str = "\n| example | samples / proof (s) | per family: verdict (sampled worst / proved bound) |\n| --- | --- | --- |\n";
+const PROOF_HEADER: &str = "\n| example | samples / proof (s) | largest force jump (N) / touch-down speed (mm/s) at a change of stance | per family: verdict (sampled worst / proved bound) |\n| --- | --- | --- | --- |\n";
 
 /// One row of the proof table.
 fn proof_row(name: &str, sol: &Solution) -> String {
@@ -81,8 +82,16 @@ fn proof_row(name: &str, sol: &Solution) -> String {
             )
         })
         .collect();
+    let jump = (r.transitions.iter())
+        .map(|t| t.force_jump)
+        .reduce(f64::max)
+        .map_or("-".into(), |v| format!("{v:.1e}"));
+    let landing = (r.transitions.iter())
+        .filter_map(|t| t.touchdown_speed)
+        .reduce(f64::max)
+        .map_or("-".into(), |v| format!("{:.2}", 1e3 * v));
     format!(
-        "| {name} | {:.2} / {:.2} | {} |\n",
+        "| {name} | {:.2} / {:.2} | {jump} / {landing} | {} |\n",
         r.sampled_seconds,
         r.proof_seconds,
         families.join(", ")

@@ -34,6 +34,8 @@ pub const USAGE: &str = "\
   --cone              the quadratic friction cone, into <name>_cone
   --coefficients      the paper's Taylor-coefficient contact rows, into <name>_coef
   --working-set       the working-set solve, into <name>_ws
+  --force-jumps       one force distribution per phase (forces jump where the stance
+                      changes; `Options::force_continuity` off), into <name>_jumps
   --stall-stop        accept a feasible point whose objective stopped moving
   --keep-start        start Ipopt from the guess as given (no projection onto the contacts)
   --max-iter N        Ipopt's iteration limit (default 500)
@@ -85,6 +87,8 @@ pub struct Flags {
     pub working_set: bool,
     /// Stall-based acceptable stop ([`with_stall_stop`]).
     pub stall_stop: bool,
+    /// `Options::force_continuity` off.
+    pub force_jumps: bool,
     /// `Options::project_start` off.
     pub keep_start: bool,
     /// Ipopt's iteration limit.
@@ -119,6 +123,7 @@ impl Default for Flags {
             coefficients: false,
             working_set: false,
             stall_stop: false,
+            force_jumps: false,
             keep_start: false,
             max_iter: None,
             drift: None,
@@ -165,6 +170,7 @@ impl Flags {
                 "--coefficients" => f.coefficients = true,
                 "--working-set" => f.working_set = true,
                 "--stall-stop" => f.stall_stop = true,
+                "--force-jumps" => f.force_jumps = true,
                 "--keep-start" => f.keep_start = true,
                 "--max-iter" => f.max_iter = Some(number(&flag, it.next(), "a whole number")?),
                 "--refine" => f.refine = Some(number(&flag, it.next(), "a whole number")?),
@@ -250,6 +256,7 @@ impl Flags {
             (self.cone, "_cone"),
             (self.coefficients, "_coef"),
             (self.working_set, "_ws"),
+            (self.force_jumps, "_jumps"),
         ] {
             if on {
                 name.push_str(suffix);
@@ -277,6 +284,7 @@ impl Flags {
             o.drift = d;
         }
         o.project_start &= !self.keep_start;
+        o.force_continuity &= !self.force_jumps;
         Ok((p, name))
     }
 

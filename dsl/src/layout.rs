@@ -5,7 +5,9 @@
 //! control points of each dof; every later phase owns only its last `m_j - 3 = n_j`, because
 //! its first three are computed from the previous phase (C2 junction). One beta per active
 //! contact per phase except the first of each phase (the forces are invariant to scaling all
-//! betas, so one is fixed at 1 to remove that direction). One duration per free-duration
+//! betas, so one is fixed at 1 to remove that direction); with continuous forces
+//! (`Options::force_continuity`) a contact carried over from the previous phase shares its
+//! beta there instead, and then fixes the phase's scale. One duration per free-duration
 //! phase. One variable per floating component per stance. Six variables (`[n+; n-]`, see
 //! [`mcmotion_core::collision::ball_plane`]) per separating plane: one per shape of a link-box
 //! clearance pair per interval of the phases it covers.
@@ -34,7 +36,8 @@ pub struct Layout {
     pub spans: Vec<usize>,
     /// Index of the first owned control point of (phase, dof 0).
     ctrl_start: Vec<usize>,
-    /// `beta[phase][slot]`: variable of the slot-th active contact's beta, if optimised.
+    /// `beta[phase][slot]`: variable of the slot-th active contact's beta, if optimised (the
+    /// same variable in consecutive phases of a contact where forces are continuous).
     pub beta: Vec<Vec<Option<usize>>>,
     /// `duration[phase]`: variable of the duration, if free.
     pub duration: Vec<Option<usize>>,
@@ -77,10 +80,22 @@ impl Layout {
         }
         let mut beta = Vec::new();
         let start = n;
-        for contacts in &r.phase_contacts {
-            let row: Vec<Option<usize>> = (0..contacts.len())
-                .map(|slot| match r.options.beta {
-                    Beta::Optimised { .. } if slot > 0 => {
+        for (j, contacts) in r.phase_contacts.iter().enumerate() {
+            // With continuous forces a contact carried over from the previous phase keeps its
+            // beta there (`interval::presence`), and that fixes the phase's scale.
+            let before = (j.checked_sub(1))
+                .filter(|_| r.options.force_continuity)
+                .map(|i| (&r.phase_contacts[i], &beta[i]));
+            let carried = |c: usize| {
+                before.and_then(|(o, b): (&Vec<usize>, &Vec<Option<usize>>)| {
+                    o.iter().position(|&x| x == c).map(|s| b[s])
+                })
+            };
+            let scaled = contacts.iter().any(|&c| carried(c).is_some());
+            let row: Vec<Option<usize>> = (contacts.iter().enumerate())
+                .map(|(slot, &c)| match (carried(c), r.options.beta) {
+                    (Some(shared), _) => shared,
+                    (None, Beta::Optimised { .. }) if slot > 0 || scaled => {
                         n += 1;
                         Some(n - 1)
                     }

@@ -184,6 +184,18 @@ impl fmt::Display for SolutionTable<'_> {
                 d.contact, d.phase, d.max_mm
             )?;
         }
+        for tr in &sol.report.transitions {
+            let speed = tr
+                .touchdown_speed
+                .map(|v| format!(", touch-down {v:.2e} m/s"))
+                .unwrap_or_default();
+            let at = tr.jump_at.as_deref().unwrap_or("-");
+            write!(
+                out,
+                "\n  {} -> {} at t={:.3}s: force jump {:.3e} N ({at}){speed}",
+                tr.from, tr.to, tr.t, tr.force_jump
+            )?;
+        }
         if !sol.worst_rows.is_empty() {
             write!(out, "\nworst violated rows at the returned point:")?;
             for v in &sol.worst_rows {

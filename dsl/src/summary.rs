@@ -19,8 +19,8 @@ use crate::constraints::Family;
 use crate::enclosure::{count, Enclosure};
 use crate::nlp::Transcription;
 use crate::problem::{
-    Beta, ContactRows, DiscreteKind, Duration, Friction, Problem, ProblemError, ResolvedQuantity,
-    COMPONENT_NAMES,
+    Beta, ContactRows, DiscreteKind, Duration, Friction, Problem, ProblemError, Resolved,
+    ResolvedQuantity, COMPONENT_NAMES,
 };
 use mcmotion_core::BaseKind;
 use std::collections::BTreeMap;
@@ -208,7 +208,7 @@ fn phases(w: &mut String, t: &Transcription) {
         let flight = if cs.is_empty() && r.model.base == BaseKind::FreeFlyer {
             format!(" (flight: |D2| <= {} N, N m)", r.options.flight_tolerance)
         } else {
-            String::new()
+            fading(r, j)
         };
         let _ = writeln!(
             w,
@@ -412,5 +412,27 @@ fn user_constraints(w: &mut String, t: &Transcription) {
             }
         };
         let _ = writeln!(w, "  {}{what}", d.label);
+    }
+}
+
+/// The contacts of phase `j` that fade in or out (`interval::presence`), as ` (NAME fades
+/// in, ...)`, or nothing.
+fn fading(r: &Resolved, j: usize) -> String {
+    let ramps = crate::interval::presence::ramps(r, j);
+    let words: Vec<String> = (r.phase_contacts[j].iter().zip(ramps))
+        .filter_map(|(&c, ramp)| {
+            let how = match ramp {
+                (true, true) => "fades in and out",
+                (true, false) => "fades in",
+                (false, true) => "fades out",
+                (false, false) => return None,
+            };
+            Some(format!("{} {how}", r.contacts[c].name))
+        })
+        .collect();
+    if words.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", words.join(", "))
     }
 }

@@ -60,7 +60,7 @@ fn weight_shift_balances_d2_within_friction_cones_without_drift() {
     );
     assert!(end.qd.iter().all(|v| v.abs() < 1e-6));
     // The left foot now carries most of the weight.
-    let qty = sample(&sol.transcription, &sol.x, 0, &end).unwrap();
+    let qty = sample(&sol.transcription, &sol.x, (0, 1.0), &end).unwrap();
     let fz = |slot: usize| -> f64 {
         qty.slot_points[slot]
             .clone()

@@ -25,6 +25,7 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
         "--cone",
         "--coefficients",
         "--working-set",
+        "--force-jumps",
         "--keep-start",
         "--refine",
         "0",
@@ -46,7 +47,7 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
     assert_eq!(f.out, PathBuf::from("/tmp/elsewhere"));
     assert!(f.wanted("shift") && !f.wanted("kick"));
     let (p, name) = f.apply(common::biped_all_families(2), "biped").unwrap();
-    assert_eq!(name, "biped_grid_lbfgs_cone_coef_ws");
+    assert_eq!(name, "biped_grid_lbfgs_cone_coef_ws_jumps");
     let o = &p.options;
     assert_eq!(o.enclosure, Enclosure::Grid(o.order + 1));
     assert_eq!(o.hessian, Hessian::LimitedMemory);
@@ -56,6 +57,7 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
     assert_eq!(o.refine, 0);
     assert_eq!(o.drift, 2e-4);
     assert!(!o.project_start);
+    assert!(!o.force_continuity);
     let counts: Vec<_> = p.phases.iter().map(|ph| ph.intervals).collect();
     assert_eq!(counts, vec![Some(3), Some(5)]);
     let s = f.settings();

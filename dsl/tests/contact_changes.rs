@@ -53,7 +53,7 @@ fn friction_holds_at_the_lift_off_instant() {
     let tr = &sol.transcription;
     let tb = sol.trajectory.phases[1].start;
     let state = sol.trajectory.state_in(0, tb);
-    let q = sample(tr, &sol.x, 0, &state).unwrap();
+    let q = sample(tr, &sol.x, (0, 1.0), &state).unwrap();
     let mut values = Vec::new();
     friction_cones(&tr.resolved, 0, &q, &mut values);
     let worst = values
@@ -91,55 +91,5 @@ fn the_instant_rows_have_exact_first_and_second_derivatives() {
     let instant: Vec<usize> = (0..rows.len())
         .filter(|&r| rows[r].index == AT_START || rows[r].index == AT_END)
         .collect();
-    let lambda: Vec<f64> = (0..rows.len())
-        .map(|r| {
-            if instant.contains(&r) {
-                1.0 + (r % 7) as f64 * 0.3
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let n = t.layout.n;
-    let jacobian = |x: &[f64]| {
-        let e = t.evaluate(x, true).unwrap();
-        let mut dense = vec![vec![0.0; n]; rows.len()];
-        for (&(r, c), v) in t.plan.jacobian_structure().iter().zip(e.jac.unwrap()) {
-            dense[r][c] += v;
-        }
-        (e.g, dense)
-    };
-    let (_, jac) = jacobian(&x);
-    let mut hess = vec![vec![0.0; n]; n];
-    let values = t.hessian(&x, 0.0, &lambda).unwrap();
-    for (&(r, c), v) in t.hessian.as_ref().unwrap().structure.iter().zip(&values) {
-        hess[r][c] += v;
-        if r != c {
-            hess[c][r] += v;
-        }
-    }
-    let step = 1e-6;
-    for c in 0..n {
-        let (mut xp, mut xm) = (x.clone(), x.clone());
-        xp[c] += step;
-        xm[c] -= step;
-        let ((gp, jp), (gm, jm)) = (jacobian(&xp), jacobian(&xm));
-        for &r in &instant {
-            let fd = (gp[r] - gm[r]) / (2.0 * step);
-            assert!(
-                (fd - jac[r][c]).abs() <= 1e-5 * (1.0 + fd.abs()),
-                "row {r}, column {c}"
-            );
-        }
-        for i in 0..n {
-            let fd: f64 = instant
-                .iter()
-                .map(|&r| lambda[r] * (jp[r][i] - jm[r][i]) / (2.0 * step))
-                .sum();
-            assert!(
-                (fd - hess[i][c]).abs() <= 1e-4 * (1.0 + fd.abs()),
-                "Hessian ({i}, {c})"
-            );
-        }
-    }
+    common::assert_exact_derivatives(&t, &x, &instant);
 }

@@ -38,7 +38,7 @@ fn from_macro() -> Problem {
         constraint frame l_hand_tip.z at end of shift = 1.0;
         constraint frame r_hand_tip at start of lean = (0.2, _, 0.8);
         cost { time: 5.0, torque: 1e-2, jerk: 1e-6 };
-        options { order: 5, ne: 2, contact_tolerance: 0.0, enclosure: grid(5), beta: free(0.1..10.0), torque_limits: false, hessian: limited_memory, friction: cone, contact_rows: knots, drift: 0.002, working_set: on, refine: 1, project_start: false };
+        options { order: 5, ne: 2, contact_tolerance: 0.0, enclosure: grid(5), beta: free(0.1..10.0), torque_limits: false, hessian: limited_memory, friction: cone, contact_rows: knots, drift: 0.002, working_set: on, refine: 1, project_start: false, force_continuity: false };
         initial posture { base_z: 0.9, knee_l: 0.2, knee_r: 0.2 };
     }
 }
@@ -180,6 +180,7 @@ fn by_hand() -> Problem {
         working_set: mcmotion::problem::WorkingSet::On,
         refine: 1,
         project_start: false,
+        force_continuity: false,
         cost: CostWeights {
             a: 5.0,
             b: 1e-2,

@@ -25,7 +25,13 @@ fn torque_max(sol: &Solution, d: usize, n: usize) -> f64 {
         for k in 0..t.layout.spans[j] {
             for i in 0..n {
                 let tl = h * (k as f64 + i as f64 / (n - 1) as f64);
-                let q = sample(t, &sol.x, j, &sol.trajectory.state_in(j, tl)).unwrap();
+                let q = sample(
+                    t,
+                    &sol.x,
+                    (j, tl / ph.duration),
+                    &sol.trajectory.state_in(j, tl),
+                )
+                .unwrap();
                 m = m.max(q.tau[d].abs());
             }
         }
@@ -121,8 +127,9 @@ fn biped_enclosures_hold_every_dense_sample() {
                 let models = interval_models(t, &sol.x, traj, j, k, w).expect("evaluates");
                 for i in 0..=20 {
                     let tau = i as f64 / 20.0;
-                    let st = traj.state_in(j, h * (k as f64 + w.0 + (w.1 - w.0) * tau));
-                    let q = sample(t, &sol.x, j, &st).unwrap();
+                    let tl = h * (k as f64 + w.0 + (w.1 - w.0) * tau);
+                    let st = traj.state_in(j, tl);
+                    let q = sample(t, &sol.x, (j, tl / traj.phases[j].duration), &st).unwrap();
                     let values = continuous(&t.resolved, j, &q, BoxMeasure::Exact);
                     for (m, v) in models.iter().zip(&values) {
                         let e = m.value.eval(tau);
@@ -166,7 +173,8 @@ fn tails_hold_the_series_error(sol: &Solution) {
             above += comps.iter().filter(|c| c.tail > c.margin).count();
             for i in 0..=100 {
                 let u = i as f64 / 100.0;
-                let q = sample(t, &sol.x, j, &traj.state_in(j, h * (k as f64 + u))).unwrap();
+                let tl = h * (k as f64 + u);
+                let q = sample(t, &sol.x, (j, tl / ph.duration), &traj.state_in(j, tl)).unwrap();
                 let values = continuous(&t.resolved, j, &q, BoxMeasure::Exact);
                 let s = h * (u - 0.5);
                 for c in &comps {

@@ -15,6 +15,7 @@ mod custom_constraint;
 mod dependent_knots;
 mod example_specs;
 mod flight_phases;
+mod force_continuity;
 mod interrupt;
 mod ipopt_hs071;
 mod ipopt_validation;

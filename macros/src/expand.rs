@@ -258,6 +258,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
             ("velocity_limits", o.velocity_limits),
             ("torque_limits", o.torque_limits),
             ("project_start", o.project_start),
+            ("force_continuity", o.force_continuity),
         ] {
             if let Some(v) = v {
                 let name = Ident::new(name, Span::call_site());

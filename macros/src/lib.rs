@@ -120,7 +120,8 @@ fn manifest_dir() -> PathBuf {
 ///               torque_limits: BOOL, verifier_samples: N,
 ///               hessian: exact | limited_memory, friction: cone | pyramid,
 ///               contact_rows: knots | coefficients,
-///               working_set: off | on, refine: N, project_start: BOOL }  (any subset)
+///               working_set: off | on, refine: N, project_start: BOOL,
+///               force_continuity: BOOL }                              (any subset)
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)
 /// initial     keyframes { DOF: NUM, ... }    (static postures at the phase boundaries by
 ///                                          inverse kinematics near that posture)

@@ -353,6 +353,8 @@ pub struct Options {
     pub torque_limits: Option<bool>,
     /// The start moved onto the equality rows, or not.
     pub project_start: Option<bool>,
+    /// Forces continuous where the stance changes, or not.
+    pub force_continuity: Option<bool>,
     /// Beta handling.
     pub beta: Option<Beta>,
     /// Verifier samples per interval.

@@ -52,6 +52,7 @@ pub const OPTION_KEYS: &[&str] = &[
     "working_set",
     "refine",
     "project_start",
+    "force_continuity",
 ];
 
 fn one_of(list: &[&str]) -> String {
@@ -697,6 +698,7 @@ fn options(input: ParseStream) -> Result<Options> {
             "velocity_limits" => o.velocity_limits = Some(boolean(v)?),
             "torque_limits" => o.torque_limits = Some(boolean(v)?),
             "project_start" => o.project_start = Some(boolean(v)?),
+            "force_continuity" => o.force_continuity = Some(boolean(v)?),
             "enclosure" => {
                 let i = v.call(Ident::parse_any)?;
                 o.enclosure = Some(match i.to_string().as_str() {

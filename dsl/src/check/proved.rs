@@ -354,19 +354,25 @@ fn window_models(
     let betas: Vec<Tm> = (t.layout.betas(j, x).into_iter())
         .map(Tm::constant)
         .collect();
-    let values = quantities(r, j, &q, &qd, &qdd, &betas).ok().map(|qty| {
-        let planes = planes_on(t, x, j, k);
-        let moved = (places.iter())
-            .map(|&(slot, p, place)| {
-                let at = &qty.points[qty.slot_points[slot].start + p].p;
-                (0..3).fold(Tm::constant(0.0), |s, a| {
-                    let d = at.0[a] - Tm::constant(place[a]);
-                    s + d * d
+    // The phase fraction (k + u) / n over the window, u its share of the interval.
+    let n = Iv::point(ph.spline.n_spans() as f64);
+    let u = Tm::from_iv_coeffs(&[Iv::point(w.0), Iv::point(w.1) - Iv::point(w.0)]);
+    let fraction = u.add_iv(Iv::point(k as f64)).scale_iv(Iv::point(1.0) / n);
+    let values = quantities(r, j, &q, &qd, &qdd, &betas, &fraction)
+        .ok()
+        .map(|qty| {
+            let planes = planes_on(t, x, j, k);
+            let moved = (places.iter())
+                .map(|&(slot, p, place)| {
+                    let at = &qty.points[qty.slot_points[slot].start + p].p;
+                    (0..3).fold(Tm::constant(0.0), |s, a| {
+                        let d = at.0[a] - Tm::constant(place[a]);
+                        s + d * d
+                    })
                 })
-            })
-            .collect();
-        (continuous(r, j, &qty, BoxMeasure::Planes(&planes)), moved)
-    });
+                .collect();
+            (continuous(r, j, &qty, BoxMeasure::Planes(&planes)), moved)
+        });
     (q, qd, values)
 }
 

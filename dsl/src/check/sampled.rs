@@ -96,6 +96,9 @@ pub struct VerifierReport {
     pub families: Vec<FamilyReport>,
     /// Per contact and phase.
     pub drift: Vec<DriftReport>,
+    /// Per phase boundary where the stance changes: the force jump and touch-down speed.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub transitions: Vec<super::transition::Transition>,
     /// Largest `|sum_i G_i F_i - D2|` over the samples (N or N m): the forces balance D2.
     pub balance_residual: f64,
     /// The cost recomputed by Simpson quadrature of the sampled torques and jerks.
@@ -250,14 +253,15 @@ pub fn target_placement(t: &Transcription, x: &[f64], stance: usize) -> Placemen
     ))
 }
 
-/// Quantities of phase `j` at an instant.
+/// Quantities of phase `j` at an instant, `fraction` of the way through the phase.
 pub fn sample(
     t: &Transcription,
     x: &[f64],
-    j: usize,
+    (j, fraction): (usize, f64),
     s: &State,
 ) -> Result<Quantities<f64>, String> {
-    quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &t.layout.betas(j, x)).map_err(|e| e.0)
+    let betas = t.layout.betas(j, x);
+    quantities(&t.resolved, j, &s.q, &s.qd, &s.qdd, &betas, &fraction).map_err(|e| e.0)
 }
 
 /// Verifies the motion encoded by `x` with `samples` points per interval.
@@ -317,7 +321,7 @@ pub fn verify_trajectory(
                     item,
                 };
                 joint_limits_at(&mut acc, r, &names, &st, &at);
-                let qty = match sample(t, x, j, &st) {
+                let qty = match sample(t, x, (j, tl / ph.duration), &st) {
                     Ok(q) => q,
                     Err(e) => {
                         acc.record(Family::FrictionCone, f64::INFINITY, 0.0, 0.0, 1.0, || at(e));
@@ -349,6 +353,7 @@ pub fn verify_trajectory(
         proof_seconds: 0.0,
         families: acc.fams,
         drift,
+        transitions: super::transition::transitions(t, x, traj),
         balance_residual: balance,
         cost,
         clearance: acc.pairs,
@@ -432,7 +437,7 @@ fn continuous_at(
                 // weight share (`record` divides by at least 1; cone rows are scaled by
                 // F_ref^2, pyramid rows by F_ref).
                 let (point, facet) = crate::constraints::friction_point(r, c.item);
-                let fz = qty.forces[point].0[2];
+                let fz = qty.share(point).0[2];
                 let slot = slot_of(qty, point);
                 let mu = r.contacts[r.phase_contacts[j][slot]].mu;
                 let radius = mu * fz / crate::constraints::reference_force(r, j);

@@ -8,6 +8,7 @@
 use super::proved::interval_models;
 use crate::constraints::{bound_scale, continuous, margin, BoxMeasure, Continuous, Family};
 use crate::enclosure::{enclosure_values, Enclosure};
+use crate::interval::presence::fraction_series;
 use crate::interval::quantities::quantities;
 use crate::nlp::interval::{interval_motion, IntervalInput};
 use crate::nlp::Transcription;
@@ -142,7 +143,8 @@ pub fn interval_comparisons(
     let span = ph.spline.centred_span_matrix(k);
     let m = interval_motion::<f64, K>(t.layout.spans[j], &span, &input);
     let betas: Vec<Jet<f64, K>> = input.betas.iter().map(|b| Jet::constant(*b)).collect();
-    let Ok(qty) = quantities(r, j, &m.q, &m.qd, &m.qdd, &betas) else {
+    let fraction = fraction_series::<f64, K>(k, t.layout.spans[j], &input.duration);
+    let Ok(qty) = quantities(r, j, &m.q, &m.qd, &m.qdd, &betas, &fraction) else {
         return Vec::new();
     };
     let planes: Vec<[Jet<f64, K>; 6]> = (input.planes.iter())

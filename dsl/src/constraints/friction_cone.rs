@@ -110,8 +110,8 @@ pub fn friction_cones<T: Scalar>(
     };
     for (s, mu) in specs(r, j) {
         let value = match friction_point(r, s.item) {
-            (p, None) => friction_cone(&q.forces[p], mu) * inv,
-            (p, Some(f)) => friction_facet(&q.forces[p], mu, FACETS[f]) * inv,
+            (p, None) => friction_cone(q.share(p), mu) * inv,
+            (p, Some(f)) => friction_facet(q.share(p), mu, FACETS[f]) * inv,
         };
         out.push(s.with(value));
     }

@@ -4,4 +4,5 @@
 
 pub mod contact_forces;
 pub mod cost;
+pub mod presence;
 pub mod quantities;

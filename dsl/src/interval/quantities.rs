@@ -4,6 +4,7 @@
 //! window of an interval (the proof).
 
 use super::contact_forces::{distribute, world_force, ContactPoint};
+use super::presence::{blended_forces, presence};
 use crate::problem::{Resolved, ResolvedQuantity};
 use mcmotion_core::dynamics::{
     center_of_mass, forward_kinematics, point_force_torques, rnea, Kinematics, PointForce,
@@ -26,6 +27,9 @@ pub struct Quantities<T> {
     pub points: Vec<ContactPoint<T>>,
     /// Force of each point in its contact frame (x, y tangential, z normal).
     pub forces: Vec<Vec3<T>>,
+    /// Where a contact of the phase fades in or out: each point's share, its force per unit
+    /// presence (`interval::presence`); empty otherwise (the shares are the forces).
+    pub shares: Vec<Vec3<T>>,
     /// Points of each slot (active contact) in `points`.
     pub slot_points: Vec<Range<usize>>,
     /// Pose of each slot's robot frame in its surface frame: x, y, z, roll, pitch, yaw.
@@ -47,6 +51,13 @@ pub struct EvalFailure(pub String);
 
 pub use mcmotion_core::dynamics::rpy_of;
 
+impl<T> Quantities<T> {
+    /// The share of point `p` (its force per unit presence): what the friction rows bound.
+    pub fn share(&self, p: usize) -> &Vec3<T> {
+        self.shares.get(p).unwrap_or(&self.forces[p])
+    }
+}
+
 /// Pose of contact `rc`'s robot frame in its surface frame: x, y, z and ZYX Euler angles.
 pub fn contact_pose_of<T: Scalar>(
     model: &mcmotion_core::Model,
@@ -64,7 +75,8 @@ pub fn phase_bounds(r: &Resolved, j: usize) -> Vec<usize> {
 }
 
 /// Evaluates phase `j`'s quantities at `q, qd, qdd` with force-distribution weights `betas`
-/// (one per active contact).
+/// (one per active contact), at the phase fraction `s` (0 at its start, 1 at its end; it
+/// matters only where a contact fades in or out).
 // Why long: one Taylor pass over the interval in dependency order: splines, kinematics,
 // RNEA, contact forces, torques.
 pub fn quantities<T: Scalar>(
@@ -74,8 +86,11 @@ pub fn quantities<T: Scalar>(
     qd: &[T],
     qdd: &[T],
     betas: &[T],
+    s: &T,
 ) -> Result<Quantities<T>, EvalFailure> {
     let model = &r.model;
+    let presence = presence(r, j, s);
+    let fades = presence.iter().any(Option::is_some);
     let kin = forward_kinematics(model, q);
     let out = rnea(model, &kin, q, qd, qdd, &[]);
     let mut tau = out.tau;
@@ -104,14 +119,19 @@ pub fn quantities<T: Scalar>(
         slot_points.push(start..points.len());
         contact_pose.push(contact_pose_of(model, &kin, rc));
     }
-    let forces = match &out.base_wrench {
+    let (forces, shares) = match &out.base_wrench {
         Some(d2) if !points.is_empty() => {
-            let f = distribute(d2, &points).ok_or_else(|| {
+            let singular = || {
                 EvalFailure(format!(
                     "phase `{}`: the contact points cannot carry the base wrench (Omega is singular)",
                     r.phases[j].name
                 ))
-            })?;
+            };
+            let (f, shares) = if fades {
+                blended_forces(d2, &points, &slot_points, &presence).ok_or_else(singular)?
+            } else {
+                (distribute(d2, &points).ok_or_else(singular)?, Vec::new())
+            };
             let fext: Vec<PointForce<T>> = r.phase_contacts[j]
                 .iter()
                 .enumerate()
@@ -130,9 +150,9 @@ pub fn quantities<T: Scalar>(
             for (t, g) in tau.iter_mut().zip(jtf) {
                 *t -= g;
             }
-            f
+            (f, shares)
         }
-        _ => vec![],
+        _ => (vec![], vec![]),
     };
     let mut bound_values = Vec::new();
     for b in phase_bounds(r, j) {
@@ -165,6 +185,7 @@ pub fn quantities<T: Scalar>(
         d2: out.base_wrench,
         points,
         forces,
+        shares,
         slot_points,
         contact_pose,
         bound_values,

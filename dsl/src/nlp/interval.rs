@@ -7,6 +7,7 @@ use crate::constraints::{
     contact_rows, continuous, discrete_rows, enclosed, instant_rows, plane_rows, BoxMeasure, Row,
 };
 use crate::interval::cost::interval_cost;
+use crate::interval::presence::fraction_series;
 use crate::interval::quantities::{quantities, EvalFailure};
 use crate::layout::Layout;
 use crate::problem::Resolved;
@@ -114,7 +115,8 @@ pub fn evaluate<S: Scalar, const K: usize>(
         .iter()
         .map(|b| Jet::constant(b.clone()))
         .collect();
-    let qty = quantities(r, j, &q, &qd, &qdd, &betas)?;
+    let fraction = fraction_series::<S, K>(k, n, &input.duration);
+    let qty = quantities(r, j, &q, &qd, &qdd, &betas, &fraction)?;
     let planes: Vec<[Jet<S, K>; 6]> = input
         .planes
         .iter()
@@ -133,7 +135,8 @@ pub fn evaluate<S: Scalar, const K: usize>(
             discrete_rows(r, (j, k), at_end, &qs, &qds, &mut rows);
             if crate::constraints::stance_changes(r, j, at_end) {
                 let qdds: Vec<S> = polys.iter().map(|p| p.acceleration(&s)).collect();
-                let at = quantities(r, j, &qs, &qds, &qdds, &input.betas)?;
+                let end = S::from_f64(if at_end { 1.0 } else { 0.0 });
+                let at = quantities(r, j, &qs, &qds, &qdds, &input.betas, &end)?;
                 instant_rows(r, (j, k), at_end, &at, &mut rows);
             }
         }

@@ -26,6 +26,7 @@ use super::plan::Plan;
 use crate::constraints::{bound_scale, custom_constraints, friction_cones, quantity_bounds};
 use crate::constraints::{torque_limits, Continuous};
 use crate::ctrl;
+use crate::interval::presence::fraction_series;
 use crate::interval::quantities::{quantities, Quantities};
 use crate::layout::Layout;
 use crate::problem::{Problem, ProblemError, Resolved};
@@ -148,17 +149,24 @@ fn interval_ratio<const K: usize>(
     let qd: Vec<_> = polys.iter().map(|p| jet(&p.dq)).collect();
     let qdd: Vec<_> = polys.iter().map(|p| jet(&p.ddq)).collect();
     let betas: Vec<Jet<f64, K>> = input.betas.iter().map(|b| Jet::constant(*b)).collect();
-    let series = checked(r, j, &quantities(r, j, &q, &qd, &qdd, &betas).ok()?);
+    let n = layout.spans[j];
+    let fraction = fraction_series::<f64, K>(k, n, &input.duration);
+    let series = checked(
+        r,
+        j,
+        &quantities(r, j, &q, &qd, &qdd, &betas, &fraction).ok()?,
+    );
     let mut worst = 0.0f64;
     for i in 0..SAMPLES {
         let s = -w + 2.0 * w * i as f64 / (SAMPLES - 1) as f64;
         let qs: Vec<f64> = polys.iter().map(|p| p.value(&s)).collect();
         let qds: Vec<f64> = polys.iter().map(|p| p.velocity(&s)).collect();
         let qdds: Vec<f64> = polys.iter().map(|p| p.acceleration(&s)).collect();
+        let at = (k as f64 + 0.5) / n as f64 + s / input.duration;
         let exact = checked(
             r,
             j,
-            &quantities(r, j, &qs, &qds, &qdds, &input.betas).ok()?,
+            &quantities(r, j, &qs, &qds, &qdds, &input.betas, &at).ok()?,
         );
         for (c, e) in series.iter().zip(&exact) {
             let a = &c.value;

@@ -141,7 +141,8 @@ pub fn record(sol: &Solution, dt: f64) -> Result<MotionRecord, ProblemError> {
         let time = (i as f64 * dt).min(total);
         let (j, tl) = traj.locate(time);
         let st = traj.state_in(j, tl);
-        let qty = sample(t, &sol.x, j, &st).map_err(ProblemError::Solver)?;
+        let fraction = tl / traj.phases[j].duration;
+        let qty = sample(t, &sol.x, (j, fraction), &st).map_err(ProblemError::Solver)?;
         let mut forces = Vec::new();
         for (slot, &c) in r.phase_contacts[j].iter().enumerate() {
             for (pi, i) in qty.slot_points[slot].clone().enumerate() {

@@ -30,7 +30,8 @@ pub enum Beta {
     /// All fixed at 1 (forces are the plain weighted least-norm ones).
     Fixed,
     /// Optimised within `[lower, upper]`; the first contact of each phase stays at 1
-    /// because the forces do not change when every beta is scaled alike.
+    /// because the forces do not change when every beta is scaled alike (with continuous
+    /// forces, a contact carried over from the previous phase keeps its beta instead).
     Optimised {
         /// Lower bound (> 0).
         lower: f64,
@@ -185,6 +186,11 @@ pub struct Options {
     /// stays within this of zero, in N and N m (default 1: on a 60 kg robot a force of 1 N
     /// moves the centre of mass by under 1 mm over a 0.3 s flight).
     pub flight_tolerance: f64,
+    /// Forces continuous where the stance changes (default on): a contact made or broken at
+    /// a phase boundary fades in or out over its phase while the contacts carried across keep
+    /// their weights (`interval::presence`), so no contact point's force jumps. Off, each
+    /// phase distributes D2 on its own and the forces jump at every change of stance.
+    pub force_continuity: bool,
 }
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
@@ -229,6 +235,7 @@ impl Default for Options {
             refine: REFINE_ROUNDS,
             refine_time: None,
             project_start: true,
+            force_continuity: true,
             flight_tolerance: 1.0,
         }
     }

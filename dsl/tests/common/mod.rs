@@ -330,6 +330,7 @@ pub fn synthetic_record(
             proof_seconds: 0.0,
             families: Vec::new(),
             drift: Vec::new(),
+            transitions: Vec::new(),
             balance_residual: 0.0,
             cost: 0.0,
             clearance: Vec::new(),
@@ -430,4 +431,80 @@ pub fn biped_clearance(intervals: usize) -> Problem {
         scope: Scope::All,
     });
     p
+}
+
+/// The Jacobian of rows `rows` of `t` at `x`, and the Hessian of the Lagrangian with
+/// multipliers on those rows alone, against central differences of the values and the
+/// Jacobian. Where a Hessian column's difference is off, it is taken again on half the step
+/// and extrapolated (Richardson): rows whose third derivatives are large (a contact fading
+/// in) need it.
+pub fn assert_exact_derivatives(t: &mcmotion::nlp::Transcription, x: &[f64], rows: &[usize]) {
+    let all = t.plan.rows();
+    let lambda: Vec<f64> = (0..all.len())
+        .map(|r| {
+            if rows.contains(&r) {
+                1.0 + (r % 7) as f64 * 0.3
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let n = t.layout.n;
+    let jacobian = |x: &[f64]| {
+        let e = t.evaluate(x, true).unwrap();
+        let mut dense = vec![vec![0.0; n]; all.len()];
+        for (&(r, c), v) in t.plan.jacobian_structure().iter().zip(e.jac.unwrap()) {
+            dense[r][c] += v;
+        }
+        (e.g, dense)
+    };
+    let (_, jac) = jacobian(x);
+    let mut hess = vec![vec![0.0; n]; n];
+    let values = t.hessian(x, 0.0, &lambda).unwrap();
+    for (&(r, c), v) in t.hessian.as_ref().unwrap().structure.iter().zip(&values) {
+        hess[r][c] += v;
+        if r != c {
+            hess[c][r] += v;
+        }
+    }
+    let step = 1e-6;
+    // The central difference of the Lagrangian's gradient along column `c`, on step `h`.
+    let column = |c: usize, h: f64| {
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[c] += h;
+        xm[c] -= h;
+        let ((gp, jp), (gm, jm)) = (jacobian(&xp), jacobian(&xm));
+        let g: Vec<f64> = rows.iter().map(|&r| (gp[r] - gm[r]) / (2.0 * h)).collect();
+        let hc: Vec<f64> = (0..n)
+            .map(|i| {
+                rows.iter()
+                    .map(|&r| lambda[r] * (jp[r][i] - jm[r][i]) / (2.0 * h))
+                    .sum()
+            })
+            .collect();
+        (g, hc)
+    };
+    let off = |fd: &[f64], c: usize| {
+        (0..n).find(|&i| (fd[i] - hess[i][c]).abs() > 1e-4 * (1.0 + fd[i].abs()))
+    };
+    for c in 0..n {
+        let (g, mut fd) = column(c, step);
+        for (k, &r) in rows.iter().enumerate() {
+            assert!(
+                (g[k] - jac[r][c]).abs() <= 1e-5 * (1.0 + g[k].abs()),
+                "row {r}, column {c}: {} against {}",
+                g[k],
+                jac[r][c]
+            );
+        }
+        if off(&fd, c).is_some() {
+            let half = column(c, 0.5 * step).1;
+            fd = (half.iter().zip(&fd))
+                .map(|(h, f)| (4.0 * h - f) / 3.0)
+                .collect();
+        }
+        if let Some(i) = off(&fd, c) {
+            panic!("Hessian ({i}, {c}): {} against {}", fd[i], hess[i][c]);
+        }
+    }
 }
