@@ -58,11 +58,6 @@ pub fn ramps(r: &Resolved, j: usize) -> Vec<(bool, bool)> {
         .collect()
 }
 
-/// Whether some slot of phase `j` ramps.
-pub fn any_ramp(r: &Resolved, j: usize) -> bool {
-    ramps(r, j).iter().any(|&(u, d)| u || d)
-}
-
 /// The presence of each slot of phase `j` at the phase fraction `s` (`0` its start, `1` its
 /// end), on any scalar: a value, a series in time, a Taylor model; `None` where it is 1.
 pub fn presence<T: Scalar>(r: &Resolved, j: usize, s: &T) -> Vec<Option<T>> {
