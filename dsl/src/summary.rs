@@ -415,13 +415,12 @@ fn user_constraints(w: &mut String, t: &Transcription) {
     }
 }
 
-/// The contacts of phase `j` that fade in or out (`interval::presence`), as ` (NAME fades
+/// The contacts of phase `j` that fade in or out (`Resolved::fades`), as ` (NAME fades
 /// in, ...)`, or nothing.
 fn fading(r: &Resolved, j: usize) -> String {
-    let ramps = crate::interval::presence::ramps(r, j);
-    let words: Vec<String> = (r.phase_contacts[j].iter().zip(ramps))
-        .filter_map(|(&c, ramp)| {
-            let how = match ramp {
+    let words: Vec<String> = (r.phase_contacts[j].iter().zip(&r.fades[j]))
+        .filter_map(|(&c, fade)| {
+            let how = match *fade {
                 (true, true) => "fades in and out",
                 (true, false) => "fades in",
                 (false, true) => "fades out",

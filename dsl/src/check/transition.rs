@@ -76,13 +76,12 @@ pub fn transitions(t: &Transcription, x: &[f64], traj: &Trajectory) -> Vec<Trans
             (made.iter())
                 .flat_map(|&c| {
                     let rc = &r.contacts[c];
-                    rc.points_body.iter().map(|pb| {
+                    let kin = &kin;
+                    rc.points_body.iter().map(move |pb| {
                         let p = kin.point(rc.body, pb);
                         Vector3::from_fn(|a, _| *p.0[a].coeff(1)).norm()
                     })
                 })
-                .collect::<Vec<f64>>()
-                .into_iter()
                 .fold(0.0, f64::max)
         });
         out.push(Transition {

@@ -1,7 +1,8 @@
 //! Continuous forces where the stance changes (issue 34): a contact made at a phase's start,
-//! or broken at its end, while other contacts carry the robot across the boundary, fades in
-//! or out with a presence `rho` of the phase fraction `s`: `(1 - (1 - s)^4)^2` rising from 0
-//! at the start, its mirror falling to 0 at the end. Flat at both ends, so a force also
+//! or broken at its end, while other contacts carry the robot across the boundary
+//! (`Resolved::fades`, decided once per problem), fades in or out with a presence `rho` of
+//! the phase fraction `s`: `(1 - (1 - s)^4)^2` rising from 0 at the start, its mirror
+//! falling to 0 at the end. Flat at both ends, so a force also
 //! leaves and arrives with zero slope; most of the change is within the phase's first (or
 //! last) 40 %, so the contact carries its full share over the rest of it.
 //!
@@ -27,43 +28,16 @@
 //! itself is near zero at the boundary.
 
 use super::contact_forces::{distribute, ContactPoint};
-use crate::problem::Resolved;
+use crate::problem::{Resolved, CARRY_POINTS};
 use mcmotion_core::spatial::{Force, Vec3};
 use mcmotion_core::{Jet, Scalar};
 use std::ops::Range;
 
-/// Fewest points of the contacts carried across a boundary for the others to ramp: fewer
-/// cannot carry a general wrench alone (three non-collinear points span the six components).
-const CARRY_POINTS: usize = 3;
-
-/// How each slot (active contact) of phase `j` ramps: `(up at the start, down at the end)`.
-pub fn ramps(r: &Resolved, j: usize) -> Vec<(bool, bool)> {
-    let here = &r.phase_contacts[j];
-    let side = |other: Option<usize>| -> Option<&[usize]> {
-        let other = &r.phase_contacts[other?];
-        let carried: usize = (here.iter().filter(|c| other.contains(c)))
-            .map(|&c| r.contacts[c].points.len())
-            .sum();
-        (r.options.force_continuity && carried >= CARRY_POINTS).then_some(other)
-    };
-    let before = side(j.checked_sub(1));
-    let after = side(Some(j + 1).filter(|&i| i < r.phase_contacts.len()));
-    here.iter()
-        .map(|c| {
-            (
-                before.is_some_and(|o| !o.contains(c)),
-                after.is_some_and(|o| !o.contains(c)),
-            )
-        })
-        .collect()
-}
-
 /// The presence of each slot of phase `j` at the phase fraction `s` (`0` its start, `1` its
 /// end), on any scalar: a value, a series in time, a Taylor model; `None` where it is 1.
 pub fn presence<T: Scalar>(r: &Resolved, j: usize, s: &T) -> Vec<Option<T>> {
-    ramps(r, j)
-        .into_iter()
-        .map(|ramp| match ramp {
+    (r.fades[j].iter())
+        .map(|fade| match *fade {
             (false, false) => None,
             (true, false) => Some(rise(s.clone())),
             (false, true) => Some(rise(-s.clone() + 1.0)),

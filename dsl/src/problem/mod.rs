@@ -32,7 +32,7 @@ pub use phase::{Duration, Phase, AUTO_FEWEST, AUTO_WIDTH};
 pub use resolve::{
     ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, PlaneOwner,
     Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity,
-    Stance,
+    Stance, CARRY_POINTS,
 };
 
 use mcmotion_core::{BaseKind, Model};

@@ -182,6 +182,42 @@ fn check_stance(phase: &str, pts: &[Vector3<f64>]) -> Result<(), ProblemError> {
     Ok(())
 }
 
+/// Fewest points of the contacts carried across a boundary for the others to fade: fewer
+/// cannot carry a general wrench alone (three non-collinear points span the six components).
+pub const CARRY_POINTS: usize = 3;
+
+/// How each active contact of each phase fades (`interval::presence`): `(in from the
+/// phase's start, out to its end)`, where it is made or broken there while contacts of at
+/// least [`CARRY_POINTS`] points carry the robot across; nothing fades when `on` is false.
+pub(super) fn fades(
+    phase_contacts: &[Vec<usize>],
+    contacts: &[ResolvedContact],
+    on: bool,
+) -> Vec<Vec<(bool, bool)>> {
+    (0..phase_contacts.len())
+        .map(|j| {
+            let here = &phase_contacts[j];
+            let side = |other: Option<usize>| -> Option<&[usize]> {
+                let other = &phase_contacts[other?];
+                let carried: usize = (here.iter().filter(|c| other.contains(c)))
+                    .map(|&c| contacts[c].points.len())
+                    .sum();
+                (on && carried >= CARRY_POINTS).then_some(other)
+            };
+            let before = side(j.checked_sub(1));
+            let after = side(Some(j + 1).filter(|&i| i < phase_contacts.len()));
+            (here.iter())
+                .map(|c| {
+                    (
+                        before.is_some_and(|o| !o.contains(c)),
+                        after.is_some_and(|o| !o.contains(c)),
+                    )
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Stances: maximal runs of consecutive phases per contact, and the stance of each phase's
 /// active contacts.
 pub(super) fn stances(phase_contacts: &[Vec<usize>]) -> (Vec<Stance>, Vec<Vec<usize>>) {

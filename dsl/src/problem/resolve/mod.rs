@@ -3,6 +3,7 @@
 mod clearance;
 mod constraints;
 mod contacts;
+pub use contacts::CARRY_POINTS;
 mod flight;
 
 pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction, PlaneOwner};
@@ -151,6 +152,9 @@ pub struct Resolved {
     pub stances: Vec<Stance>,
     /// `stance_of[phase][slot]`: the stance of the phase's `slot`-th active contact.
     pub stance_of: Vec<Vec<usize>>,
+    /// `fades[phase][slot]`: whether the contact fades in from the phase's start and out to
+    /// its end (`interval::presence`; none without `Options::force_continuity`).
+    pub fades: Vec<Vec<(bool, bool)>>,
     /// Continuous bounds.
     pub bounds: Vec<ResolvedBound>,
     /// Discrete constraints.
@@ -237,6 +241,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         .collect::<Result<_, _>>()?;
     flight::ends(p, &phase_contacts)?;
     let (stances, stance_of) = contacts::stances(&phase_contacts);
+    let fades = contacts::fades(&phase_contacts, &contacts, p.options.force_continuity);
     let mut c = constraints::resolve(p)?;
     c.bounds.extend(flight::bounds(p, &phase_contacts));
     initial(&p.initial, p.model.nv())?;
@@ -250,6 +255,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         phase_contacts,
         stances,
         stance_of,
+        fades,
         bounds: c.bounds,
         discrete: c.discrete,
         customs: c.customs,
