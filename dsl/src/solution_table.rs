@@ -103,12 +103,14 @@ impl fmt::Display for SolutionTable<'_> {
         if tm.kkt.factorisations > 0 {
             writeln!(
                 out,
-                "kkt: {} factorisations ({:.2} per iteration), {:.2} s (condensing {:.2} s, envelope {:.2} s); {} solves, {:.2} s",
+                "kkt: {} factorisations ({:.2} per iteration), {:.2} s (condensing {:.2} s, envelope {:.2} s, order {} with {} entries); {} solves, {:.2} s",
                 tm.kkt.factorisations,
                 tm.kkt.factorisations as f64 / sol.iterations.max(1) as f64,
                 tm.kkt.factor_time,
                 tm.kkt.condense_time,
                 tm.kkt.ldlt_time,
+                tm.kkt.condensed_order,
+                tm.kkt.envelope,
                 tm.kkt.solves,
                 tm.kkt.solve_time
             )?;

@@ -30,6 +30,14 @@ fn infeasibility(nlp: &mut MotionNlp, x: &[f64]) -> f64 {
 /// objective), the results are written and read back with `floating` floating components
 /// and the name.
 fn check_spec(p: Problem, name: &str, floating: usize) {
+    check_spec_over(p, name, floating, 1);
+}
+
+/// [`check_spec`] over `iterations` Ipopt iterations (the filter measures scaled rows and the
+/// barrier objective, so a first step can leave the worst unscaled row and the objective a
+/// hair higher: `romeo_step`'s moves them by 4e-3 and 5e-3 before its second step lowers
+/// both).
+fn check_spec_over(p: Problem, name: &str, floating: usize, iterations: usize) {
     insta::assert_snapshot!(
         format!("{name}_summary"),
         mcmotion::summary::problem_summary(&p).unwrap()
@@ -39,13 +47,13 @@ fn check_spec(p: Problem, name: &str, floating: usize) {
     let inf0 = infeasibility(&mut nlp, &t.start.x);
     let obj0 = nlp.objective(&t.start.x, true).unwrap();
     let settings = SolveSettings {
-        solver: default_solver().max_iter(1),
+        solver: default_solver().max_iter(iterations as i32),
         progress: false,
     };
     let sol = solve_transcription(t, &settings).unwrap();
     let inf1 = infeasibility(&mut nlp, &sol.x);
     let obj1 = nlp.objective(&sol.x, true).unwrap();
-    assert_eq!(sol.iterations, 1);
+    assert_eq!(sol.iterations, iterations);
     assert!(
         inf1 < inf0 || obj1 < obj0,
         "{name}: infeasibility {inf0} -> {inf1}, objective {obj0} -> {obj1}"
@@ -90,6 +98,11 @@ fn platform_walk_specs_build_and_start_to_converge() {
 fn kick_specs_build_and_start_to_converge() {
     check_spec(examples::kick(false), "kick", 0);
     check_spec(examples::kick(true), "kick_hand", 2);
+}
+
+#[test]
+fn romeo_step_spec_builds_and_starts_to_converge() {
+    check_spec_over(examples::romeo_step(), "romeo_step", 0, 2);
 }
 
 #[test]

@@ -296,3 +296,28 @@ fn a_non_finite_point_or_a_wrong_length_is_an_error_not_a_panic() {
         .unwrap_err();
     assert!(e.0.contains("not finite"), "{e}");
 }
+
+/// The limit rows are linear in the control points for given durations, so with a free
+/// duration the Hessian couples a control point with the duration, not with the dof's other
+/// control points: two points share an entry only through an interval (at most 3 apart).
+/// A dense declared block had put every pair of a dof's points in the KKT matrix.
+#[test]
+fn control_points_far_apart_share_no_hessian_entry() {
+    let mut p = common::arm_with(Enclosure::Bernstein, 8);
+    p.options.velocity_limits = true;
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let point: BTreeMap<usize, usize> = t.layout.owned_ctrl().map(|(_, _, i, v)| (v, i)).collect();
+    let structure = &t.hessian.as_ref().unwrap().structure;
+    let mut pairs = 0;
+    for (r, c) in structure {
+        if let (Some(a), Some(b)) = (point.get(r), point.get(c)) {
+            assert!(a.abs_diff(*b) <= 3, "points {a} and {b} share ({r}, {c})");
+            pairs += 1;
+        }
+    }
+    assert!(pairs > 0);
+    let duration = t.layout.duration[0].expect("a free duration");
+    assert!(point
+        .keys()
+        .all(|v| structure.contains(&(duration.max(*v), duration.min(*v)))));
+}

@@ -7,7 +7,8 @@ use crate::common;
 use mcmotion::report::mesh::{budget_per_mesh, MESH_TRIANGLES};
 use mcmotion::report::viewer::{viewer_page, visual_meshes};
 use mcmotion::report::MeshSearch;
-use std::path::Path;
+use mcmotion_core::{BaseKind, Model};
+use std::path::{Path, PathBuf};
 
 fn search() -> MeshSearch {
     MeshSearch::new(vec![common::mesh_robot_dir().join("share")])
@@ -122,6 +123,26 @@ fn the_page_embeds_the_meshes_and_draws_a_rod_for_the_body_left_bare() {
     // Without the search path the forearm is skipped too, and becomes a rod.
     let bare = viewer_page(&rec, &model, &MeshSearch::new(Vec::new())).unwrap();
     assert_eq!(bare.warnings.len(), 2, "{:?}", bare.warnings);
+}
+
+#[test]
+fn the_missing_meshes_of_one_package_make_one_warning() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/missing_meshes");
+    let model = Model::from_urdf_file(dir.join("missing_meshes.urdf"), BaseKind::Fixed).unwrap();
+    let v = visual_meshes(&model, &MeshSearch::new(Vec::new()));
+    assert!(v.meshes.is_empty());
+    assert_eq!(v.warnings.len(), 1, "{:?}", v.warnings);
+    let w = &v.warnings[0];
+    assert!(
+        w.starts_with(
+            "viewer: 3 meshes of package `absent_meshes` not found (links `base`, `arm`, `hand`)"
+        ),
+        "{w}"
+    );
+    assert!(
+        w.contains("ROS_PACKAGE_PATH") && w.contains("base.dae"),
+        "{w}"
+    );
 }
 
 /// A binary STL of a UV sphere (radius 5 cm) with `4 n^2` triangles (some degenerate at the

@@ -9,6 +9,8 @@
 pub mod kick;
 #[path = "../platform_walk.rs"]
 pub mod platform_walk;
+#[path = "../romeo_step.rs"]
+pub mod romeo_step;
 #[path = "../sit.rs"]
 pub mod sit;
 #[path = "../table_lean.rs"]
@@ -25,6 +27,8 @@ pub use kick::kick;
 #[allow(unused_imports)]
 pub use platform_walk::{platform_walk, platform_walk_clear};
 #[allow(unused_imports)]
+pub use romeo_step::romeo_step;
+#[allow(unused_imports)]
 pub use sit::sit;
 #[allow(unused_imports)]
 pub use table_lean::{table_lean, table_lean_clear};
@@ -33,7 +37,8 @@ pub use talos_walk::talos_walk;
 
 use mcmotion::problem::Problem;
 
-/// Every paper example with its output name, in the order the tables list them.
+/// Every example with its output name, in the order the tables list them: the paper's, the
+/// Talos walk, and the Romeo step (a spec for a robot the project had not solved, untuned).
 pub fn paper_examples() -> Vec<(&'static str, Problem)> {
     vec![
         ("table_lean", table_lean::table_lean()),
@@ -47,6 +52,7 @@ pub fn paper_examples() -> Vec<(&'static str, Problem)> {
         ("sit", sit::sit()),
         ("talos_walk", talos_walk::talos_walk(false)),
         ("talos_walk_legs", talos_walk::talos_walk(true)),
+        ("romeo_step", romeo_step::romeo_step()),
     ]
 }
 

@@ -56,6 +56,7 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
     let urdf = model.source.path.as_deref();
     let mut cache: HashMap<PathBuf, Result<TriMesh, String>> = HashMap::new();
     let mut out = VisualMeshes::default();
+    let mut misses: Vec<(Option<&str>, String, String)> = Vec::new();
     for (v, filename, scale) in mesh_visuals {
         let Some(frame) = model.frames.iter().find(|f| f.is_link && f.name == v.link) else {
             continue;
@@ -69,8 +70,7 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
         let mesh = match mesh {
             Ok(m) => m,
             Err(e) => {
-                out.warnings
-                    .push(format!("viewer: link `{}`: mesh skipped: {e}", v.link));
+                misses.push((package_of(filename), v.link.clone(), e));
                 continue;
             }
         };
@@ -89,5 +89,55 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
             tris: mesh.triangles.iter().flatten().copied().collect(),
         });
     }
+    out.warnings = miss_warnings(&misses);
     out
+}
+
+/// Links named in full in a warning that groups a package's missing meshes.
+const NAMED_LINKS: usize = 4;
+
+/// `PKG` of a `package://PKG/rest` name.
+fn package_of(filename: &str) -> Option<&str> {
+    let (pkg, _) = filename.strip_prefix("package://")?.split_once('/')?;
+    (!pkg.is_empty()).then_some(pkg)
+}
+
+/// One warning per skipped mesh, except that the meshes of one package that could not be
+/// found (a robot whose mesh package is not installed) make one warning between them, with
+/// the first one's search.
+fn miss_warnings(misses: &[(Option<&str>, String, String)]) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let mut grouped: Vec<&str> = Vec::new();
+    for (pkg, link, e) in misses {
+        let same: Vec<&(Option<&str>, String, String)> = match pkg {
+            Some(p) => misses
+                .iter()
+                .filter(|(q, _, e)| q == &Some(*p) && e.contains("not found"))
+                .collect(),
+            None => Vec::new(),
+        };
+        match pkg {
+            Some(p) if same.len() > 1 && e.contains("not found") => {
+                if grouped.contains(p) {
+                    continue;
+                }
+                grouped.push(p);
+                let links: Vec<&str> = same.iter().map(|m| m.1.as_str()).collect();
+                let more = links.len().saturating_sub(NAMED_LINKS);
+                let named = links[..links.len().min(NAMED_LINKS)].join("`, `");
+                let tail = if more > 0 {
+                    format!(" and {more} more")
+                } else {
+                    String::new()
+                };
+                warnings.push(format!(
+                    "viewer: {} meshes of package `{p}` not found (links `{named}`{tail}), drawn as rods; set ROS_PACKAGE_PATH to the folder that holds `{p}` (the first: {})",
+                    links.len(),
+                    same[0].2
+                ));
+            }
+            _ => warnings.push(format!("viewer: link `{link}`: mesh skipped: {e}")),
+        }
+    }
+    warnings
 }

@@ -52,8 +52,15 @@ struct JointBlock {
     rows: usize,
     /// The dof's variables, sorted.
     vars: Vec<usize>,
-    /// Positions in `structure`, as in `HessianPlan::intervals`.
-    pos: Vec<usize>,
+    /// `(index in the block, position in structure)` of the pairs that involve a duration:
+    /// the rows are linear in the control points for given durations (velocity rows scale
+    /// their differences by `1 / T`, the C2 junction's control points are linear in the ones
+    /// before with coefficients in the durations), so every other second derivative is zero.
+    /// Declaring the dense block put every control point of a dof, over the whole motion,
+    /// beside every other: on `platform_walk` that made the condensed KKT matrix's envelope
+    /// 3.4 times larger (1 039 925 entries against 305 979; `kick_hand` 1 529 542 against
+    /// 350 302).
+    pos: Vec<(usize, usize)>,
 }
 
 /// Every pair of `vars` once, as `(larger, smaller)`, in row-major lower-triangle order of
@@ -144,8 +151,16 @@ impl HessianPlan {
         for vars in &inputs {
             map.extend(lower_pairs(vars).map(|p| (p, 0)));
         }
+        let is_duration = {
+            let mut d = vec![false; layout.n];
+            for v in layout.duration.iter().flatten() {
+                d[*v] = true;
+            }
+            d
+        };
+        let timed = |&(a, b): &(usize, usize)| is_duration[a] || is_duration[b];
         for jb in &joints {
-            map.extend(lower_pairs(&jb.vars).map(|p| (p, 0)));
+            map.extend(lower_pairs(&jb.vars).filter(timed).map(|p| (p, 0)));
         }
         for (i, v) in map.values_mut().enumerate() {
             *v = i;
@@ -157,7 +172,11 @@ impl HessianPlan {
             .map(|(order, vars)| (order, at(vars)))
             .collect();
         for jb in &mut joints {
-            jb.pos = at(&jb.vars);
+            jb.pos = lower_pairs(&jb.vars)
+                .enumerate()
+                .filter(|(_, p)| timed(p))
+                .map(|(k, p)| (k, map[&p]))
+                .collect();
         }
         HessianPlan {
             structure: map.into_keys().collect(),
@@ -194,8 +213,12 @@ impl HessianPlan {
             }
         }
         for (b, jb) in joints.into_iter().zip(&self.joints) {
-            for (v, p) in b?.iter().zip(&jb.pos) {
-                vals[*p] += v;
+            let b = b?;
+            if b.is_empty() {
+                continue;
+            }
+            for &(k, p) in &jb.pos {
+                vals[p] += b[k];
             }
         }
         if let Some(i) = vals.iter().position(|v| !v.is_finite()) {

@@ -155,6 +155,10 @@ pub struct KktTime {
     pub solves: u64,
     /// Their time (s).
     pub solve_time: f64,
+    /// Order of the largest condensed matrix (variables and equality rows).
+    pub condensed_order: u64,
+    /// Entries of its envelope (what the `L D Lᵀ` works on).
+    pub envelope: u64,
 }
 
 impl KktTime {
@@ -166,6 +170,8 @@ impl KktTime {
             ldlt_time: s.ldlt_time,
             solves: s.solves,
             solve_time: s.solve_time,
+            condensed_order: s.condensed_order,
+            envelope: s.envelope,
         })
     }
 
@@ -176,6 +182,8 @@ impl KktTime {
         self.ldlt_time += o.ldlt_time;
         self.solves += o.solves;
         self.solve_time += o.solve_time;
+        self.condensed_order = self.condensed_order.max(o.condensed_order);
+        self.envelope = self.envelope.max(o.envelope);
     }
 }
 

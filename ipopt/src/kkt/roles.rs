@@ -31,8 +31,9 @@ use std::collections::{HashMap, VecDeque};
 /// Marks a node outside `R`.
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// A node of `R` whose degree exceeds this multiple of the median is ordered last.
-const DENSE_DEGREE_FACTOR: usize = 3;
+/// A node of `R` whose degree exceeds one of these multiples of the median is ordered last;
+/// each gives a candidate order, and the one with the smallest envelope is taken.
+const DENSE_DEGREE_FACTORS: [f64; 4] = [3.0, 2.0, 1.5, 1.2];
 
 /// Hubs whose rows touch exactly the same nodes of `R`: one dense product `Mᵀ M` each.
 #[derive(Debug)]
@@ -314,18 +315,10 @@ impl Graph<'_> {
         order
     }
 
-    /// Elimination order of `R` (local indices): reverse Cuthill–McKee over the ordinary
-    /// variables, the dense ones last, every `dual` node after its last neighbour.
-    fn order(&self, dual: &[bool]) -> Vec<u32> {
+    /// Reverse Cuthill–McKee over the `allowed` nodes, component by component, each from a
+    /// pseudo-peripheral start.
+    fn rcm(&self, allowed: &[bool], deg: &[usize]) -> Vec<u32> {
         let nr = self.direct.len();
-        let deg = self.degrees();
-        let mut primal_deg: Vec<usize> = (0..nr).filter(|&v| !dual[v]).map(|v| deg[v]).collect();
-        primal_deg.sort_unstable();
-        let median = primal_deg.get(primal_deg.len() / 2).copied().unwrap_or(0);
-        let dense: Vec<bool> = (0..nr)
-            .map(|v| !dual[v] && deg[v] > DENSE_DEGREE_FACTOR * median.max(1))
-            .collect();
-        let allowed: Vec<bool> = (0..nr).map(|v| !dual[v] && !dense[v]).collect();
         let mut seen = vec![false; nr];
         let mut cm: Vec<u32> = Vec::with_capacity(nr);
         let mut by_degree: Vec<usize> = (0..nr).filter(|&v| allowed[v]).collect();
@@ -337,28 +330,24 @@ impl Graph<'_> {
             // A pseudo-peripheral start: the lowest-degree node of the last level, twice.
             let mut start = s;
             for _ in 0..2 {
-                let mut trial = vec![false; nr];
-                for (t, &sv) in trial.iter_mut().zip(&seen) {
-                    *t = sv;
-                }
-                let visit = self.bfs(start, &allowed, &deg, &mut trial);
-                let last = *visit.last().unwrap_or(&(start as u32)) as usize;
-                start = last;
+                let mut trial = seen.clone();
+                let visit = self.bfs(start, allowed, deg, &mut trial);
+                start = *visit.last().unwrap_or(&(start as u32)) as usize;
             }
-            cm.extend(self.bfs(start, &allowed, &deg, &mut seen));
+            cm.extend(self.bfs(start, allowed, deg, &mut seen));
         }
         cm.reverse();
-        let mut dense_nodes: Vec<usize> = (0..nr).filter(|&v| dense[v]).collect();
-        dense_nodes.sort_by_key(|&v| deg[v]);
-        let primal: Vec<u32> = cm
-            .into_iter()
-            .chain(dense_nodes.into_iter().map(|v| v as u32))
-            .collect();
+        cm
+    }
+
+    /// `primal` with every `dual` node right after its last primal neighbour (before all, if
+    /// none).
+    fn with_duals(&self, primal: &[u32], dual: &[bool]) -> Vec<u32> {
+        let nr = self.direct.len();
         let mut rank = vec![usize::MAX; nr];
         for (k, &v) in primal.iter().enumerate() {
             rank[v as usize] = k;
         }
-        // Each dual node goes right after its last primal neighbour (before all, if none).
         let mut after: Vec<Vec<u32>> = vec![Vec::new(); primal.len() + 1];
         for v in (0..nr).filter(|&v| dual[v]) {
             let key = self.direct[v]
@@ -376,5 +365,61 @@ impl Graph<'_> {
             order.extend(after[k + 1].iter().copied());
         }
         order
+    }
+
+    /// Entries of the envelope of the matrix in `order`: each row from its first neighbour
+    /// to the diagonal.
+    fn envelope(&self, order: &[u32]) -> usize {
+        let nr = self.direct.len();
+        let mut pos = vec![0usize; nr];
+        for (k, &v) in order.iter().enumerate() {
+            pos[v as usize] = k;
+        }
+        let mut first = pos.clone();
+        for (v, ns) in self.direct.iter().enumerate() {
+            for &w in ns {
+                first[v] = first[v].min(pos[w as usize]);
+            }
+        }
+        for set in self.sets {
+            let m = set.iter().map(|&w| pos[w as usize]).min().unwrap_or(0);
+            for &w in set {
+                first[w as usize] = first[w as usize].min(m);
+            }
+        }
+        (0..nr).map(|v| pos[v] - first[v] + 1).sum()
+    }
+
+    /// Elimination order of `R` (local indices): reverse Cuthill–McKee over the ordinary
+    /// variables, the dense ones last, every `dual` node after its last neighbour. Which
+    /// nodes are dense is tried at each of [`DENSE_DEGREE_FACTORS`] and the order with the
+    /// smallest envelope kept: a phase's duration touches about twice as many variables as
+    /// a control point, and among the levels it drags every later row back to its column
+    /// (measured, envelope entries with the factor 3 alone against the best: `romeo_step`
+    /// 261 785 against 166 417, `table_lean` 83 887 against 72 289, `platform_walk`
+    /// 305 979 against 290 251).
+    fn order(&self, dual: &[bool]) -> Vec<u32> {
+        let nr = self.direct.len();
+        let deg = self.degrees();
+        let mut primal_deg: Vec<usize> = (0..nr).filter(|&v| !dual[v]).map(|v| deg[v]).collect();
+        primal_deg.sort_unstable();
+        let median = primal_deg.get(primal_deg.len() / 2).copied().unwrap_or(0);
+        let mut candidates = Vec::new();
+        for factor in DENSE_DEGREE_FACTORS {
+            let dense: Vec<bool> = (0..nr)
+                .map(|v| !dual[v] && deg[v] as f64 > factor * median.max(1) as f64)
+                .collect();
+            let allowed: Vec<bool> = (0..nr).map(|v| !dual[v] && !dense[v]).collect();
+            let mut dense_nodes: Vec<u32> =
+                (0..nr).filter(|&v| dense[v]).map(|v| v as u32).collect();
+            dense_nodes.sort_by_key(|&v| deg[v as usize]);
+            let mut primal = self.rcm(&allowed, &deg);
+            primal.extend(&dense_nodes);
+            candidates.push(self.with_duals(&primal, dual));
+        }
+        candidates
+            .into_iter()
+            .min_by_key(|order| self.envelope(order))
+            .expect("candidates")
     }
 }

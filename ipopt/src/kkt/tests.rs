@@ -310,3 +310,69 @@ fn inertia_corrections_start_from_the_first_condensed_matrix() {
     assert_eq!(c.shifted, before);
     solves_like_dense(&mut c, &t, n);
 }
+
+/// A motion's KKT matrix as mcmotion lays it out: `dofs` control-point sequences of `steps`
+/// points, dof by dof; each interval (4 consecutive points of every dof) a dense Hessian
+/// block and inequality rows over it; each of three phases a duration on its intervals,
+/// which touches about twice as many variables as a control point does. The condensed
+/// envelope comes out at most the time-major order's, whatever the variable numbering
+/// (measured 0.98 of it; plain reverse Cuthill-McKee, with the durations among its levels,
+/// gave 1.14).
+#[test]
+fn a_motion_is_ordered_by_time_not_by_dof() {
+    let (dofs, steps, phases) = (12, 30, 3);
+    let nx = dofs * steps + phases;
+    let var = |d: usize, i: usize| d * steps + i;
+    let mut r = Rng(7);
+    let mut t = Triplets::default();
+    let intervals = steps - 3;
+    let rows_per = 5;
+    let nd = intervals * rows_per;
+    let (s0, d0) = (nx, nx + nd);
+    let n = d0 + nd;
+    for v in 0..nx {
+        t.push(v, v, 50.0 + r.next());
+    }
+    for k in 0..intervals {
+        let mut window: Vec<usize> = (0..dofs)
+            .flat_map(|d| (k..k + 4).map(move |i| var(d, i)))
+            .collect();
+        window.push(dofs * steps + k * phases / intervals);
+        window.sort_unstable();
+        for (a, &va) in window.iter().enumerate() {
+            for &vb in &window[..a] {
+                t.push(va, vb, 0.01 * r.next());
+            }
+        }
+        for q in 0..rows_per {
+            let row = d0 + k * rows_per + q;
+            for &v in &window {
+                t.push(row, v, r.next());
+            }
+            t.push(
+                s0 + k * rows_per + q,
+                s0 + k * rows_per + q,
+                1.0 + r.next().abs(),
+            );
+            t.push(row, s0 + k * rows_per + q, -1.0);
+            t.push(row, row, 0.0);
+        }
+    }
+    let a = t.dense(n);
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    let Outcome::Inertia(neg) = c.factorize(&t.vals) else {
+        panic!("singular");
+    };
+    assert_eq!(neg, negative_eigenvalues(&a));
+    // Time-major: point i of dof d reaches back to point i - 3 of dof 0; the durations last.
+    let ideal: usize = (0..steps)
+        .flat_map(|i| (0..dofs).map(move |d| i.min(3) * dofs + d + 1))
+        .sum::<usize>()
+        + phases * nx;
+    let (order, envelope) = c.condensed_size();
+    assert_eq!(order, nx);
+    assert!(
+        envelope as f64 <= 1.05 * ideal as f64,
+        "envelope {envelope} against {ideal} time-major"
+    );
+}
