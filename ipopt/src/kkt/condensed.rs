@@ -313,7 +313,12 @@ fn add_products(roles: &Roles, pair: &[f64], weight: &[f64], env: &mut Envelope)
     }
 }
 
-/// `Mᵀ M` (row-major `k x k`) of one group, `M` its hubs' rows scaled by `√w`.
+/// Column blocks of `Mᵀ M` computed together: only blocks on or below the diagonal are
+/// formed, (nb + 1) / 2nb of the full product's multiply-adds for nb blocks.
+const PRODUCT_BLOCK: usize = 64;
+
+/// The lower triangle of `Mᵀ M` (row-major `k x k`; above the diagonal only inside the
+/// diagonal blocks) of one group, `M` its hubs' rows scaled by `√w`.
 fn product(roles: &Roles, g: &Group, pair: &[f64], weight: &[f64]) -> Vec<f64> {
     let (rows, k) = (g.hubs.len(), g.support.len());
     let mut m = vec![0.0; rows * k];
@@ -324,24 +329,31 @@ fn product(roles: &Roles, g: &Group, pair: &[f64], weight: &[f64]) -> Vec<f64> {
         }
     }
     let mut c = vec![0.0; k * k];
-    // SAFETY: `m` is rows x k and `c` is k x k, both row-major and in bounds.
-    unsafe {
-        matrixmultiply::dgemm(
-            k,
-            rows,
-            k,
-            1.0,
-            m.as_ptr(),
-            1,
-            k as isize,
-            m.as_ptr(),
-            k as isize,
-            1,
-            0.0,
-            c.as_mut_ptr(),
-            k as isize,
-            1,
-        );
+    for a0 in (0..k).step_by(PRODUCT_BLOCK) {
+        let ka = PRODUCT_BLOCK.min(k - a0);
+        for b0 in (0..=a0).step_by(PRODUCT_BLOCK) {
+            let kb = PRODUCT_BLOCK.min(k - b0);
+            // SAFETY: `m` is rows x k and `c` is k x k, both row-major; the block
+            // `[a0, a0 + ka) x [b0, b0 + kb)` is in bounds of both.
+            unsafe {
+                matrixmultiply::dgemm(
+                    ka,
+                    rows,
+                    kb,
+                    1.0,
+                    m.as_ptr().add(a0),
+                    1,
+                    k as isize,
+                    m.as_ptr().add(b0),
+                    k as isize,
+                    1,
+                    0.0,
+                    c.as_mut_ptr().add(a0 * k + b0),
+                    k as isize,
+                    1,
+                );
+            }
+        }
     }
     c
 }

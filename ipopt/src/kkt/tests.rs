@@ -320,7 +320,7 @@ fn inertia_corrections_start_from_the_first_condensed_matrix() {
 /// gave 1.14).
 #[test]
 fn a_motion_is_ordered_by_time_not_by_dof() {
-    let (dofs, steps, phases) = (12, 30, 3);
+    let (dofs, steps, phases) = (20, 30, 3);
     let nx = dofs * steps + phases;
     let var = |d: usize, i: usize| d * steps + i;
     let mut r = Rng(7);
@@ -364,6 +364,8 @@ fn a_motion_is_ordered_by_time_not_by_dof() {
         panic!("singular");
     };
     assert_eq!(neg, negative_eigenvalues(&a));
+    // Each interval's group spans 81 nodes, two blocks of the blocked product.
+    solves_like_dense(&mut c, &t, n);
     // Time-major: point i of dof d reaches back to point i - 3 of dof 0; the durations last.
     let ideal: usize = (0..steps)
         .flat_map(|i| (0..dofs).map(move |d| i.min(3) * dofs + d + 1))
