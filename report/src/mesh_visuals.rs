@@ -56,21 +56,28 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
     let urdf = model.source.path.as_deref();
     let mut cache: HashMap<PathBuf, Result<TriMesh, String>> = HashMap::new();
     let mut out = VisualMeshes::default();
-    let mut misses: Vec<(Option<&str>, String, String)> = Vec::new();
+    // Meshes whose file was not found: (package, link, where it was looked for).
+    let mut unresolved: Vec<(Option<&str>, String, String)> = Vec::new();
     for (v, filename, scale) in mesh_visuals {
         let Some(frame) = model.frames.iter().find(|f| f.is_link && f.name == v.link) else {
             continue;
         };
-        let mesh = search.resolve(filename, urdf).and_then(|path| {
-            cache
-                .entry(path.clone())
-                .or_insert_with(|| read_mesh(&path).map(|m| decimate(&m, budget)))
-                .clone()
-        });
+        let path = match search.resolve(filename, urdf) {
+            Ok(path) => path,
+            Err(e) => {
+                unresolved.push((package_of(filename), v.link.clone(), e));
+                continue;
+            }
+        };
+        let mesh = cache
+            .entry(path.clone())
+            .or_insert_with(|| read_mesh(&path).map(|m| decimate(&m, budget)))
+            .clone();
         let mesh = match mesh {
             Ok(m) => m,
             Err(e) => {
-                misses.push((package_of(filename), v.link.clone(), e));
+                out.warnings
+                    .push(format!("viewer: link `{}`: mesh skipped: {e}", v.link));
                 continue;
             }
         };
@@ -89,7 +96,7 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
             tris: mesh.triangles.iter().flatten().copied().collect(),
         });
     }
-    out.warnings = miss_warnings(&misses);
+    out.warnings.extend(miss_warnings(&unresolved));
     out
 }
 
@@ -102,22 +109,18 @@ fn package_of(filename: &str) -> Option<&str> {
     (!pkg.is_empty()).then_some(pkg)
 }
 
-/// One warning per skipped mesh, except that the meshes of one package that could not be
-/// found (a robot whose mesh package is not installed) make one warning between them, with
-/// the first one's search.
-fn miss_warnings(misses: &[(Option<&str>, String, String)]) -> Vec<String> {
+/// One warning per mesh file not found, except that those of one package (a robot whose mesh
+/// package is not installed) make one warning between them, with the first one's search.
+fn miss_warnings(unresolved: &[(Option<&str>, String, String)]) -> Vec<String> {
     let mut warnings = Vec::new();
     let mut grouped: Vec<&str> = Vec::new();
-    for (pkg, link, e) in misses {
+    for (pkg, link, e) in unresolved {
         let same: Vec<&(Option<&str>, String, String)> = match pkg {
-            Some(p) => misses
-                .iter()
-                .filter(|(q, _, e)| q == &Some(*p) && e.contains("not found"))
-                .collect(),
+            Some(p) => unresolved.iter().filter(|m| m.0 == Some(*p)).collect(),
             None => Vec::new(),
         };
         match pkg {
-            Some(p) if same.len() > 1 && e.contains("not found") => {
+            Some(p) if same.len() > 1 => {
                 if grouped.contains(p) {
                     continue;
                 }
