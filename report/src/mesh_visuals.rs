@@ -112,35 +112,33 @@ fn package_of(filename: &str) -> Option<&str> {
 /// One warning per mesh file not found, except that those of one package (a robot whose mesh
 /// package is not installed) make one warning between them, with the first one's search.
 fn miss_warnings(unresolved: &[(Option<&str>, String, String)]) -> Vec<String> {
-    let mut warnings = Vec::new();
-    let mut grouped: Vec<&str> = Vec::new();
-    for (pkg, link, e) in unresolved {
-        let same: Vec<&(Option<&str>, String, String)> = match pkg {
-            Some(p) => unresolved.iter().filter(|m| m.0 == Some(*p)).collect(),
-            None => Vec::new(),
-        };
-        match pkg {
-            Some(p) if same.len() > 1 => {
-                if grouped.contains(p) {
-                    continue;
-                }
-                grouped.push(p);
-                let links: Vec<&str> = same.iter().map(|m| m.1.as_str()).collect();
-                let more = links.len().saturating_sub(NAMED_LINKS);
-                let named = links[..links.len().min(NAMED_LINKS)].join("`, `");
-                let tail = if more > 0 {
-                    format!(" and {more} more")
-                } else {
-                    String::new()
-                };
-                warnings.push(format!(
-                    "viewer: {} meshes of package `{p}` not found (links `{named}`{tail}), drawn as rods; set ROS_PACKAGE_PATH to the folder that holds `{p}` (the first: {})",
-                    links.len(),
-                    same[0].2
-                ));
-            }
-            _ => warnings.push(format!("viewer: link `{link}`: mesh skipped: {e}")),
+    // By package, in order of first appearance; names that are not `package://` alone.
+    let mut groups: Vec<Vec<&(Option<&str>, String, String)>> = Vec::new();
+    for miss in unresolved {
+        match groups
+            .iter_mut()
+            .find(|g| miss.0.is_some() && g[0].0 == miss.0)
+        {
+            Some(g) => g.push(miss),
+            None => groups.push(vec![miss]),
         }
     }
-    warnings
+    groups
+        .into_iter()
+        .map(|group| match (group[0].0, group.len()) {
+            (Some(p), n) if n > 1 => {
+                let links: Vec<&str> = group.iter().map(|m| m.1.as_str()).collect();
+                let named = links[..n.min(NAMED_LINKS)].join("`, `");
+                let tail = match n.saturating_sub(NAMED_LINKS) {
+                    0 => String::new(),
+                    more => format!(" and {more} more"),
+                };
+                format!(
+                    "viewer: {n} meshes of package `{p}` not found (links `{named}`{tail}), drawn as rods; set ROS_PACKAGE_PATH to the folder that holds `{p}` (the first: {})",
+                    group[0].2
+                )
+            }
+            _ => format!("viewer: link `{}`: mesh skipped: {}", group[0].1, group[0].2),
+        })
+        .collect()
 }
