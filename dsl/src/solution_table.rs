@@ -61,13 +61,17 @@ impl fmt::Display for SolutionTable<'_> {
             sol.objective
         )?;
         for (i, r) in sol.refinements.iter().enumerate() {
+            let what = match r.margins {
+                0 => format!("{:?} intervals", r.intervals),
+                n => format!("{n} margins raised to their proved tails"),
+            };
             writeln!(
                 out,
-                "refinement {}: {} (worst verified {:.3e}) to {:?} intervals: {} after {} iterations, {:.1} s of {:.0}{}",
+                "refinement {}: {} (worst verified {:.3e}) to {}: {} after {} iterations, {:.1} s of {:.0}{}",
                 i + 1,
                 r.phases.join(", "),
                 r.worst_before,
-                r.intervals,
+                what,
                 r.status,
                 r.iterations,
                 r.seconds,

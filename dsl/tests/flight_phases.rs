@@ -160,13 +160,20 @@ fn a_flight_too_short_for_its_height_fails_with_the_rows_named() {
         scope: Scope::phases(&["air"]),
     });
     // Stopped after 60 iterations (to declare it infeasible Ipopt takes a few seconds more):
-    // the rows it cannot hold together are named, the flight's zero wrench or the height.
+    // the rows it cannot hold together are named.
     let mut settings = SolveSettings::default();
     settings.solver = settings.solver.clone().max_iter(60);
     let sol = solve(&p, &settings).unwrap();
     assert!(!sol.succeeded(), "{:?}", sol.status);
+    // The flight's zero wrench, the height, or the foot's contact on either side of the
+    // flight (leaving the ground early would gain height).
     let named = |v: &mcmotion::solve::Violation| {
-        v.what.contains("= 0 in flight `air`") || v.what.contains("com.z")
+        v.what.contains("= 0 in flight `air`")
+            || v.what.contains("com.z")
+            || ["push", "land"].iter().any(|ph| {
+                v.what
+                    .starts_with(&format!("contact geometry: phase `{ph}`"))
+            })
     };
     assert!(
         !sol.worst_rows.is_empty() && sol.worst_rows.iter().all(named),

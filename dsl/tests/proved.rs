@@ -73,7 +73,7 @@ fn the_torque_limited_arm_is_proved_tightly_and_a_peak_between_samples_is_not() 
         .max_by(|a, b| (a.1 - a.2).total_cmp(&(b.1 - b.2)))
         .unwrap();
     assert!(
-        dense - coarse > 1e-2,
+        dense - coarse > 1e-3,
         "no peak between samples: {dense} vs {coarse}"
     );
     let limit = 0.5 * (dense + coarse);

@@ -5,6 +5,9 @@
 use crate::common;
 
 use common::{biped_all_families, pendulum_under_a_beam};
+use mcmotion::check::tail::{interval_comparisons, tail_floors};
+use mcmotion::check::Verdict;
+use mcmotion::constraints::Family;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::Transcription;
 use mcmotion::problem::{REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
@@ -117,6 +120,69 @@ fn a_solve_that_passes_ipopt_but_not_the_verifier_is_refined_until_it_holds() {
 }
 
 #[test]
+fn a_margin_below_its_proved_tail_is_raised_on_the_same_intervals() {
+    // Bernstein rows of order 4 on 2 intervals: the series tails of the link's clearance
+    // are up to 9.6 times the margins the rows add for them, and the first solve ends 2 mm
+    // inside the clearance between samples.
+    let mut p = pendulum_under_a_beam(Enclosure::Bernstein, 2);
+    p.options.refine = 0;
+    let s = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(s.succeeded() && s.refinements.is_empty());
+    assert!(
+        s.report.clearance[0].distance < 0.009,
+        "{:?}",
+        s.report.clearance
+    );
+    assert!(s.report.violations.iter().all(|v| v.family == "clearance"));
+    let traj = Trajectory::from_x(&s.transcription, &s.x);
+    let floors = tail_floors(&s.transcription, &s.x, &traj);
+    let compared: Vec<_> = (0..2)
+        .flat_map(|k| {
+            let c = interval_comparisons(&s.transcription, &s.x, &traj, 0, k);
+            c.into_iter().map(move |c| (k, c))
+        })
+        .collect();
+    let above = compared.iter().filter(|(_, c)| c.tail > c.margin).count();
+    assert!(above > 0 && floors.len() == above, "{above} {floors:?}");
+    // Every function above its margin gets a floor, on its interval and place.
+    for (k, c) in compared.iter().filter(|(_, c)| c.tail > c.margin) {
+        let key = (0, *k, c.place);
+        assert!(
+            c.family == Family::Clearance && floors.contains_key(&key),
+            "{key:?}"
+        );
+    }
+
+    // One round raises those margins to their tails on the same intervals: the motion is
+    // then proved to clear the beam, where halving the intervals would grow the program.
+    p.options.refine = 2;
+    let r = solve(&p, &SolveSettings::default()).unwrap();
+    assert!(r.succeeded(), "{:?}", r.status);
+    assert_eq!(r.refinements.len(), 1, "{:?}", r.refinements);
+    let round = &r.refinements[0];
+    assert!(round.improved && round.margins == floors.len() && round.phases == ["swing"]);
+    assert_eq!(round.intervals, vec![2]);
+    assert_eq!(r.transcription.layout.spans, vec![2]);
+    assert_eq!(r.transcription.resolved.margin_floors, floors);
+    assert!(r.report.violations.is_empty(), "{:?}", r.report.violations);
+    assert!(
+        r.report.clearance[0].distance >= 0.01,
+        "{:?}",
+        r.report.clearance
+    );
+    assert!(r
+        .report
+        .families
+        .iter()
+        .all(|f| f.verdict == Verdict::Proved));
+    let table = r.to_string();
+    assert!(table.contains(&format!(
+        "{} margins raised to their proved tails",
+        floors.len()
+    )));
+}
+
+#[test]
 fn a_round_stopped_at_its_time_bound_leaves_the_best_motion_seen() {
     // The set-up above, whose first solve needs refinement; its rounds get no time at all.
     let mut p = pendulum_under_a_beam(Enclosure::Extrema, 2);
@@ -157,12 +223,17 @@ fn a_refinement_time_bound_that_is_not_a_positive_number_is_refused() {
 
 #[test]
 fn the_grid_baseline_is_not_refined() {
-    // Grid(5) on 4 intervals lets the link through the beam between its samples.
+    // Grid(5) on 4 intervals lets the link inside its clearance between its samples (by
+    // 0.9 mm).
     let p = pendulum_under_a_beam(Enclosure::Grid(5), 4);
     assert_eq!(p.options.refine, mcmotion::problem::REFINE_ROUNDS);
     let s = solve(&p, &SolveSettings::default()).unwrap();
     assert!(s.succeeded());
-    assert!(s.report.clearance[0].distance < -0.01);
+    assert!(
+        s.report.clearance[0].distance < 0.0095,
+        "{:?}",
+        s.report.clearance
+    );
     assert!(!s.report.violations.is_empty() && s.refinements.is_empty());
 }
 

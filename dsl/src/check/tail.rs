@@ -12,12 +12,14 @@ use crate::interval::presence::fraction_series;
 use crate::interval::quantities::quantities;
 use crate::nlp::interval::{interval_motion, IntervalInput};
 use crate::nlp::Transcription;
+use crate::problem::MarginKey;
 use crate::trajectory::Trajectory;
 use mcmotion_core::bspline::horner;
 use mcmotion_core::rigorous::{Iv, ProofModel};
 use mcmotion_core::Jet;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// Pieces of the interval over which a tail model's polynomial is bounded.
 const PIECES: usize = 16;
@@ -47,6 +49,8 @@ pub struct Comparison {
     pub family: Family,
     /// Item (as in [`Family`]).
     pub item: usize,
+    /// Its place in the phase's list of continuous constraints (`Resolved::margin_floor`).
+    pub place: usize,
     /// The series' coefficients in `s = t - t_mid`, `s in [-w, w]`.
     pub series: Vec<f64>,
     /// The rows' margin, `constraints::margin`.
@@ -56,6 +60,8 @@ pub struct Comparison {
     /// Distance of the rows' enclosure (the Bernstein hull widened by the margin) to the
     /// nearer bound (negative: a row is violated).
     pub room: f64,
+    /// Half the distance between the bounds (infinite with one finite bound).
+    pub half_band: f64,
 }
 
 /// Compares, on every interval of the motion `x` (`traj`), each continuous constraint's
@@ -64,18 +70,8 @@ pub struct Comparison {
 /// the jets' order is a type parameter) and the enclosure Bernstein.
 pub fn margin_against_tail(t: &Transcription, x: &[f64], traj: &Trajectory) -> Vec<TailReport> {
     let r = &t.resolved;
-    if r.options.order != 4 || r.options.enclosure != Enclosure::Bernstein {
-        return Vec::new();
-    }
-    let jobs: Vec<(usize, usize)> = (0..traj.phases.len())
-        .flat_map(|j| (0..t.layout.spans[j]).map(move |k| (j, k)))
-        .collect();
-    let compared: Vec<Vec<Comparison>> = jobs
-        .par_iter()
-        .map(|&(j, k)| interval_comparisons(t, x, traj, j, k))
-        .collect();
     let mut out: Vec<TailReport> = Vec::new();
-    for (&(j, k), items) in jobs.iter().zip(compared) {
+    for ((j, k), items) in every_comparison(t, x, traj) {
         for c in items.into_iter().filter(|c| c.tail.is_finite()) {
             let name = c.family.name();
             let i = match out.iter().position(|f| f.family == name) {
@@ -104,6 +100,52 @@ pub fn margin_against_tail(t: &Transcription, x: &[f64], traj: &Trajectory) -> V
             if ratio > f.worst_ratio || ratio.is_nan() {
                 f.worst_ratio = if ratio.is_nan() { f64::INFINITY } else { ratio };
                 f.at = Some((r.phases[j].name.clone(), k));
+            }
+        }
+    }
+    out
+}
+
+/// A raised margin is this many times the proved tail it covers: the next solve moves the
+/// motion, and its tail with it. On the pendulum under a beam (`dsl/tests/refine.rs`) the
+/// tails of the margin round's motion stayed within 1.25 of the first motion's.
+pub const FLOOR_FACTOR: f64 = 1.25;
+
+/// A raised margin may take at most this share of the half-width between two bounds; a tail
+/// larger than that is the interval's length, which refinement halves.
+pub const FLOOR_BAND_SHARE: f64 = 0.5;
+
+/// [`interval_comparisons`] of every interval, in parallel, with its (phase, interval); none
+/// unless the order is 4 and the enclosure Bernstein.
+fn every_comparison(
+    t: &Transcription,
+    x: &[f64],
+    traj: &Trajectory,
+) -> Vec<((usize, usize), Vec<Comparison>)> {
+    let r = &t.resolved;
+    if r.options.order != 4 || r.options.enclosure != Enclosure::Bernstein {
+        return Vec::new();
+    }
+    let jobs: Vec<(usize, usize)> = (0..traj.phases.len())
+        .flat_map(|j| (0..t.layout.spans[j]).map(move |k| (j, k)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(j, k)| ((j, k), interval_comparisons(t, x, traj, j, k)))
+        .collect()
+}
+
+/// The margins to raise after the solve `x` (`traj`) of `t`: every continuous constraint
+/// function whose proved tail exceeds its margin gets [`FLOOR_FACTOR`] times the tail as its
+/// least margin (`Resolved::margin_floor`), unless that would take more than
+/// [`FLOOR_BAND_SHARE`] of its band. Empty unless the order is 4 and the enclosure Bernstein
+/// (as [`margin_against_tail`]).
+pub fn tail_floors(t: &Transcription, x: &[f64], traj: &Trajectory) -> BTreeMap<MarginKey, f64> {
+    let mut out = BTreeMap::new();
+    for ((j, k), items) in every_comparison(t, x, traj) {
+        for c in items {
+            let floor = FLOOR_FACTOR * c.tail;
+            if c.tail.is_finite() && c.tail > c.margin && floor <= FLOOR_BAND_SHARE * c.half_band {
+                out.insert((j, k, c.place), floor);
             }
         }
     }
@@ -150,12 +192,23 @@ pub fn interval_comparisons(
     let planes: Vec<[Jet<f64, K>; 6]> = (input.planes.iter())
         .map(|p| p.map(Jet::constant))
         .collect();
-    let series: Vec<Continuous<Jet<f64, K>>> = continuous(r, j, &qty, BoxMeasure::Planes(&planes))
-        .into_iter()
-        .filter(|c| c.spec.lower.is_finite() || c.spec.upper.is_finite())
-        .collect();
-    let margins: Vec<f64> = (series.iter())
-        .map(|c| margin(&c.value, &m.w, bound_scale(c.spec.lower, c.spec.upper)))
+    // With each function's place in the phase's list, which keys its margin's floor.
+    let (places, series): (Vec<usize>, Vec<Continuous<Jet<f64, K>>>) =
+        continuous(r, j, &qty, BoxMeasure::Planes(&planes))
+            .into_iter()
+            .enumerate()
+            .filter(|(_, c)| c.spec.lower.is_finite() || c.spec.upper.is_finite())
+            .unzip();
+    let margins: Vec<f64> = (series.iter().zip(&places))
+        .map(|(c, &i)| {
+            let floor = r.margin_floor(j, k, i);
+            margin(
+                &c.value,
+                &m.w,
+                bound_scale(c.spec.lower, c.spec.upper),
+                floor,
+            )
+        })
         .collect();
     let coeffs: Vec<Vec<f64>> = series
         .iter()
@@ -172,25 +225,31 @@ pub fn interval_comparisons(
         margins: &margins,
     };
     let tails = window_tails(&window, (0.0, 1.0), 0);
-    (series.iter().zip(coeffs).zip(margins).zip(tails))
-        .map(|(((c, a), mu), tail)| {
-            let mut hull = Vec::new();
-            enclosure_values(Enclosure::Bernstein, &a, &m.w, &mut hull);
-            let (lo, hi) = (c.spec.lower, c.spec.upper);
-            let (bmin, bmax) = (hull.iter())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(p, q), v| {
-                    (p.min(*v), q.max(*v))
-                });
-            Comparison {
-                family: c.spec.family,
-                item: c.spec.item,
-                series: a,
-                margin: mu,
-                tail,
-                room: (hi - (bmax + mu)).min((bmin - mu) - lo),
-            }
-        })
-        .collect()
+    (series
+        .iter()
+        .zip(places)
+        .zip(coeffs)
+        .zip(margins)
+        .zip(tails))
+    .map(|((((c, place), a), mu), tail)| {
+        let mut hull = Vec::new();
+        enclosure_values(Enclosure::Bernstein, &a, &m.w, &mut hull);
+        let (lo, hi) = (c.spec.lower, c.spec.upper);
+        let (bmin, bmax) = (hull.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(p, q), v| {
+            (p.min(*v), q.max(*v))
+        });
+        Comparison {
+            family: c.spec.family,
+            item: c.spec.item,
+            place,
+            series: a,
+            margin: mu,
+            tail,
+            room: (hi - (bmax + mu)).min((bmin - mu) - lo),
+            half_band: 0.5 * (hi - lo),
+        }
+    })
+    .collect()
 }
 
 /// Bisection levels of the tail's windows (at most `2^TAIL_DEPTH` per interval): over a

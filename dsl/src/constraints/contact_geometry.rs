@@ -309,7 +309,8 @@ pub fn contact_rows<S: Scalar, const K: usize>(
                         &spec.with(shifted),
                         w,
                         (j, k),
-                        BAND_MARGIN_SCALE * tol,
+                        // The bands are not compared with proved tails: no floor.
+                        (BAND_MARGIN_SCALE * tol, 0.0),
                         &mut rows,
                     );
                     cached = Some((info.item, rows));

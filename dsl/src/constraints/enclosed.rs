@@ -33,11 +33,14 @@ use mcmotion_core::{Jet, Scalar};
 const SMOOTHING: f64 = 1e-3;
 
 /// Smooth upper estimate of the truncation error of an order-`K` series on `[-w, w]`
-/// (`|a_K| w^K`), for a quantity whose bounds have magnitude `scale`.
-pub fn margin<S: Scalar, const K: usize>(g: &Jet<S, K>, w: &S, scale: f64) -> S {
+/// (`|a_K| w^K`), for a quantity whose bounds have magnitude `scale`, at least `floor`: a
+/// proved tail of an earlier solve (`Resolved::margin_floor`, 0 where none). The floor is a
+/// constant, so it moves the rows without changing their derivatives' form.
+pub fn margin<S: Scalar, const K: usize>(g: &Jet<S, K>, w: &S, scale: f64, floor: f64) -> S {
     let x = g.coeff(K).mul_ref(&w.powi(K as i32));
     let e = SMOOTHING * scale;
-    (x.sq() + e * e).sqrt()
+    // `e * e + 0.0` is `e * e` exactly: without a floor the margin is unchanged to the bit.
+    (x.sq() + (e * e + floor * floor)).sqrt()
 }
 
 /// Share of the half-width the margin may take where the Bernstein pair is one row per
@@ -137,16 +140,17 @@ fn rows_at_scale(
 }
 
 /// Appends the rows of one continuous quantity on interval `k` of phase `j`
-/// ([`enclosure_rows`]).
+/// ([`enclosure_rows`]), its margin at least `floor`.
 pub fn enclosed<S: Scalar, const K: usize>(
     mode: Enclosure,
     c: &Continuous<Jet<S, K>>,
     w: &S,
     (j, k): (usize, usize),
+    floor: f64,
     out: &mut Vec<Row<S>>,
 ) {
     let scale = bound_scale(c.spec.lower, c.spec.upper);
-    enclosed_at_scale(mode, c, w, (j, k), scale, out)
+    enclosed_at_scale(mode, c, w, (j, k), (scale, floor), out)
 }
 
 /// [`enclosed`] with the margin's smoothing relative to `scale` rather than to the bounds'
@@ -156,7 +160,7 @@ pub fn enclosed_at_scale<S: Scalar, const K: usize>(
     c: &Continuous<Jet<S, K>>,
     w: &S,
     (j, k): (usize, usize),
-    scale: f64,
+    (scale, floor): (f64, f64),
     out: &mut Vec<Row<S>>,
 ) {
     let (lo, hi) = (c.spec.lower, c.spec.upper);
@@ -170,14 +174,14 @@ pub fn enclosed_at_scale<S: Scalar, const K: usize>(
     let values: Vec<S> = match (mode, two_sided(mode, lo, hi, scale)) {
         (_, Some(r)) => {
             let centre = 0.5 * (hi + lo);
-            let mu = margin(&c.value, w, scale);
+            let mu = margin(&c.value, w, scale, floor);
             let slope = S::from_f64(r) / (S::from_f64(r) - &mu);
             let mut values: Vec<S> = vals.into_iter().map(|b| (b - centre) * &slope).collect();
             values.push(mu);
             values
         }
         (Enclosure::Bernstein, None) => {
-            let mu = margin(&c.value, w, scale);
+            let mu = margin(&c.value, w, scale, floor);
             let mut values = Vec::with_capacity(infos.len());
             if hi.is_finite() {
                 values.extend(vals.iter().map(|v| v.clone() + &mu));
@@ -208,7 +212,7 @@ mod tests {
         let a: Vec<f64> = g.iter().copied().collect();
         let mut b = Vec::new();
         enclosure_values(Enclosure::Bernstein, &a, &w, &mut b);
-        let m = margin(g, &w, bound_scale(lo, hi));
+        let m = margin(g, &w, bound_scale(lo, hi), 0.0);
         (b.iter().all(|v| v + m <= hi && v - m >= lo), m)
     }
 
@@ -238,7 +242,14 @@ mod tests {
             let g: Jet<f64, 4> = Jet::from_fn(|i| 60.0 + spread * next() / (i + 1) as f64);
             let w = 0.05 + 0.5 * next().abs();
             let mut rows = Vec::new();
-            enclosed(Enclosure::Bernstein, &spec.with(g), &w, (0, 0), &mut rows);
+            enclosed(
+                Enclosure::Bernstein,
+                &spec.with(g),
+                &w,
+                (0, 0),
+                0.0,
+                &mut rows,
+            );
             assert_eq!(rows.len(), 6);
             let declared = enclosure_bounds(Enclosure::Bernstein, 4, lo, hi, bound_scale(lo, hi));
             assert_eq!(rows.len(), declared.len());
@@ -277,5 +288,23 @@ mod tests {
             enclosure_bounds(Enclosure::Extrema, 4, -1.0, 3.0, 3.0).len(),
             5
         );
+    }
+
+    /// A floor raises the margin to at least itself and leaves a larger margin nearly as it
+    /// was; without one (0) the margin is the same to the bit.
+    #[test]
+    fn a_margin_floor_is_a_least_margin() {
+        let g: Jet<f64, 4> = Jet::from_fn(|i| [3.0, -1.0, 0.5, 2.0, 40.0][i]);
+        let (w, scale) = (0.1, 150.0);
+        let plain = margin(&g, &w, scale, 0.0);
+        let e = SMOOTHING * scale;
+        assert_eq!(plain, ((40.0f64 * 1e-4).powi(2) + e * e).sqrt());
+        let floored = margin(&g, &w, scale, 0.05);
+        assert!(
+            floored >= 0.05 && floored < 0.05 + plain,
+            "{plain} {floored}"
+        );
+        let low = margin(&g, &w, scale, 1e-6);
+        assert!(low >= plain && low - plain < 1e-9, "{plain} {low}");
     }
 }

@@ -124,8 +124,12 @@ pub fn evaluate<S: Scalar, const K: usize>(
         .collect();
 
     let mut rows = Vec::new();
-    for c in continuous(r, j, &qty, BoxMeasure::Planes(&planes)) {
-        enclosed(r.options.enclosure, &c, &w, (j, k), &mut rows);
+    for (i, c) in continuous(r, j, &qty, BoxMeasure::Planes(&planes))
+        .into_iter()
+        .enumerate()
+    {
+        let floor = r.margin_floor(j, k, i);
+        enclosed(r.options.enclosure, &c, &w, (j, k), floor, &mut rows);
     }
     contact_rows(r, layout, (j, k), &qty, &w, &mut rows);
     for (at_end, s) in [(false, -w.clone()), (true, w.clone())] {

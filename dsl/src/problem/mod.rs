@@ -30,9 +30,9 @@ pub use options::{
 };
 pub use phase::{Duration, Phase, AUTO_FEWEST, AUTO_WIDTH};
 pub use resolve::{
-    ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, Obstruction, PlaneOwner,
-    Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete, ResolvedQuantity,
-    Stance, CARRY_POINTS,
+    ClearancePair, ClearanceTerm, Clearances, DiscreteKind, KnotKey, MarginKey, Obstruction,
+    PlaneOwner, Resolved, ResolvedBound, ResolvedContact, ResolvedCustom, ResolvedDiscrete,
+    ResolvedQuantity, Stance, CARRY_POINTS,
 };
 
 use mcmotion_core::{BaseKind, Model};

@@ -37,6 +37,21 @@ impl Default for SolveSettings {
     }
 }
 
+/// Factor on the objective's scaling (Ipopt's `obj_scaling_factor`), on top of the
+/// gradient rule that scales it, like every row, to a largest gradient of 3 at the start.
+///
+/// The start's gradient measures the start, not the problem: the Talos walk's static
+/// keyframes cross 0.35 m in its 0.3 s double support, with knee and ankle torques up to
+/// 1458 N m, so its objective's largest gradient is 4.2e5 at the start against 1.2e4 at the
+/// optimum, and the rule scaled the objective to 4e-4 at the optimum (0.07-0.4 on the other
+/// examples). Ipopt then lowered the barrier parameter to 1e-10 to reach it, 65 iterations
+/// of short steps. Measured on the nine examples (iterations of the first solve, each
+/// verified and proved; docs/benchmarks.md, stop 42), factors 10 to 1000: 100 took 895
+/// iterations in all against 1338 without, and fewer or within 3 on every example; 33
+/// (Ipopt's own target of 100 for the objective) and 300 were worse on `table_lean` and
+/// `kick`, 1000 took twice the iterations on `table_lean`.
+pub const OBJECTIVE_SCALING: f64 = 100.0;
+
 /// Ipopt quiet, `tol 1e-4`, `constr_viol_tol 1e-6`, at most 500 iterations. A success status
 /// is Ipopt's own optimality test (its acceptable-level heuristic keeps its defaults, which
 /// are tighter than `tol`). The Hessian follows `Options::hessian` (exact by default).
@@ -46,7 +61,9 @@ impl Default for SolveSettings {
 /// (`nlp_scaling_max_gradient`; Ipopt's default 100 leaves torque rows, whose gradients
 /// reach 1e3, much steeper than contact rows; 1 made the UR5's Extrema solve fail), and the constraint multipliers start at zero
 /// (`constr_mult_init_max 0`) rather than at a least-squares estimate, which at an infeasible
-/// start is large and makes the first Hessians of the Lagrangian strongly indefinite.
+/// start is large and makes the first Hessians of the Lagrangian strongly indefinite. A first
+/// solve scales the objective [`OBJECTIVE_SCALING`] times more than that rule gives
+/// ([`solve_transcription`]).
 ///
 /// MUMPS's pivot tolerance is 1e-8 (`mumps_pivtol`; Ipopt's default 1e-6): rows held at a
 /// value (the knot contact rows) give the KKT matrix near-zero diagonal entries whose pivots
@@ -308,12 +325,20 @@ pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, Pr
     refinement::refine_while_violated(problem, sol, settings)
 }
 
-/// Solves an existing transcription.
+/// Solves an existing transcription: a first solve, whose objective is scaled
+/// [`OBJECTIVE_SCALING`] times more than Ipopt's gradient rule gives unless `settings` sets
+/// `obj_scaling_factor`. Refined rounds start from a converged motion, where the rule measures
+/// the problem rather than a start, and keep Ipopt's own scaling.
 pub fn solve_transcription(
     t: Transcription,
     settings: &SolveSettings,
 ) -> Result<Solution, ProblemError> {
-    solve_from(t, settings, None, false)
+    let first = SolveSettings {
+        solver: (settings.solver.clone())
+            .with_defaults(&[("obj_scaling_factor", OBJECTIVE_SCALING)]),
+        ..settings.clone()
+    };
+    solve_from(t, &first, None, false)
 }
 
 /// Solves `t`, Ipopt starting from the multipliers `duals` when given (lengths `m`, `n`);

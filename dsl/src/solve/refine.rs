@@ -37,10 +37,13 @@ pub const VIOLATION: f64 = 1e-6;
 /// One refinement round: what was refined and how the solve from there went.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Refinement {
-    /// The phases whose intervals were doubled.
+    /// The phases whose intervals were doubled, or whose margins were raised.
     pub phases: Vec<String>,
     /// Intervals of every phase after it.
     pub intervals: Vec<usize>,
+    /// Constraint functions whose margins were raised to their proved tails (a margin round,
+    /// `solve::refinement`); 0 where the intervals were halved.
+    pub margins: usize,
     /// The worst verified violation that called for it (relative).
     pub worst_before: f64,
     /// Ipopt's status of the solve from the refined start.

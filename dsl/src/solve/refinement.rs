@@ -1,6 +1,14 @@
 //! The refinement rounds of [`super::solve`]: while the verifier finds a Taylor-enclosed
-//! bound broken after Ipopt's success, the failing phases are refined ([`crate::solve::refine`])
-//! and solved again, warm, from the motion and multipliers of the round before.
+//! bound broken after Ipopt's success, or a family it does not prove, the motion is solved
+//! again, warm, from the motion and multipliers of the round before, on rows that cover what
+//! the last motion showed:
+//! - a **margin round** first, where the proved tail of some constraint function exceeds the
+//!   margin its rows add for it ([`tail_floors`]): those margins are raised to the tails on
+//!   the same intervals. Where every margin covers its proved tail, rows that hold imply the
+//!   constraint holds, so this is the remedy for a failure the margin caused, without growing
+//!   the program;
+//! - otherwise an **interval round**: the phases with a violation get twice their intervals
+//!   ([`crate::solve::refine`]); the raised margins of the other phases stay.
 //!
 //! Refinement only improves: each round is bounded in wall time (`Options::refine_time`),
 //! every round's motion is ranked against the best one seen ([`Rank`]: verified and
@@ -9,12 +17,18 @@
 //! interrupted ends the refinement; its iterations and time still count in the totals.
 
 use super::{solve_from, Solution, SolveSettings, STAY_AT_START};
+use crate::check::tail::tail_floors;
+use crate::check::Verdict;
 use crate::enclosure::Enclosure;
 use crate::nlp::Transcription;
-use crate::problem::{Problem, ProblemError, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR};
+use crate::problem::{
+    InitialGuess, MarginKey, Problem, ProblemError, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR,
+};
 use crate::solve::refine::{phases_to_refine, refined, refined_duals, Refinement};
 use crate::solve::working_set::WARM_START_PUSHES;
+use crate::trajectory::Trajectory;
 use std::cmp::Ordering;
+use std::collections::BTreeMap;
 use std::time::Duration;
 
 /// How good a solve's motion is, best last: (class, tie-break). Class 3: Ipopt's success
@@ -65,16 +79,24 @@ pub(super) fn refine_while_violated(
     // The grid is the sampled baseline: what it lets through between samples is its result.
     let guaranteed = !matches!(problem.options.enclosure, Enclosure::Grid(_));
     while guaranteed && rounds.len() < problem.options.refine && last.succeeded() {
-        let phases = phases_to_refine(&last.transcription, &last.report);
-        if phases.is_empty() {
+        let Some(step) = next_step(&last) else {
             break;
-        }
+        };
+        let (phases, margins) = match &step {
+            Step::Margins(f) => {
+                let mut p: Vec<usize> = f.keys().map(|k| k.0).collect();
+                p.dedup();
+                (p, f.len())
+            }
+            Step::Intervals(p) => (p.clone(), 0),
+        };
         let mut round = Refinement {
             phases: phases
                 .iter()
                 .map(|&j| current.phases[j].name.clone())
                 .collect(),
             intervals: current.phases.iter().map(|p| p.count()).collect(),
+            margins,
             worst_before: last.report.worst(),
             status: String::new(),
             iterations: 0,
@@ -83,7 +105,13 @@ pub(super) fn refine_while_violated(
             timed_out: false,
             improved: false,
         };
-        let (s, next) = match solve_round(&current, &last, &phases, &round_settings) {
+        let solved = match &step {
+            Step::Margins(f) => {
+                solve_margins(&last, f, &round_settings).map(|s| (s, current.clone()))
+            }
+            Step::Intervals(p) => solve_round(&current, &last, p, &round_settings),
+        };
+        let (s, next) = match solved {
             Ok(n) => n,
             // The refined problem is refused (past the interval caps) or its solve could not
             // run: the best solve stands, and the round says why.
@@ -125,8 +153,51 @@ pub(super) fn refine_while_violated(
     Ok(best)
 }
 
+/// What the next round changes.
+enum Step {
+    /// Raise these margins (`Resolved::margin_floors`) on the same intervals.
+    Margins(BTreeMap<MarginKey, f64>),
+    /// Halve the intervals of these phases.
+    Intervals(Vec<usize>),
+}
+
+/// The round that `last` calls for, if any (module doc): none where the verifier proves every
+/// family; margins where a proved tail exceeds its margin; intervals where a violation
+/// remains that no margin explains.
+fn next_step(last: &Solution) -> Option<Step> {
+    let phases = phases_to_refine(&last.transcription, &last.report);
+    let unproved = (last.report.families.iter()).any(|f| f.verdict != Verdict::Proved);
+    if phases.is_empty() && !unproved {
+        return None;
+    }
+    let traj = Trajectory::from_x(&last.transcription, &last.x);
+    let floors = tail_floors(&last.transcription, &last.x, &traj);
+    if !floors.is_empty() {
+        Some(Step::Margins(floors))
+    } else {
+        (!phases.is_empty()).then_some(Step::Intervals(phases))
+    }
+}
+
+/// The problem of `last` with the margins `floors` raised, solved warm from its motion and
+/// multipliers (the rows are the same, only their margins move).
+fn solve_margins(
+    last: &Solution,
+    floors: &BTreeMap<MarginKey, f64>,
+    settings: &SolveSettings,
+) -> Result<Solution, ProblemError> {
+    let mut r = (*last.transcription.resolved).clone();
+    for (k, v) in floors {
+        let f = r.margin_floors.entry(*k).or_insert(0.0);
+        *f = f.max(*v);
+    }
+    r.initial = InitialGuess::Warm(last.x.clone());
+    let t = Transcription::new(r)?;
+    solve_from(t, settings, Some(last.duals.clone()), true)
+}
+
 /// `current` with `phases` refined from the motion of `last`, solved warm from it: the
-/// solve and the refined problem.
+/// solve and the refined problem. The raised margins of the other phases stay.
 fn solve_round(
     current: &Problem,
     last: &Solution,
@@ -136,6 +207,10 @@ fn solve_round(
     let p = refined(current, &last.transcription, &last.x, phases)?;
     let mut r = p.resolve()?;
     r.chosen_intervals = last.transcription.resolved.chosen_intervals.clone();
+    r.margin_floors = (last.transcription.resolved.margin_floors.iter())
+        .filter(|(k, _)| !phases.contains(&k.0))
+        .map(|(k, v)| (*k, *v))
+        .collect();
     let t = Transcription::new(r)?;
     let duals = refined_duals(&last.transcription, &last.duals, &t, phases);
     // With the working set on, every row from the start (see `crate::solve::working_set`).

@@ -131,6 +131,10 @@ pub enum DiscreteKind {
 /// (`constraints::KnotRow::index`).
 pub type KnotKey = (usize, usize, usize, usize);
 
+/// A continuous constraint function of one interval: phase, interval, and its place in the
+/// phase's list of continuous constraints (`constraints::continuous_specs`).
+pub type MarginKey = (usize, usize, usize);
+
 /// A validated problem: every name resolved, every number checked.
 #[derive(Clone, Debug)]
 pub struct Resolved {
@@ -172,6 +176,17 @@ pub struct Resolved {
     pub dependent_knots: std::collections::BTreeSet<KnotKey>,
     /// Per phase: whether its interval count was left to mcmotion (and chosen by it).
     pub chosen_intervals: Vec<bool>,
+    /// Least margins of the Taylor rows, set from the proved tails of an earlier solve of
+    /// the same intervals (`check::tail::tail_floors`); a function not listed has none.
+    pub margin_floors: std::collections::BTreeMap<MarginKey, f64>,
+}
+
+impl Resolved {
+    /// The least margin of the `i`-th continuous constraint of phase `j` on its interval `k`
+    /// (0 unless a margin round set one).
+    pub fn margin_floor(&self, j: usize, k: usize, i: usize) -> f64 {
+        self.margin_floors.get(&(j, k, i)).copied().unwrap_or(0.0)
+    }
 }
 
 fn unknown(what: &'static str, name: &str, names: &[&str]) -> ProblemError {
@@ -264,6 +279,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
         initial: p.initial.clone(),
         dependent_knots: Default::default(),
         chosen_intervals: vec![false; p.phases.len()],
+        margin_floors: Default::default(),
     })
 }
 
