@@ -135,7 +135,10 @@ fn a_margin_below_its_proved_tail_is_raised_on_the_same_intervals() {
     );
     assert!(s.report.violations.iter().all(|v| v.family == "clearance"));
     let traj = Trajectory::from_x(&s.transcription, &s.x);
-    let floors = tail_floors(&s.transcription, &s.x, &traj);
+    let floors = tail_floors(&s.transcription, &s.x, &traj, |f| f == Family::Clearance);
+    // The clearance is the family left open, and the only one with margins to raise.
+    assert_eq!(floors, tail_floors(&s.transcription, &s.x, &traj, |_| true));
+    assert!(tail_floors(&s.transcription, &s.x, &traj, |f| f != Family::Clearance).is_empty());
     let compared: Vec<_> = (0..2)
         .flat_map(|k| {
             let c = interval_comparisons(&s.transcription, &s.x, &traj, 0, k);

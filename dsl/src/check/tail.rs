@@ -135,14 +135,19 @@ fn every_comparison(
 }
 
 /// The margins to raise after the solve `x` (`traj`) of `t`: every continuous constraint
-/// function whose proved tail exceeds its margin gets [`FLOOR_FACTOR`] times the tail as its
-/// least margin (`Resolved::margin_floor`), unless that would take more than
-/// [`FLOOR_BAND_SHARE`] of its band. Empty unless the order is 4 and the enclosure Bernstein
-/// (as [`margin_against_tail`]).
-pub fn tail_floors(t: &Transcription, x: &[f64], traj: &Trajectory) -> BTreeMap<MarginKey, f64> {
+/// function of the families `wanted` picks whose proved tail exceeds its margin gets
+/// [`FLOOR_FACTOR`] times the tail as its least margin (`Resolved::margin_floor`), unless
+/// that would take more than [`FLOOR_BAND_SHARE`] of its band. Empty unless the order is 4
+/// and the enclosure Bernstein (as [`margin_against_tail`]).
+pub fn tail_floors(
+    t: &Transcription,
+    x: &[f64],
+    traj: &Trajectory,
+    wanted: impl Fn(Family) -> bool,
+) -> BTreeMap<MarginKey, f64> {
     let mut out = BTreeMap::new();
     for ((j, k), items) in every_comparison(t, x, traj) {
-        for c in items {
+        for c in items.into_iter().filter(|c| wanted(c.family)) {
             let floor = FLOOR_FACTOR * c.tail;
             if c.tail.is_finite() && c.tail > c.margin && floor <= FLOOR_BAND_SHARE * c.half_band {
                 out.insert((j, k, c.place), floor);

@@ -2,9 +2,9 @@
 //! bound broken after Ipopt's success, or a family it does not prove, the motion is solved
 //! again, warm, from the motion and multipliers of the round before, on rows that cover what
 //! the last motion showed:
-//! - a **margin round** first, where the proved tail of some constraint function exceeds the
-//!   margin its rows add for it ([`tail_floors`]): those margins are raised to the tails on
-//!   the same intervals. Where every margin covers its proved tail, rows that hold imply the
+//! - a **margin round** first, where the proved tail of some constraint function of a family
+//!   the proof leaves open exceeds the margin its rows add for it ([`tail_floors`]): those
+//!   margins are raised to the tails on the same intervals. Where every margin covers its proved tail, rows that hold imply the
 //!   constraint holds, so this is the remedy for a failure the margin caused, without growing
 //!   the program;
 //! - otherwise an **interval round**: the phases with a violation get twice their intervals
@@ -162,16 +162,23 @@ enum Step {
 }
 
 /// The round that `last` calls for, if any (module doc): none where the verifier proves every
-/// family; margins where a proved tail exceeds its margin; intervals where a violation
-/// remains that no margin explains.
+/// family; margins where a proved tail exceeds its margin in a family that is not proved;
+/// intervals where a violation remains that no margin explains.
 fn next_step(last: &Solution) -> Option<Step> {
     let phases = phases_to_refine(&last.transcription, &last.report);
-    let unproved = (last.report.families.iter()).any(|f| f.verdict != Verdict::Proved);
-    if phases.is_empty() && !unproved {
+    let open: Vec<&str> = (last.report.families.iter())
+        .filter(|f| f.verdict != Verdict::Proved)
+        .map(|f| f.family.as_str())
+        .collect();
+    if phases.is_empty() && open.is_empty() {
         return None;
     }
     let traj = Trajectory::from_x(&last.transcription, &last.x);
-    let floors = tail_floors(&last.transcription, &last.x, &traj);
+    // Only the families the proof leaves open: a raised margin elsewhere only moves rows
+    // that already hold.
+    let floors = tail_floors(&last.transcription, &last.x, &traj, |f| {
+        open.contains(&f.name())
+    });
     if !floors.is_empty() {
         Some(Step::Margins(floors))
     } else {
