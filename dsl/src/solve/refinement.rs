@@ -4,9 +4,9 @@
 //! the last motion showed:
 //! - a **margin round** first, where the proved tail of some constraint function of a family
 //!   the proof leaves open exceeds the margin its rows add for it ([`tail_floors`]): those
-//!   margins are raised to the tails on the same intervals. Where every margin covers its proved tail, rows that hold imply the
-//!   constraint holds, so this is the remedy for a failure the margin caused, without growing
-//!   the program;
+//!   margins are raised to the tails on the same intervals. Where every margin covers its
+//!   proved tail, rows that hold imply the constraint holds, so this is the remedy for a
+//!   failure the margin caused, without growing the program;
 //! - otherwise an **interval round**: the phases with a violation get twice their intervals
 //!   ([`crate::solve::refine`]); the raised margins of the other phases stay.
 //!
