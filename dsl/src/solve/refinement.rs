@@ -29,6 +29,7 @@ use crate::solve::working_set::WARM_START_PUSHES;
 use crate::trajectory::Trajectory;
 use std::cmp::Ordering;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Duration;
 
 /// How good a solve's motion is, best last: (class, tie-break). Class 3: Ipopt's success
@@ -166,19 +167,15 @@ enum Step {
 /// intervals where a violation remains that no margin explains.
 fn next_step(last: &Solution) -> Option<Step> {
     let phases = phases_to_refine(&last.transcription, &last.report);
-    let open: Vec<&str> = (last.report.families.iter())
-        .filter(|f| f.verdict != Verdict::Proved)
-        .map(|f| f.family.as_str())
-        .collect();
-    if phases.is_empty() && open.is_empty() {
+    let proved = (last.report.families.iter()).all(|f| f.verdict == Verdict::Proved);
+    if phases.is_empty() && proved {
         return None;
     }
     let traj = Trajectory::from_x(&last.transcription, &last.x);
     // Only the families the proof leaves open: a raised margin elsewhere only moves rows
     // that already hold.
-    let floors = tail_floors(&last.transcription, &last.x, &traj, |f| {
-        open.contains(&f.name())
-    });
+    let open = |f| (last.report.family(f)).is_some_and(|r| r.verdict != Verdict::Proved);
+    let floors = tail_floors(&last.transcription, &last.x, &traj, open);
     if !floors.is_empty() {
         Some(Step::Margins(floors))
     } else {
@@ -187,7 +184,8 @@ fn next_step(last: &Solution) -> Option<Step> {
 }
 
 /// The problem of `last` with the margins `floors` raised, solved warm from its motion and
-/// multipliers (the rows are the same, only their margins move).
+/// multipliers. The rows, their pattern and the Hessian's are the same (only the margins'
+/// values move), so `last`'s transcription is kept with the new floors.
 fn solve_margins(
     last: &Solution,
     floors: &BTreeMap<MarginKey, f64>,
@@ -199,7 +197,10 @@ fn solve_margins(
         *f = f.max(*v);
     }
     r.initial = InitialGuess::Warm(last.x.clone());
-    let t = Transcription::new(r)?;
+    let mut t = last.transcription.clone();
+    t.resolved = Arc::new(r);
+    t.start.x = last.x.clone();
+    t.projection = None;
     solve_from(t, settings, Some(last.duals.clone()), true)
 }
 
