@@ -15,53 +15,15 @@
 mod common;
 
 use mcmotion::problem::Problem;
-use mcmotion_core::dynamics::forward_kinematics;
-
-/// Half-sitting of the legs (example-robot-data's `talos.srdf`) and the base height that
-/// puts the soles on the ground.
-fn half_sitting(m: &mcmotion_core::Model) -> Vec<f64> {
-    let mut q = vec![0.0; m.nv()];
-    for side in ["left", "right"] {
-        for (k, v) in [
-            (3, -0.411354),
-            (4, 0.859395),
-            (5, -0.448041),
-            (6, -0.001708),
-        ] {
-            q[m.dof_id(&format!("leg_{side}_{k}_joint"))
-                .expect("a leg joint")] = v;
-        }
-    }
-    let sole = sole(m, &q, "left_sole_link");
-    q[2] = -sole[2];
-    q
-}
-
-fn sole(m: &mcmotion_core::Model, q: &[f64], frame: &str) -> [f64; 3] {
-    let kin = forward_kinematics(m, q);
-    let p = kin
-        .frame_pose(m, m.frame_id(frame).expect("a sole frame"))
-        .1;
-    [p.0[0], p.0[1], p.0[2]]
-}
-
-/// Talos without its upper body (Crocoddyl's model). Its legs are the locked model's legs,
-/// so it also says where the locked model's feet stand.
-fn talos_legs() -> mcmotion_core::Model {
-    let path = common::root().join("examples/robots/talos/talos_reduced.urdf");
-    mcmotion_core::Model::from_urdf_file(path, mcmotion_core::BaseKind::FreeFlyer)
-        .and_then(|m| m.without_subtree("torso_1_joint"))
-        .expect("talos_reduced.urdf, with a torso")
-}
 
 /// The walk on the locked (`legs == false`) or legs-only Talos: the feet where half-sitting
 /// puts them, the right foot 0.30 m ahead, then the left 0.60 m ahead, each swing 0.1 m up
 /// half-way.
 pub fn talos_walk(legs: bool) -> Problem {
-    let m = talos_legs();
-    let q = half_sitting(&m);
-    let [lx, ly, _] = sole(&m, &q, "left_sole_link");
-    let [rx, ry, _] = sole(&m, &q, "right_sole_link");
+    let m = common::talos_legs();
+    let q = common::talos_half_sitting(&m);
+    let [lx, ly, _] = common::frame(&m, &q, "left_sole_link");
+    let [rx, ry, _] = common::frame(&m, &q, "right_sole_link");
     let (r_mid, r_end, l_mid, l_end) = (rx + 0.15, rx + 0.3, lx + 0.3, lx + 0.6);
     let mut p = mcmotion::motion! {
         name "talos_walk";
@@ -100,7 +62,7 @@ pub fn talos_walk(legs: bool) -> Problem {
         p.model = std::sync::Arc::new(m);
         p.name = "talos_walk_legs".into();
     }
-    let q0 = half_sitting(&p.model);
+    let q0 = common::talos_half_sitting(&p.model);
     p.initial_keyframes(q0);
     p
 }

@@ -110,6 +110,16 @@ fn sit_spec_builds_and_starts_to_converge() {
     check_spec(examples::sit(), "sit", 5);
 }
 
+#[test]
+fn talos_jump_spec_builds_and_starts_to_converge() {
+    let p = examples::talos_jump();
+    // A flight phase between two stances: its six zero-wrench bounds are the spec's only ones.
+    let r = p.resolve().unwrap();
+    assert_eq!(r.bounds.len(), 6);
+    assert!(r.bounds.iter().all(|b| b.phases == [2] && b.upper == 10.0));
+    check_spec(p, "talos_jump", 0);
+}
+
 /// One iteration of each spec with the working set: Ipopt sees at least three times
 /// fewer rows and Jacobian non-zeros than the full problem has, the report covers every row,
 /// and its count of violated rows outside the set is the recomputed one at the returned

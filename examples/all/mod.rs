@@ -15,6 +15,8 @@ pub mod romeo_step;
 pub mod sit;
 #[path = "../table_lean.rs"]
 pub mod table_lean;
+#[path = "../talos_jump.rs"]
+pub mod talos_jump;
 #[path = "../talos_walk.rs"]
 pub mod talos_walk;
 
@@ -32,6 +34,8 @@ pub use romeo_step::romeo_step;
 pub use sit::sit;
 #[allow(unused_imports)]
 pub use table_lean::{table_lean, table_lean_clear};
+#[allow(unused_imports)]
+pub use talos_jump::talos_jump;
 #[allow(unused_imports)]
 pub use talos_walk::talos_walk;
 
@@ -56,10 +60,11 @@ pub fn paper_examples() -> Vec<(&'static str, Problem)> {
     ]
 }
 
-/// Those of [`paper_examples`] that `flags` wants (`--only`).
+/// Those of [`paper_examples`], then the jump (`talos_jump`), that `flags` wants (`--only`).
 pub fn wanted(flags: &mcmotion::cli::Flags) -> Vec<(&'static str, Problem)> {
     paper_examples()
         .into_iter()
+        .chain([("talos_jump", talos_jump::talos_jump())])
         .filter(|(name, _)| flags.wanted(name))
         .collect()
 }

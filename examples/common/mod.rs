@@ -1,7 +1,8 @@
 //! What the examples share beside their specs: the HRP-2-class humanoid and its standing
-//! posture (where the specs put the feet), the repository root, and small helpers of the
-//! programs that solve several examples (`benchmark`, `robustness`, ...). Each example's
-//! `motion!` spec is in the example's own file; its run is `mcmotion::cli`.
+//! posture, Talos's legs and half-sitting (where the specs put the feet), the repository
+//! root, and small helpers of the programs that solve several examples (`benchmark`,
+//! `robustness`, ...). Each example's `motion!` spec is in the example's own file; its run is
+//! `mcmotion::cli`.
 #![allow(dead_code)]
 
 use mcmotion::output::MotionRecord;
@@ -39,6 +40,36 @@ pub fn standing(m: &Model) -> Vec<f64> {
     set("RARM_JOINT3", -0.3);
     let z = frame(m, &q, "l_sole")[2];
     q[2] = -z;
+    q
+}
+
+/// Talos without its upper body (Crocoddyl's legs-only model, 48.7 kg): example-robot-data's
+/// `talos_reduced.urdf` with the subtree from `torso_1_joint` left out.
+pub fn talos_legs() -> Model {
+    Model::from_urdf_file(
+        root().join("examples/robots/talos/talos_reduced.urdf"),
+        BaseKind::FreeFlyer,
+    )
+    .and_then(|m| m.without_subtree("torso_1_joint"))
+    .expect("talos_reduced.urdf, with a torso")
+}
+
+/// Half-sitting of Talos's legs (example-robot-data's `talos.srdf`), the soles on z = 0;
+/// on any Talos model that has the legs (the other joints at 0).
+pub fn talos_half_sitting(m: &Model) -> Vec<f64> {
+    let mut q = vec![0.0; m.nv()];
+    for side in ["left", "right"] {
+        for (k, v) in [
+            (3, -0.411354),
+            (4, 0.859395),
+            (5, -0.448041),
+            (6, -0.001708),
+        ] {
+            q[m.dof_id(&format!("leg_{side}_{k}_joint"))
+                .expect("a leg joint")] = v;
+        }
+    }
+    q[2] = -frame(m, &q, "left_sole_link")[2];
     q
 }
 

@@ -88,13 +88,16 @@ fn manifest_dir() -> PathBuf {
 /// ```text
 /// name        "problem name"                              (default: the URDF robot name)
 /// robot       "path.urdf" [with free_flyer | with fixed_base]        (required; free_flyer)
+/// lock        { JOINT: NUM, ... }       (joints welded at these values: a reduced model)
+/// without     [JOINT, ...]              (the bodies these joints move, and all below, left out)
 /// surface     NAME at (x, y, z) [rpy (r, p, y)] friction NUM [extent (lx, ly, lz)]
 /// contact     NAME: FRAME on SURFACE, points POINTS {, CLAUSE}
 ///   POINTS    rectangle(lx, ly) [centred (x, y, z)]  |  [(x, y, z), ...]
 ///   CLAUSE    at (x, y, z) | rpy (r, p, y) | COMP = NUM | COMP free [(lo..hi)] | friction NUM
 ///   COMP      x | y | z | roll | pitch | yaw        (target pose of FRAME in SURFACE's frame)
 /// phase       NAME: NUM s | lo..hi s, [N intervals,] contacts [CONTACT, ...] | contacts unchanged
-///             (without `N intervals` mcmotion chooses the count from the start motion)
+///             (without `N intervals` mcmotion chooses the count from the start motion;
+///             `contacts []` on a free-flyer is a flight phase, between two phases in contact)
 /// constraint  QUANTITY in lo..hi [during [PHASE, ...]]    (all phases without `during`)
 /// constraint  QUANTITY >= NUM [during [..]]   |   QUANTITY <= NUM [during [..]]
 ///   QUANTITY  base_wrench.(mx|my|mz|fx|fy|fz) | com.(x|y|z) | frame FRAME.COMP | dof DOF
@@ -139,11 +142,11 @@ fn manifest_dir() -> PathBuf {
 /// duplicate surfaces, contacts, phases, contacts within a phase, dofs within a posture and
 /// pose components within a contact; empty ranges (`free(0.6..0.3)`, `in 5.0..1.0`,
 /// `2.0..0.5 s`) and `in ..`; non-positive durations, friction coefficients and rectangle
-/// sides; negative cost weights; zero intervals; a phase with no contact or fewer than three
-/// contact points; a phase with the same contacts as the one before it (without
-/// `contacts unchanged`); contacts or base-wrench bounds on a fixed base; option values
-/// (`order` in 3..=8, `ne <= order`, `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an
-/// unreadable or invalid URDF. Clearance: unknown links, obstacles and surfaces; an `avoid` on
+/// sides; negative cost weights; zero intervals; a stance of fewer than three contact
+/// points; a free-flyer phase without contact that starts or ends the motion; a phase with
+/// the same contacts as the one before it (without `contacts unchanged`); contacts or
+/// base-wrench bounds on a fixed base; option values (`order` in 3..=8, `ne <= order`,
+/// `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an unreadable or invalid URDF. Clearance: unknown links, obstacles and surfaces; an `avoid` on
 /// a link with no collision shape or only meshes, or with a surface without an extent; a
 /// `collision` shape on a link without mass; non-positive shape and obstacle sizes; negative
 /// clearances.
