@@ -1,10 +1,11 @@
 //! A jump in place on Talos's legs (Crocoddyl's legs-only model, 48.7 kg): from half-sitting
 //! at rest, a crouch and a push on both feet, 0.15 s with both feet in the air, and a landing
 //! on both feet back on the spot, at rest again. In the air the base wrench D2 stays within
-//! 5 N and 5 N m of zero (about 1 % of the weight), so the centre of mass flies a ballistic
-//! arc; the contacts' forces fall to zero at the take-off and rise from zero at the landing.
-//! The soles may drift 1 mm (the default is 0.3 mm, with which Ipopt does not converge:
-//! docs/decisions.md, stop 43).
+//! 10 N and 10 N m of zero (2 % of the weight), so the centre of mass flies a nearly
+//! ballistic arc; the contacts' forces fall to within that of zero at the take-off and rise
+//! from it at the landing. The soles may drift 1 mm. With either default (1 N, or 0.3 mm)
+//! Ipopt does not converge; at 5 N it needs 526 iterations, more than the default 500
+//! (docs/decisions.md, stop 43).
 //!
 //! `cargo run --release --example talos_jump` writes `out/talos_jump/` and prints how high the
 //! centre of mass rose above half-sitting's (the flags of `mcmotion::cli` after `--`).

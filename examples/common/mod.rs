@@ -44,7 +44,8 @@ pub fn standing(m: &Model) -> Vec<f64> {
 }
 
 /// Talos without its upper body (Crocoddyl's legs-only model, 48.7 kg): example-robot-data's
-/// `talos_reduced.urdf` with the subtree from `torso_1_joint` left out.
+/// `talos_reduced.urdf` with the subtree from `torso_1_joint` left out. Its legs are the
+/// locked model's legs, so it also says where the locked model's feet stand.
 pub fn talos_legs() -> Model {
     Model::from_urdf_file(
         root().join("examples/robots/talos/talos_reduced.urdf"),
