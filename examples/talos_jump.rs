@@ -3,9 +3,10 @@
 //! on both feet back on the spot, at rest again. In the air the base wrench D2 stays within
 //! 10 N and 10 N m of zero (2 % of the weight), so the centre of mass flies a nearly
 //! ballistic arc; the contacts' forces fall to within that of zero at the take-off and rise
-//! from it at the landing. The soles may drift 1 mm. With either default (1 N, or 0.3 mm)
-//! Ipopt does not converge; at 5 N it needs 526 iterations, more than the default 500
-//! (docs/decisions.md, stop 43).
+//! from it at the landing. The contacts are held by the paper's Taylor-coefficient rows
+//! (`contact_rows: coefficients`): with the default knot rows the soles' drift band and the
+//! knot equalities stall Ipopt at the fast take-off, and at 1 N it does not converge with
+//! either (docs/decisions.md, stop 43).
 //!
 //! `cargo run --release --example talos_jump` writes `out/talos_jump/` and prints how high the
 //! centre of mass rose above half-sitting's (the flags of `mcmotion::cli` after `--`).
@@ -47,7 +48,7 @@ pub fn talos_jump() -> Problem {
         };
         constraint rest at end of recover;
         cost { torque: 1e-2, jerk: 1e-6 };
-        options { flight_tolerance: 10.0, drift: 1e-3 };
+        options { flight_tolerance: 10.0, contact_rows: coefficients };
     };
     p.initial_keyframes(q);
     p
