@@ -19,8 +19,9 @@
 //! node `phi(u, v) + acc` with `acc` passed through, which keeps the tape short. The sweeps
 //! run on a compact program built from the tape (`sweep.rs`): accumulation chains carry
 //! their tangent in registers, and chains whose inputs all lie outside a block are
-//! skipped. Because [`TVar`] implements [`Scalar`], every generic routine of the crate
-//! (jets, kinematics, RNEA, splines) runs on it unchanged.
+//! skipped (their tangents set to zero, so the others' terms need no test). Because
+//! [`TVar`] implements [`Scalar`], every generic routine of the crate (jets, kinematics,
+//! RNEA, splines) runs on it unchanged.
 
 mod ops;
 mod sweep;
@@ -317,10 +318,12 @@ impl Recording {
         for j0 in (0..n).step_by(LANES) {
             program.block(j0, &mut tan, &mut bar, generic);
             // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
-            for (i, b) in bar.iter_mut().enumerate().take(n).skip(j0) {
-                for (l, v) in b.iter().enumerate() {
-                    if j0 + l < n {
-                        hessian[i * n + j0 + l] = *v;
+            for (i, b) in bar.iter_mut().enumerate().take(n) {
+                if i >= j0 {
+                    for (l, v) in b.iter().enumerate() {
+                        if j0 + l < n {
+                            hessian[i * n + j0 + l] = *v;
+                        }
                     }
                 }
                 *b = [0.0; LANES];

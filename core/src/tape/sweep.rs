@@ -11,13 +11,20 @@
 //! nodes. The sweeps are memory-bound (about 13 MB of tape and tangents per interval for a
 //! 36-dof humanoid, more than the cache holds); halving what they touch is what pays.
 //!
-//! The arithmetic is the one of the node-by-node sweeps, operation for operation, so the
-//! values do not depend on how the tape was grouped.
+//! Within a chain the sweeps decide only once whether it depends on the input block; its
+//! terms then run without a branch, an operand outside the block (or a missing one)
+//! reading a zero tangent. Side by side on the criterion bench (hrp2c, 3 x 10 intervals)
+//! that took the Hessian from 329 to 243 ms on one thread and from 248 to 168 ms on two,
+//! 2.3x one evaluation of the rows and their Jacobian (104 and 73 ms) where it was 3.1x and
+//! 3.5x: the per-operand liveness tests were data-dependent branches that cost more than the
+//! multiply-adds they saved. A term adds its zero contributions where the node-by-node
+//! sweep skipped them, so the two agree to rounding, not bit for bit.
 
 use super::{Node, Recording, TVar, LANES, NONE};
 
 /// One term `phi(a, b)` of a chain, with `phi`'s first derivatives and where its second
-/// derivatives are (`curv`: 0 none, 1 `a b`, 2 `-a b`, `3 + i` the table's entry `i`).
+/// derivatives are (`curv`: their entry in the table, whose first three are those of a
+/// linear term, of `a b` and of `-a b`).
 #[derive(Clone, Copy, Debug)]
 struct Term {
     a: u32,
@@ -53,8 +60,8 @@ pub(super) struct Program {
     slots: usize,
     chains: Vec<Chain>,
     terms: Vec<Term>,
-    /// Second derivatives `[phi_aa, phi_ab, phi_bb]` of the terms that are neither linear
-    /// nor a plain product.
+    /// Second derivatives `[phi_aa, phi_ab, phi_bb]`: linear, `a b`, `-a b`, then those of
+    /// the terms that are none of these.
     table: Vec<[f64; 3]>,
     kind: Deps,
     deps: Vec<u64>,
@@ -109,7 +116,7 @@ impl Program {
             slots: n,
             chains: Vec::new(),
             terms: Vec::new(),
-            table: Vec::new(),
+            table: vec![[0.0; 3], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]],
             kind,
             deps: Vec::new(),
         };
@@ -178,18 +185,14 @@ impl Program {
             [0.0, -1.0, 0.0] => 2,
             h => {
                 self.table.push(h);
-                2 + self.table.len() as u32
+                self.table.len() as u32 - 1
             }
         }
     }
 
+    #[inline(always)]
     fn second(&self, curv: u32) -> [f64; 3] {
-        match curv {
-            0 => [0.0; 3],
-            1 => [0.0, 1.0, 0.0],
-            2 => [0.0, -1.0, 0.0],
-            i => self.table[i as usize - 3],
-        }
+        self.table[curv as usize]
     }
 
     /// Whether slot `s` depends on block `b`, and whether on any block from `b` on.
@@ -205,23 +208,36 @@ impl Program {
         }
     }
 
-    /// Tangent and adjoint-tangent buffers of the right size.
+    /// Tangent and adjoint-tangent buffers of the right size: one entry per slot and one
+    /// more, the zero slot (`slots`), which stands for "no operand". Its tangent is never
+    /// written, so it stays zero; its adjoint tangent is a sink that is never read.
     pub(super) fn buffers(&self) -> (Vec<[f64; LANES]>, Vec<[f64; LANES]>) {
         (
-            vec![[0.0; LANES]; self.slots],
-            vec![[0.0; LANES]; self.slots],
+            vec![[0.0; LANES]; self.slots + 1],
+            vec![[0.0; LANES]; self.slots + 1],
         )
     }
 
+    /// `s`, or the zero slot for "no operand".
+    #[inline(always)]
+    fn slot(&self, s: u32) -> usize {
+        if s == NONE {
+            self.slots
+        } else {
+            s as usize
+        }
+    }
+
     /// Forward tangents and reverse adjoint tangents for inputs `j0..j0 + LANES`, leaving
-    /// `bar` of the inputs (the block's columns of the Hessian) and zero elsewhere.
+    /// `bar` of the inputs from `j0` on (the block's columns of the Hessian, rows `j0..`).
     ///
-    /// Tangents are written only for slots that depend on the block (the others are zero
-    /// and never read: an operand outside the block counts as zero). Only rows `j0..` of
-    /// the block's columns are kept (the lower triangle and the diagonal block), so the
-    /// reverse sweep skips chains and terms that depend on inputs before `j0` alone: what
-    /// they receive flows only to those inputs. Adjoint tangents are taken (and so zeroed)
-    /// as they are read, which leaves `bar` clean for the next block.
+    /// The forward sweep writes the tangent of every slot: the chains that do not depend on
+    /// the block get zero, so that the terms read their operands without asking whether
+    /// they are live (a data-dependent branch per operand cost more than the arithmetic it
+    /// saved). Only rows `j0..` of the block's columns are kept (the lower triangle and the
+    /// diagonal block), so the reverse sweep skips the chains that depend on inputs before
+    /// `j0` alone: what they receive flows only to those inputs. Adjoint tangents are taken
+    /// (and so zeroed) as they are read; the caller clears the inputs'.
     ///
     /// On x86-64 with AVX2 (checked at run time) the same code is compiled for 4-wide
     /// vectors; the lanes are independent, so the values are the same bit for bit.
@@ -254,111 +270,56 @@ impl Program {
     fn block_generic(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
         let n = self.inputs;
         let b = j0 / LANES;
-        for (i, t) in tan.iter_mut().enumerate().take(n.min(j0 + LANES)).skip(j0) {
+        for (i, t) in tan.iter_mut().enumerate().take(n) {
             *t = [0.0; LANES];
-            t[i - j0] = 1.0;
+            if (j0..j0 + LANES).contains(&i) {
+                t[i - j0] = 1.0;
+            }
         }
-        let on = |s: u32| s != NONE && self.live(s, b).0;
         for ch in &self.chains {
-            let terms = &self.terms[ch.start as usize..ch.end as usize];
+            let out = ch.out as usize;
             if !self.live(ch.out, b).0 {
+                tan[out] = [0.0; LANES];
                 continue;
             }
-            // The carried tangent, `None` while no live term or accumulator has added.
-            let mut carry: Option<[f64; LANES]> = on(ch.acc).then(|| tan[ch.acc as usize]);
-            for tm in terms {
+            let mut carry = tan[self.slot(ch.acc)];
+            for tm in &self.terms[ch.start as usize..ch.end as usize] {
+                let (ta, tb) = (&tan[tm.a as usize], &tan[self.slot(tm.b)]);
                 let mut t = [0.0; LANES];
-                let mut any = false;
-                if on(tm.a) {
-                    let ta = &tan[tm.a as usize];
-                    for l in 0..LANES {
-                        t[l] = tm.da * ta[l];
-                    }
-                    any = true;
+                for l in 0..LANES {
+                    t[l] = tm.da * ta[l] + tm.db * tb[l] + carry[l];
                 }
-                if on(tm.b) {
-                    let tb = &tan[tm.b as usize];
-                    for l in 0..LANES {
-                        t[l] += tm.db * tb[l];
-                    }
-                    any = true;
-                }
-                carry = match carry {
-                    Some(c) => {
-                        for l in 0..LANES {
-                            t[l] += c[l];
-                        }
-                        Some(t)
-                    }
-                    None => any.then_some(t),
-                };
+                carry = t;
             }
-            tan[ch.out as usize] = carry.unwrap_or([0.0; LANES]);
+            tan[out] = carry;
         }
+        bar[self.slots] = [0.0; LANES];
         for ch in self.chains.iter().rev() {
             let g = std::mem::replace(&mut bar[ch.out as usize], [0.0; LANES]);
             if !self.live(ch.out, b).1 {
                 continue;
             }
             let s = ch.adj;
-            let quiet = g.iter().all(|v| *v == 0.0);
             let terms = &self.terms[ch.start as usize..ch.end as usize];
             for (i, tm) in terms.iter().enumerate().rev() {
-                if i == 0 && ch.acc != NONE && !quiet {
-                    let bc = &mut bar[ch.acc as usize];
+                if i == 0 {
+                    let bc = &mut bar[self.slot(ch.acc)];
                     for l in 0..LANES {
                         bc[l] += g[l];
                     }
                 }
-                let (la, aa) = if tm.a == NONE {
-                    (false, false)
-                } else {
-                    self.live(tm.a, b)
-                };
-                let (lb, ab) = if tm.b == NONE {
-                    (false, false)
-                } else {
-                    self.live(tm.b, b)
-                };
-                if !aa && !ab {
-                    continue;
-                }
-                if !(la || lb) || s == 0.0 || tm.curv == 0 {
-                    if quiet {
-                        continue;
-                    }
-                    let ba = &mut bar[tm.a as usize];
-                    for l in 0..LANES {
-                        ba[l] += tm.da * g[l];
-                    }
-                    if tm.b != NONE {
-                        let bb = &mut bar[tm.b as usize];
-                        for l in 0..LANES {
-                            bb[l] += tm.db * g[l];
-                        }
-                    }
-                    continue;
-                }
                 let [haa, hab, hbb] = self.second(tm.curv);
-                let zero = [0.0; LANES];
-                let ta = if la { tan[tm.a as usize] } else { zero };
-                if tm.b == NONE {
-                    let ba = &mut bar[tm.a as usize];
+                let (a, bb) = (tm.a as usize, self.slot(tm.b));
+                let (ta, tb) = (tan[a], tan[bb]);
+                {
+                    let ba = &mut bar[a];
                     for l in 0..LANES {
-                        ba[l] += tm.da * g[l] + s * haa * ta[l];
+                        ba[l] += tm.da * g[l] + s * (haa * ta[l] + hab * tb[l]);
                     }
-                } else {
-                    let tb = if lb { tan[tm.b as usize] } else { zero };
-                    {
-                        let ba = &mut bar[tm.a as usize];
-                        for l in 0..LANES {
-                            ba[l] += tm.da * g[l] + s * (haa * ta[l] + hab * tb[l]);
-                        }
-                    }
-                    let bb = &mut bar[tm.b as usize];
-                    for l in 0..LANES {
-                        bb[l] += tm.db * g[l] + s * (hab * ta[l] + hbb * tb[l]);
-                    }
+                }
+                let bq = &mut bar[bb];
+                for l in 0..LANES {
+                    bq[l] += tm.db * g[l] + s * (hab * ta[l] + hbb * tb[l]);
                 }
             }
         }
