@@ -8,8 +8,10 @@
 //! knot equalities stall Ipopt at the fast take-off, and at 1 N it does not converge with
 //! either (docs/decisions.md, stop 43).
 //!
-//! `cargo run --release --example talos_jump` writes `out/talos_jump/` and prints how high the
-//! centre of mass rose above half-sitting's (the flags of `mcmotion::cli` after `--`).
+//! `cargo run --release --example talos_jump` writes `out/talos_jump/` and prints the centre
+//! of mass's height against half-sitting's at take-off, at the top of the flight and at most
+//! over the motion (the flags of `mcmotion::cli` after `--`). It jumps from a deep crouch:
+//! the top of its flight is below half-sitting's height, short of issue 34's 5 cm above.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -66,11 +68,24 @@ fn main() {
     let run = common::run(&p, &name, &flags);
     let m = &run.solution.transcription.resolved.model;
     let standing = com_z(m, &common::talos_half_sitting(m));
-    let top = (run.record.samples.iter())
-        .map(|s| com_z(m, &s.q))
-        .fold(f64::NEG_INFINITY, f64::max);
+    let samples = &run.record.samples;
+    let highest = |phase: Option<usize>| {
+        (samples.iter())
+            .filter(|s| phase.is_none_or(|j| s.phase == j))
+            .map(|s| com_z(m, &s.q))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    // The flight is phase 2; take-off is its first sample.
+    let take_off = samples
+        .iter()
+        .find(|s| s.phase == 2)
+        .map(|s| com_z(m, &s.q));
+    let (apex, top) = (highest(Some(2)), highest(None));
     println!(
-        "\ncentre of mass: at most {:.1} mm above half-sitting's",
+        "\ncentre of mass, against half-sitting's: {:+.1} mm at take-off, {:+.1} mm at the \
+         top of the flight, {:+.1} mm at most over the motion",
+        1e3 * (take_off.unwrap_or(f64::NAN) - standing),
+        1e3 * (apex - standing),
         1e3 * (top - standing)
     );
 }
