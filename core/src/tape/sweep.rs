@@ -284,7 +284,7 @@ impl Program {
             }
             let mut carry = tan[self.slot(ch.acc)];
             for tm in &self.terms[ch.start as usize..ch.end as usize] {
-                let (ta, tb) = (&tan[tm.a as usize], &tan[self.slot(tm.b)]);
+                let (ta, tb) = (&tan[self.slot(tm.a)], &tan[self.slot(tm.b)]);
                 let mut t = [0.0; LANES];
                 for l in 0..LANES {
                     t[l] = tm.da * ta[l] + tm.db * tb[l] + carry[l];
@@ -309,7 +309,7 @@ impl Program {
                     }
                 }
                 let [haa, hab, hbb] = self.second(tm.curv);
-                let (a, bb) = (tm.a as usize, self.slot(tm.b));
+                let (a, bb) = (self.slot(tm.a), self.slot(tm.b));
                 let (ta, tb) = (tan[a], tan[bb]);
                 {
                     let ba = &mut bar[a];
