@@ -146,7 +146,8 @@ fn manifest_dir() -> PathBuf {
 /// points; a free-flyer phase without contact that starts or ends the motion; a phase with
 /// the same contacts as the one before it (without `contacts unchanged`); contacts or
 /// base-wrench bounds on a fixed base; option values (`order` in 3..=8, `ne <= order`,
-/// `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an unreadable or invalid URDF. Clearance: unknown links, obstacles and surfaces; an `avoid` on
+/// `grid(k >= 1)`, `verifier_samples >= 2`, beta bounds); an unreadable or invalid URDF.
+/// Clearance: unknown links, obstacles and surfaces; an `avoid` on
 /// a link with no collision shape or only meshes, or with a surface without an extent; a
 /// `collision` shape on a link without mass; non-positive shape and obstacle sizes; negative
 /// clearances.

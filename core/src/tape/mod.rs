@@ -318,16 +318,15 @@ impl Recording {
         for j0 in (0..n).step_by(LANES) {
             program.block(j0, &mut tan, &mut bar, generic);
             // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
-            for (i, b) in bar.iter_mut().enumerate().take(n) {
-                if i >= j0 {
-                    for (l, v) in b.iter().enumerate() {
-                        if j0 + l < n {
-                            hessian[i * n + j0 + l] = *v;
-                        }
+            for (i, b) in bar.iter().enumerate().take(n).skip(j0) {
+                for (l, v) in b.iter().enumerate() {
+                    if j0 + l < n {
+                        hessian[i * n + j0 + l] = *v;
                     }
                 }
-                *b = [0.0; LANES];
             }
+            // The block's terms write into every input's adjoint tangent, rows before `j0` too.
+            bar[..n].fill([0.0; LANES]);
         }
         for i in 0..n {
             for j in i + 1..n {
