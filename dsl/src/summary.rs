@@ -206,7 +206,8 @@ fn phases(w: &mut String, t: &Transcription) {
             .map(|&c| r.contacts[c].name.as_str())
             .collect();
         let flight = if cs.is_empty() && r.model.base == BaseKind::FreeFlyer {
-            format!(" (flight: |D2| <= {} N, N m)", r.options.flight_tolerance)
+            let tol = r.options.flight_tolerance_for(&r.model);
+            format!(" (flight: |D2| <= {} N, N m)", two_decimals(tol))
         } else {
             fading(r, j)
         };
@@ -434,4 +435,10 @@ fn fading(r: &Resolved, j: usize) -> String {
     } else {
         format!(" ({})", words.join(", "))
     }
+}
+
+/// `v` to two decimals, without trailing zeros (`10`, `9.55`, `0.5`).
+fn two_decimals(v: f64) -> String {
+    let s = format!("{v:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }

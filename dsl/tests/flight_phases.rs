@@ -63,7 +63,9 @@ fn in_a_flight_phase_the_base_wrench_vanishes_and_the_com_flies_a_parabola() {
         ("air", FLIGHT, &[]),
         ("land", 0.5, &["foot"]),
     ]);
-    let tol = p.options.flight_tolerance;
+    // The default tolerance is 2 % of the hopper's weight (10 kg).
+    let tol = p.options.flight_tolerance_for(&p.model);
+    assert!((tol - 0.02 * 10.0 * 9.81).abs() < 1e-9, "{tol}");
     let sol = solve(&p, &SolveSettings::default()).unwrap();
     assert!(sol.succeeded(), "{:?}: {:?}", sol.status, sol.worst_rows);
     assert!(sol.report.holds(), "{:?}", sol.report);
@@ -81,7 +83,7 @@ fn in_a_flight_phase_the_base_wrench_vanishes_and_the_com_flies_a_parabola() {
     );
     let bounds = sol.report.family(Family::Bound).expect("bounds verified");
     assert!(bounds.worst <= 0.0 && bounds.checked > 0, "{bounds:?}");
-    assert!(summary(&sol.transcription).contains("contacts [] (flight: |D2| <= 1 N, N m)"));
+    assert!(summary(&sol.transcription).contains("contacts [] (flight: |D2| <= 1.96 N, N m)"));
 
     let rec = record(&sol, 0.002).unwrap();
     let m = &r.model;
@@ -135,7 +137,7 @@ fn a_flight_tolerance_must_be_positive() {
         ("air", FLIGHT, &[]),
         ("land", 0.5, &["foot"]),
     ]);
-    p.options.flight_tolerance = 0.0;
+    p.options.flight_tolerance = Some(0.0);
     let e = p.resolve().unwrap_err().to_string();
     assert!(e.contains("the flight tolerance must be positive"), "{e}");
 }

@@ -284,7 +284,7 @@ fn a_flight_phase_between_stances_and_its_tolerance() {
         phase land: 0.5 s, contacts [foot];
         options { flight_tolerance: 0.5 };
     };
-    assert_eq!(p.options.flight_tolerance, 0.5);
+    assert_eq!(p.options.flight_tolerance, Some(0.5));
     let r = p.resolve().unwrap();
     assert!(r.phase_contacts[1].is_empty());
     let air: Vec<_> = r.bounds.iter().filter(|b| b.phases == [1]).collect();

@@ -271,7 +271,7 @@ fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
         }
         if let Some(t) = &o.flight_tolerance {
             let t = num(t);
-            fields.push(quote!(flight_tolerance: #t));
+            fields.push(quote!(flight_tolerance: ::core::option::Option::Some(#t)));
         }
         if let Some(d) = &o.drift {
             let d = num(d);

@@ -26,7 +26,8 @@ pub(crate) use error::finite;
 pub use error::ProblemError;
 pub use options::{
     Beta, ContactRows, CostWeights, Friction, Hessian, Options, WorkingSet, DEFAULT_DRIFT,
-    REFINE_ROUNDS, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR, WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
+    FLIGHT_WEIGHT_SHARE, REFINE_ROUNDS, REFINE_TIME_FACTOR, REFINE_TIME_FLOOR,
+    WORKING_SET_PATIENCE, WORKING_SET_ROUNDS,
 };
 pub use phase::{Duration, Phase, AUTO_FEWEST, AUTO_WIDTH};
 pub use resolve::{

@@ -183,15 +183,24 @@ pub struct Options {
     /// `table_lean`, `kick` and the Talos walk (docs/benchmarks.md).
     pub project_start: bool,
     /// In a flight phase (no contact on a free-flyer), each component of the base wrench D2
-    /// stays within this of zero, in N and N m (default 1: on a 60 kg robot a force of 1 N
-    /// moves the centre of mass by under 1 mm over a 0.3 s flight).
-    pub flight_tolerance: f64,
+    /// stays within this of zero, in N and N m. `None` (the default) is
+    /// [`FLIGHT_WEIGHT_SHARE`] of the robot's weight, so that it scales with the robot: see
+    /// [`Options::flight_tolerance_for`].
+    pub flight_tolerance: Option<f64>,
     /// Forces continuous where the stance changes (default on): a contact made or broken at
     /// a phase boundary fades in or out over its phase while the contacts carried across keep
     /// their weights (`interval::presence`), so no contact point's force jumps. Off, each
     /// phase distributes D2 on its own and the forces jump at every change of stance.
     pub force_continuity: bool,
 }
+
+/// The default flight tolerance as a share of the robot's weight `m g` (2 %; the same number
+/// in N m for the moments). A residual force of 2 % of the weight moves the centre of mass
+/// by `0.01 g T^2`: 2.2 mm over a 0.15 s flight, on any robot. The earlier default, 1 N, was
+/// a fiftieth of that on a 10 kg robot and a thousandth of a 90 kg one's weight; on Talos's
+/// legs (48.7 kg) the jump in place did not converge at 1 N (docs/decisions.md, stops 43
+/// and 45).
+pub const FLIGHT_WEIGHT_SHARE: f64 = 0.02;
 
 /// Default of [`Options::refine`]: each round doubles the intervals of the phases it refines,
 /// so three rounds allow eight times the truncation-limited interval count (measured:
@@ -208,6 +217,15 @@ pub const REFINE_TIME_FACTOR: f64 = 3.0;
 /// Least default bound of a refinement round (s): a first solve of a few seconds leaves the
 /// refined round, with twice the intervals of its phases, room for its own start-up.
 pub const REFINE_TIME_FLOOR: f64 = 30.0;
+
+impl Options {
+    /// The flight tolerance on `model` (N and N m): the stated one, else
+    /// [`FLIGHT_WEIGHT_SHARE`] of its weight.
+    pub fn flight_tolerance_for(&self, model: &mcmotion_core::Model) -> f64 {
+        self.flight_tolerance
+            .unwrap_or_else(|| FLIGHT_WEIGHT_SHARE * model.total_mass() * model.gravity.norm())
+    }
+}
 
 impl Default for Options {
     fn default() -> Self {
@@ -236,7 +254,7 @@ impl Default for Options {
             refine_time: None,
             project_start: true,
             force_continuity: true,
-            flight_tolerance: 1.0,
+            flight_tolerance: None,
         }
     }
 }

@@ -32,7 +32,7 @@ pub(super) fn ends(p: &Problem, phase_contacts: &[Vec<usize>]) -> Result<(), Pro
 
 /// The bounds `-tol <= D2_k <= tol` of every flight phase, six per phase.
 pub(super) fn bounds(p: &Problem, phase_contacts: &[Vec<usize>]) -> Vec<ResolvedBound> {
-    let tol = p.options.flight_tolerance;
+    let tol = p.options.flight_tolerance_for(&p.model);
     (0..phase_contacts.len())
         .filter(|&j| is_flight(p, phase_contacts, j))
         .flat_map(|j| {

@@ -289,7 +289,9 @@ fn options(o: &Options) -> Result<(), ProblemError> {
     rules::ne(o.ne, o.order).map_err(invalid)?;
     finite(|| "contact tolerance".to_string(), o.contact_tolerance)?;
     rules::contact_tolerance(o.contact_tolerance).map_err(invalid)?;
-    rules::flight_tolerance(o.flight_tolerance).map_err(invalid)?;
+    if let Some(t) = o.flight_tolerance {
+        rules::flight_tolerance(t).map_err(invalid)?;
+    }
     rules::contact_drift(o.drift).map_err(invalid)?;
     if let Enclosure::Grid(k) = o.enclosure {
         rules::grid_samples(k).map_err(invalid)?;
