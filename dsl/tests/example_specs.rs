@@ -106,6 +106,11 @@ fn romeo_step_spec_builds_and_starts_to_converge() {
 }
 
 #[test]
+fn talos_reach_spec_builds_and_starts_to_converge() {
+    check_spec(examples::talos_reach(), "talos_reach", 0);
+}
+
+#[test]
 fn sit_spec_builds_and_starts_to_converge() {
     check_spec(examples::sit(), "sit", 5);
 }

@@ -145,6 +145,24 @@ fn the_missing_meshes_of_one_package_make_one_warning() {
     );
 }
 
+#[test]
+fn a_third_slash_after_package_is_the_same_package() {
+    // example-robot-data's talos_full_v2.urdf writes `package:///example-robot-data/...`.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/missing_meshes");
+    let xml = std::fs::read_to_string(dir.join("missing_meshes.urdf"))
+        .unwrap()
+        .replace("package://", "package:///");
+    assert_eq!(xml.matches("package:///").count(), 3);
+    let model = Model::from_urdf_str(&xml, BaseKind::Fixed).unwrap();
+    let v = visual_meshes(&model, &MeshSearch::new(Vec::new()));
+    assert_eq!(v.warnings.len(), 1, "{:?}", v.warnings);
+    assert!(
+        v.warnings[0].starts_with("viewer: 3 meshes of package `absent_meshes` not found"),
+        "{}",
+        v.warnings[0]
+    );
+}
+
 /// A binary STL of a UV sphere (radius 5 cm) with `4 n^2` triangles (some degenerate at the
 /// poles).
 fn dense_sphere_stl(n: usize) -> Vec<u8> {

@@ -17,6 +17,8 @@ pub mod sit;
 pub mod table_lean;
 #[path = "../talos_jump.rs"]
 pub mod talos_jump;
+#[path = "../talos_reach.rs"]
+pub mod talos_reach;
 #[path = "../talos_walk.rs"]
 pub mod talos_walk;
 
@@ -37,12 +39,15 @@ pub use table_lean::{table_lean, table_lean_clear};
 #[allow(unused_imports)]
 pub use talos_jump::talos_jump;
 #[allow(unused_imports)]
+pub use talos_reach::talos_reach;
+#[allow(unused_imports)]
 pub use talos_walk::talos_walk;
 
 use mcmotion::problem::Problem;
 
 /// Every example with its output name, in the order the tables list them: the paper's, the
-/// Talos walk, and the Romeo step (a spec for a robot the project had not solved, untuned).
+/// Talos walk, the Romeo step and the whole Talos's reach (specs for robots the project had
+/// not solved, untuned).
 pub fn paper_examples() -> Vec<(&'static str, Problem)> {
     vec![
         ("table_lean", table_lean::table_lean()),
@@ -57,6 +62,7 @@ pub fn paper_examples() -> Vec<(&'static str, Problem)> {
         ("talos_walk", talos_walk::talos_walk(false)),
         ("talos_walk_legs", talos_walk::talos_walk(true)),
         ("romeo_step", romeo_step::romeo_step()),
+        ("talos_reach", talos_reach::talos_reach()),
     ]
 }
 

@@ -105,8 +105,7 @@ const NAMED_LINKS: usize = 4;
 
 /// `PKG` of a `package://PKG/rest` name.
 fn package_of(filename: &str) -> Option<&str> {
-    let (pkg, _) = filename.strip_prefix("package://")?.split_once('/')?;
-    (!pkg.is_empty()).then_some(pkg)
+    crate::mesh_search::package_parts(filename).map(|(pkg, _)| pkg)
 }
 
 /// One warning per mesh file not found, except that those of one package (a robot whose mesh
