@@ -23,29 +23,10 @@ pub fn talos_full() -> Model {
     .expect("talos_full_v2.urdf")
 }
 
-/// Half-sitting with the arms of example-robot-data's `talos.srdf`.
-pub fn talos_full_half_sitting(m: &Model) -> Vec<f64> {
-    let mut q = common::talos_half_sitting(m);
-    for (side, s) in [("left", 1.0), ("right", -1.0)] {
-        for (k, v) in [
-            (1, 0.25847 * s),
-            (2, 0.173046 * s),
-            (3, -0.0002 * s),
-            (4, -0.525366),
-            (7, 0.1),
-        ] {
-            q[m.dof_id(&format!("arm_{side}_{k}_joint"))
-                .expect("an arm joint")] = v;
-        }
-    }
-    q[m.dof_id("torso_2_joint").expect("the torso")] = 0.006761;
-    q
-}
-
 /// The reach, the target 25 cm ahead of and above the gripper's half-sitting place.
 pub fn talos_reach() -> Problem {
     let m = talos_full();
-    let q = talos_full_half_sitting(&m);
+    let q = common::talos_half_sitting_with_arms(&m);
     let [lx, ly, _] = common::frame(&m, &q, "left_sole_link");
     let [rx, ry, _] = common::frame(&m, &q, "right_sole_link");
     let [hx, hy, hz] = common::frame(&m, &q, "gripper_right_base_link");
@@ -75,7 +56,7 @@ pub fn talos_reach() -> Problem {
         constraint frame gripper_right_base_link at end of reach = ({tx}, {hy}, {tz});
         cost { torque: 1e-2, jerk: 1e-6 };
     };
-    let q0 = talos_full_half_sitting(&p.model);
+    let q0 = common::talos_half_sitting_with_arms(&p.model);
     p.initial_keyframes(q0);
     p
 }

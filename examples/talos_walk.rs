@@ -9,7 +9,9 @@
 //!
 //! `cargo run --release --example talos_walk` solves both and writes `out/talos_walk/` and
 //! `out/talos_walk_legs/` (`--only talos_walk` or `--only talos_walk_legs` for one; the
-//! flags of `mcmotion::cli` after `--`).
+//! flags of `mcmotion::cli` after `--`). `--only talos_walk_arms` solves a third, not run by
+//! default for its minutes: the same walk with the torso, arms and head free (only the two
+//! grippers locked, 36 dofs), as a user who did not think of locking them would write it.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -67,14 +69,30 @@ pub fn talos_walk(legs: bool) -> Problem {
     p
 }
 
+/// The walk with the upper body free: the whole reduced Talos but its grippers.
+pub fn talos_walk_arms() -> Problem {
+    let mut p = talos_walk(false);
+    let m = common::talos_legs_and_upper_body()
+        .locked(&[("gripper_left_joint", 0.0), ("gripper_right_joint", 0.0)])
+        .expect("Talos's grippers");
+    p.initial_keyframes(common::talos_half_sitting_with_arms(&m));
+    p.model = std::sync::Arc::new(m);
+    p.name = "talos_walk_arms".into();
+    p
+}
+
 #[allow(dead_code)]
 fn main() {
     let flags = common::flags(&[]);
-    for (legs, base) in [(false, "talos_walk"), (true, "talos_walk_legs")] {
-        if !flags.wanted(base) {
+    for base in ["talos_walk", "talos_walk_legs", "talos_walk_arms"] {
+        let by_default = base != "talos_walk_arms";
+        if !(flags.wanted(base) && (by_default || !flags.only.is_empty())) {
             continue;
         }
-        let spec = talos_walk(legs);
+        let spec = match base {
+            "talos_walk_arms" => talos_walk_arms(),
+            b => talos_walk(b == "talos_walk_legs"),
+        };
         println!(
             "{base}: Talos with {} dofs, {:.1} kg",
             spec.model.nv(),

@@ -55,6 +55,15 @@ pub fn talos_legs() -> Model {
     .expect("talos_reduced.urdf, with a torso")
 }
 
+/// The reduced Talos of example-robot-data, whole (32 joints, 90.3 kg).
+pub fn talos_legs_and_upper_body() -> Model {
+    Model::from_urdf_file(
+        root().join("examples/robots/talos/talos_reduced.urdf"),
+        BaseKind::FreeFlyer,
+    )
+    .expect("talos_reduced.urdf")
+}
+
 /// Half-sitting of Talos's legs (example-robot-data's `talos.srdf`), the soles on z = 0;
 /// on any Talos model that has the legs (the other joints at 0).
 pub fn talos_half_sitting(m: &Model) -> Vec<f64> {
@@ -71,6 +80,26 @@ pub fn talos_half_sitting(m: &Model) -> Vec<f64> {
         }
     }
     q[2] = -frame(m, &q, "left_sole_link")[2];
+    q
+}
+
+/// Half-sitting of a Talos model with arms (example-robot-data's `talos.srdf`): the legs of
+/// [`talos_half_sitting`], the arms and the torso's pitch; the other joints at 0.
+pub fn talos_half_sitting_with_arms(m: &Model) -> Vec<f64> {
+    let mut q = talos_half_sitting(m);
+    for (side, s) in [("left", 1.0), ("right", -1.0)] {
+        for (k, v) in [
+            (1, 0.25847 * s),
+            (2, 0.173046 * s),
+            (3, -0.0002 * s),
+            (4, -0.525366),
+            (7, 0.1),
+        ] {
+            q[m.dof_id(&format!("arm_{side}_{k}_joint"))
+                .expect("an arm joint")] = v;
+        }
+    }
+    q[m.dof_id("torso_2_joint").expect("the torso")] = 0.006761;
     q
 }
 
