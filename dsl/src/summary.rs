@@ -207,7 +207,7 @@ fn phases(w: &mut String, t: &Transcription) {
             .collect();
         let flight = if cs.is_empty() && r.model.base == BaseKind::FreeFlyer {
             let tol = r.options.flight_tolerance_for(&r.model);
-            format!(" (flight: |D2| <= {} N, N m)", two_decimals(tol))
+            format!(" (flight: |D2| <= {} N, N m)", three_significant(tol))
         } else {
             fading(r, j)
         };
@@ -437,8 +437,28 @@ fn fading(r: &Resolved, j: usize) -> String {
     }
 }
 
-/// `v` to two decimals, without trailing zeros (`10`, `9.55`, `0.5`).
-fn two_decimals(v: f64) -> String {
-    let s = format!("{v:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+/// Positive `v` to three significant digits, without trailing zeros (`10`, `9.55`, `0.5`,
+/// `0.001`).
+fn three_significant(v: f64) -> String {
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::three_significant;
+
+    #[test]
+    fn tolerances_print_with_three_significant_digits() {
+        let printed: Vec<String> = [10.0, 9.5499, 1.962, 0.5, 0.001, 477.0]
+            .iter()
+            .map(|&v| three_significant(v))
+            .collect();
+        assert_eq!(printed, ["10", "9.55", "1.96", "0.5", "0.001", "477"]);
+    }
 }
