@@ -72,7 +72,7 @@ pub fn talos_walk(legs: bool) -> Problem {
 /// The walk with the upper body free: the whole reduced Talos but its grippers.
 pub fn talos_walk_arms() -> Problem {
     let mut p = talos_walk(false);
-    let m = common::talos_legs_and_upper_body()
+    let m = common::talos_reduced()
         .locked(&[("gripper_left_joint", 0.0), ("gripper_right_joint", 0.0)])
         .expect("Talos's grippers");
     p.initial_keyframes(common::talos_half_sitting_with_arms(&m));

@@ -47,16 +47,13 @@ pub fn standing(m: &Model) -> Vec<f64> {
 /// `talos_reduced.urdf` with the subtree from `torso_1_joint` left out. Its legs are the
 /// locked model's legs, so it also says where the locked model's feet stand.
 pub fn talos_legs() -> Model {
-    Model::from_urdf_file(
-        root().join("examples/robots/talos/talos_reduced.urdf"),
-        BaseKind::FreeFlyer,
-    )
-    .and_then(|m| m.without_subtree("torso_1_joint"))
-    .expect("talos_reduced.urdf, with a torso")
+    talos_reduced()
+        .without_subtree("torso_1_joint")
+        .expect("talos_reduced.urdf, with a torso")
 }
 
 /// The reduced Talos of example-robot-data, whole (32 joints, 90.3 kg).
-pub fn talos_legs_and_upper_body() -> Model {
+pub fn talos_reduced() -> Model {
     Model::from_urdf_file(
         root().join("examples/robots/talos/talos_reduced.urdf"),
         BaseKind::FreeFlyer,

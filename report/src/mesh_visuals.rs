@@ -3,7 +3,7 @@
 //! body's frame; a mesh that cannot be found or read becomes a warning.
 
 use super::mesh::{budget_per_mesh, decimate, read_mesh, TriMesh};
-use super::mesh_search::MeshSearch;
+use super::mesh_search::{package_parts, MeshSearch};
 use super::viewer::{arr3, colour_of, rot9, round};
 use mcmotion_core::model::{Geometry, ShapeRole};
 use mcmotion_core::Model;
@@ -65,7 +65,11 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
         let path = match search.resolve(filename, urdf) {
             Ok(path) => path,
             Err(e) => {
-                unresolved.push((package_of(filename), v.link.clone(), e));
+                unresolved.push((
+                    package_parts(filename).map(|(pkg, _)| pkg),
+                    v.link.clone(),
+                    e,
+                ));
                 continue;
             }
         };
@@ -102,11 +106,6 @@ pub fn visual_meshes(model: &Model, search: &MeshSearch) -> VisualMeshes {
 
 /// Links named in full in a warning that groups a package's missing meshes.
 const NAMED_LINKS: usize = 4;
-
-/// `PKG` of a `package://PKG/rest` name.
-fn package_of(filename: &str) -> Option<&str> {
-    crate::mesh_search::package_parts(filename).map(|(pkg, _)| pkg)
-}
 
 /// One warning per mesh file not found, except that those of one package (a robot whose mesh
 /// package is not installed) make one warning between them, with the first one's search.
