@@ -18,11 +18,17 @@ enum Fault {
 struct Hs071 {
     fault: Fault,
     evals: usize,
+    /// The rayon worker (if any) each objective evaluation ran on.
+    workers: Vec<Option<usize>>,
 }
 
 impl Hs071 {
     fn new(fault: Fault) -> Self {
-        Self { fault, evals: 0 }
+        Self {
+            fault,
+            evals: 0,
+            workers: Vec::new(),
+        }
     }
 }
 
@@ -44,6 +50,7 @@ impl Nlp for Hs071 {
     }
     fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, EvalError> {
         self.evals += 1;
+        self.workers.push(rayon::current_thread_index());
         if let Fault::PanicAt(k) = self.fault {
             assert!(self.evals < k, "boom at evaluation {}", self.evals);
         }
@@ -281,6 +288,34 @@ fn concurrent_solves_from_two_threads_succeed() {
     assert!(
         spans.windows(2).all(|w| w[0].1 < w[1].0),
         "solves overlapped"
+    );
+}
+
+#[test]
+fn callbacks_run_on_a_worker_of_the_rayon_pool() {
+    // From a thread outside the pool the solve moves onto a worker, so that the callbacks'
+    // parallel regions start where they are reached.
+    let mut outside = Hs071::new(Fault::None);
+    assert!(rayon::current_thread_index().is_none());
+    assert_optimal(&quiet().tol(1e-9).solve(&mut outside).unwrap());
+    assert!(outside.evals > 0);
+    assert!(
+        outside.workers.iter().all(Option::is_some),
+        "{:?}",
+        outside.workers
+    );
+    // From a worker it stays on that worker.
+    let mut inside = Hs071::new(Fault::None);
+    let (worker, r) = rayon::scope(|_| {
+        let r = quiet().tol(1e-9).solve(&mut inside).unwrap();
+        (rayon::current_thread_index(), r)
+    });
+    assert_optimal(&r);
+    assert!(worker.is_some());
+    assert!(
+        inside.workers.iter().all(|w| *w == worker),
+        "{:?}",
+        inside.workers
     );
 }
 

@@ -18,7 +18,7 @@ use super::progress::Progress;
 /// Everything the trampolines need, passed to Ipopt as user data.
 pub(super) struct Ctx<'a, P: ?Sized> {
     pub nlp: &'a mut P,
-    pub progress: Option<&'a mut dyn FnMut(&Progress) -> bool>,
+    pub progress: Option<&'a mut super::solve::Callback<'a>>,
     /// Polled once per iteration.
     pub cancel: Option<CancelToken>,
     /// Set when `cancel` stopped the solve.

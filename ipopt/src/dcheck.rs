@@ -64,7 +64,7 @@ impl IpoptSolver {
     /// Runs Ipopt's first-order derivative checker (gradient and Jacobian
     /// against finite differences, at a perturbation of the initial point)
     /// with this solver's options, without iterating, and returns its verdict.
-    pub fn check_derivatives<P: Nlp + ?Sized>(
+    pub fn check_derivatives<P: Nlp + Send + ?Sized>(
         &self,
         nlp: &mut P,
     ) -> Result<DerivativeCheck, SolverError> {
@@ -74,14 +74,14 @@ impl IpoptSolver {
     /// Runs Ipopt's derivative checker in second-order mode: the gradient, the Jacobian and
     /// the Hessian of the Lagrangian (objective and each row alone) against finite
     /// differences. The program must provide a Hessian.
-    pub fn check_second_derivatives<P: Nlp + ?Sized>(
+    pub fn check_second_derivatives<P: Nlp + Send + ?Sized>(
         &self,
         nlp: &mut P,
     ) -> Result<DerivativeCheck, SolverError> {
         self.check(nlp, "second-order")
     }
 
-    fn check<P: Nlp + ?Sized>(
+    fn check<P: Nlp + Send + ?Sized>(
         &self,
         nlp: &mut P,
         test: &str,

@@ -55,6 +55,21 @@ pub struct SolveResult {
     pub callback_error: Option<String>,
 }
 
+/// The per-iteration callback of [`IpoptSolver::solve_with_progress`].
+pub(super) type Callback<'a> = dyn FnMut(&Progress) -> bool + Send + 'a;
+
+/// Runs `f` on a worker of rayon's global pool, the caller waiting, unless it runs on one
+/// already. The callbacks' parallel regions then start on the thread that reached them
+/// instead of handing their work to two sleeping workers and waiting: on the Talos walk,
+/// the jets took 30 % less time and the solve 12 % (docs/decisions.md, stop 46).
+fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if rayon::current_thread_index().is_some() {
+        f()
+    } else {
+        rayon::scope(|_| f())
+    }
+}
+
 /// Owns an `IpoptProblem`, freed on drop.
 struct Problem(ffi::IpoptProblem);
 
@@ -70,7 +85,7 @@ impl IpoptSolver {
     ///
     /// Blocks while another solve in this process runs (do not call it from
     /// inside a callback of another solve: that deadlocks).
-    pub fn solve<P: Nlp + ?Sized>(&self, nlp: &mut P) -> Result<SolveResult, SolverError> {
+    pub fn solve<P: Nlp + Send + ?Sized>(&self, nlp: &mut P) -> Result<SolveResult, SolverError> {
         self.run(nlp, None, &[])
     }
 
@@ -82,20 +97,38 @@ impl IpoptSolver {
         mut progress: F,
     ) -> Result<SolveResult, SolverError>
     where
-        P: Nlp + ?Sized,
-        F: FnMut(&Progress) -> bool,
+        P: Nlp + Send + ?Sized,
+        F: FnMut(&Progress) -> bool + Send,
     {
         self.run(nlp, Some(&mut progress), &[])
     }
 
-    /// Runs a solve with this solver's options, then `extra` ones (which win).
-    // Why long: one scope owns the Ipopt problem, its options and the callback context
-    // from creation to free, which the SAFETY comments rely on.
-    pub(super) fn run<'a, P: Nlp + ?Sized>(
+    /// Runs a solve with this solver's options, then `extra` ones (which win), on a worker
+    /// of rayon's global pool ([`on_pool`]).
+    pub(super) fn run<'a, P: Nlp + Send + ?Sized>(
         &self,
         nlp: &'a mut P,
-        progress: Option<&'a mut dyn FnMut(&Progress) -> bool>,
+        progress: Option<&'a mut Callback<'a>>,
         extra: &[(String, OptionValue)],
+    ) -> Result<SolveResult, SolverError> {
+        let waiting = Instant::now();
+        // Held by the calling thread, before the solve moves to the pool: a worker waiting
+        // in a parallel region may run other queued jobs, and a second solve among them
+        // would block on this lock on top of the first one's stack.
+        let _guard = SOLVE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+        let lock_wait = waiting.elapsed();
+        on_pool(|| self.run_locked(nlp, progress, extra, lock_wait))
+    }
+
+    /// [`IpoptSolver::run`] once the solve lock is held.
+    // Why long: one scope owns the Ipopt problem, its options and the callback context
+    // from creation to free, which the SAFETY comments rely on.
+    fn run_locked<'a, P: Nlp + ?Sized>(
+        &self,
+        nlp: &'a mut P,
+        progress: Option<&'a mut Callback<'a>>,
+        extra: &[(String, OptionValue)],
+        lock_wait: Duration,
     ) -> Result<SolveResult, SolverError> {
         let mut d = Data::new(nlp)?;
         let nele = d.rows.len() as Index;
@@ -103,9 +136,6 @@ impl IpoptSolver {
         let exact = pattern.is_some();
         let (hess_rows, hess_cols) = pattern.unwrap_or_default();
         let nele_hess = hess_rows.len() as Index;
-        let waiting = Instant::now();
-        let _guard = SOLVE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-        let lock_wait = waiting.elapsed();
         // SAFETY: arrays have the declared lengths; Ipopt copies the bounds.
         let raw = unsafe {
             ffi::CreateIpoptProblem(

@@ -57,7 +57,7 @@ use crate::constraints::{Family, KnotRow, RowInfo};
 use crate::nlp::{describe, MotionNlp};
 use crate::problem::{ContactRows, ProblemError};
 use crate::solver::{EvalError, IpoptSolver, IpoptStatus, KktStats, Nlp, Progress, SolveResult};
-use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// An enclosure row whose start-point slack is below this fraction of its scale joins the
@@ -169,7 +169,7 @@ struct Subset<'a> {
     outside: &'a [usize],
     all_rows: &'a [RowInfo],
     /// Left-out rows violated at the last point whose rows were evaluated.
-    violated: &'a Cell<usize>,
+    violated: &'a AtomicUsize,
 }
 
 impl Nlp for Subset<'_> {
@@ -213,7 +213,7 @@ impl Nlp for Subset<'_> {
             *v = self.full_g[r];
         }
         let violated = tight(self.all_rows, &self.full_g, self.outside, 0.0).len();
-        self.violated.set(violated);
+        self.violated.store(violated, Ordering::Relaxed);
         Ok(())
     }
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
@@ -286,7 +286,7 @@ fn tight(rows: &[RowInfo], g: &[f64], candidates: &[usize], margin: f64) -> Vec<
 pub(crate) fn solve(
     nlp: &mut MotionNlp,
     solver: &IpoptSolver,
-    progress: &mut dyn FnMut(&Progress) -> bool,
+    progress: &mut (dyn FnMut(&Progress) -> bool + Send),
 ) -> Result<Outcome, ProblemError> {
     let started = Instant::now();
     let rows = nlp.t.plan.rows();
@@ -335,7 +335,7 @@ pub(crate) fn solve(
     let mut fallback = Fallback::None;
     let mut stalls = 0;
     let n = nlp.n();
-    let violated_now = Cell::new(0);
+    let violated_now = AtomicUsize::new(0);
     let mut resume_mu: Option<f64> = None;
     let user_mu = solver.options().iter().any(|(n, _)| n == "mu_init");
     loop {
@@ -395,7 +395,7 @@ pub(crate) fn solve(
                     && !p.restoration
                     && p.inf_pr <= PRIMAL_SETTLED
                     && p.mu < mu0;
-                if violated_now.get() == 0 {
+                if violated_now.load(Ordering::Relaxed) == 0 {
                     return true;
                 }
                 if may_stop && settled {
