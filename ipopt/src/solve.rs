@@ -84,7 +84,11 @@ impl IpoptSolver {
     /// Solves `nlp` from its initial point.
     ///
     /// Blocks while another solve in this process runs (do not call it from
-    /// inside a callback of another solve: that deadlocks).
+    /// inside a callback of another solve, or from several tasks of one rayon
+    /// parallel region: a worker that waits in a region may pick up a second
+    /// solve, which then waits for the lock its own thread holds). Ipopt and the
+    /// callbacks run on a worker of rayon's global pool, the calling thread
+    /// waiting.
     pub fn solve<P: Nlp + Send + ?Sized>(&self, nlp: &mut P) -> Result<SolveResult, SolverError> {
         self.run(nlp, None, &[])
     }
