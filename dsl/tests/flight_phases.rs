@@ -122,6 +122,8 @@ fn a_motion_that_starts_or_ends_in_the_air_is_refused() {
         e.contains("phase `air` has no active contact and starts the motion"),
         "{e}"
     );
+    // An arm loaded as a free-flyer by mistake gets this error too: it says what to write.
+    assert!(e.contains("`BaseKind::Fixed`"), "{e}");
     let ends = hop(&[("push", 0.5, &["foot"]), ("air", FLIGHT, &[])]);
     let e = ends.resolve().unwrap_err().to_string();
     assert!(

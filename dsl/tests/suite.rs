@@ -5,6 +5,7 @@ mod common;
 #[path = "../../examples/all/mod.rs"]
 mod examples;
 
+mod arm_reach;
 mod arm_torque_limits;
 mod biped_weight_shift;
 mod clearance;

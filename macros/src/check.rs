@@ -540,7 +540,7 @@ fn stance(
         if let Some(end) = end {
             e.at(
                 span,
-                format!("phase `{pname}` has no contact and {end} the motion: a motion starts and ends in contact (a flight phase goes between two phases with contacts)"),
+                format!("phase `{pname}` has no contact and {end} the motion: a motion starts and ends in contact (a flight phase goes between two phases with contacts); a robot whose base is fixed to the world is `robot \"...\" with fixed_base`"),
             );
         }
         return;

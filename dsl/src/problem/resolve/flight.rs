@@ -22,7 +22,7 @@ pub(super) fn ends(p: &Problem, phase_contacts: &[Vec<usize>]) -> Result<(), Pro
     for (j, end) in [(0, "starts"), (last, "ends")] {
         if is_flight(p, phase_contacts, j) {
             return Err(invalid(format!(
-                "phase `{}` has no active contact and {end} the motion: a motion starts and ends in contact (a flight phase goes between two phases with contacts)",
+                "phase `{}` has no active contact and {end} the motion: a motion starts and ends in contact (a flight phase goes between two phases with contacts); a robot whose base is fixed to the world is loaded with `BaseKind::Fixed`",
                 p.phases[j].name
             )));
         }
