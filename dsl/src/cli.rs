@@ -288,6 +288,21 @@ impl Flags {
         Ok((p, name))
     }
 
+    /// The Ipopt options the flags state (`--max-iter`, then each `--ipopt`), in order: set
+    /// over the problem's own (`Options::solver`), so that the command line wins over the
+    /// spec's `solver { .. }`.
+    pub fn ipopt_options(&self) -> Vec<(String, OptionValue)> {
+        let max_iter = (self.max_iter).map(|n| ("max_iter".to_string(), OptionValue::Int(n)));
+        max_iter
+            .into_iter()
+            .chain(
+                self.ipopt
+                    .iter()
+                    .map(|(k, v)| (k.clone(), OptionValue::parse(v))),
+            )
+            .collect()
+    }
+
     /// Solver settings: [`default_solver`] with the flags' stop rule, iteration limit and
     /// Ipopt options, stopped at its next iteration by Ctrl-C (the last iterate is then
     /// verified and written).
@@ -371,9 +386,11 @@ pub fn run(p: &Problem, name: &str, flags: &Flags) -> Result<Run, ProblemError> 
 fn solve_staged(p: &Problem, name: &str, flags: &Flags) -> Result<Solution, ProblemError> {
     let mut settings = flags.settings();
     let mut p = p.clone();
+    p.options.solver.extend(flags.ipopt_options());
     if let Some(n) = flags.lbfgs_first {
         let mut first = p.clone();
         first.options.hessian = Hessian::LimitedMemory;
+        (first.options.solver).push(("max_iter".to_string(), OptionValue::Int(n)));
         let s1 = SolveSettings {
             solver: settings.solver.clone().max_iter(n),
             progress: settings.progress,

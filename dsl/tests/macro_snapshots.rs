@@ -40,6 +40,7 @@ fn macro_problem_summary() {
         constraint frame r_sole.z at end of swing = 0.25;
         options { order: 4, ne: 2, enclosure: extrema };
         initial posture { base_z: 0.75 };
+        solver { max_iter: 200, tol: 1e-8, linear_solver: "mumps" };
     };
     p.resolve().expect("resolves");
     insta::assert_snapshot!(summary(&p));

@@ -232,7 +232,7 @@ pub fn check(spec: &Spec, manifest_dir: &Path) -> Result<Checked, syn::Error> {
         options(&mut e, o, total_intervals);
     }
     if let Some(s) = &spec.solver {
-        e.at(s.span, "solver options are not supported yet: `motion!` builds a `Problem`, which holds no solver settings; set them on `mcmotion::solver::IpoptSolver` (`.max_iter(..)`, `.tol(..)`, `.print_level(..)`)");
+        solver(&mut e, s);
     }
     let initial = match &spec.initial {
         Some(list) => names.dof_list(&mut e, list, "the initial posture"),
@@ -630,6 +630,29 @@ fn cost(e: &mut Errors, cost: Option<&Cost>) {
 fn rule(e: &mut Errors, span: Span, r: Result<(), String>) {
     if let Err(msg) = r {
         e.at(span, msg);
+    }
+}
+
+/// `solver { .. }`: each Ipopt option once, integers in Ipopt's range. Names and values
+/// are Ipopt's to check, when the solve sets them (an unknown one ends it with an error).
+fn solver(e: &mut Errors, s: &Solver) {
+    unique(
+        e,
+        |n| format!("solver option `{n}` is given twice"),
+        s.entries.iter().map(|(n, _)| n),
+    );
+    for (n, v) in &s.entries {
+        if let SolverValue::Int(i) = v {
+            if i32::try_from(*i).is_err() {
+                e.at(
+                    n.span,
+                    format!(
+                        "solver option `{}` = {i} is out of Ipopt's integer range",
+                        n.value
+                    ),
+                );
+            }
+        }
     }
 }
 

@@ -223,11 +223,34 @@ fn constraint(c: &Constraint) -> TokenStream {
 }
 
 // Why long: one field per option key, as `parse::options` reads them.
-fn options(cost: &Option<Cost>, o: &Option<Options>) -> Option<TokenStream> {
-    if cost.is_none() && o.is_none() {
+fn options(
+    cost: &Option<Cost>,
+    o: &Option<Options>,
+    solver: &Option<Solver>,
+) -> Option<TokenStream> {
+    if cost.is_none() && o.is_none() && solver.is_none() {
         return None;
     }
     let mut fields = Vec::new();
+    if let Some(s) = solver {
+        let ov = quote!(::mcmotion::solver::OptionValue);
+        let entries = s.entries.iter().map(|(name, v)| {
+            let name = &name.value;
+            let v = match v {
+                SolverValue::Int(i) => {
+                    let i = i32::try_from(*i).expect("checked: in i32's range");
+                    quote!(#ov::Int(#i))
+                }
+                SolverValue::Num(x) => {
+                    let x = Literal::f64_suffixed(*x);
+                    quote!(#ov::Num(#x))
+                }
+                SolverValue::Str(t) => quote!(#ov::Str(::std::string::String::from(#t))),
+            };
+            quote!((::std::string::String::from(#name), #v))
+        });
+        fields.push(quote!(solver: ::std::vec![#(#entries),*]));
+    }
     if let Some(c) = cost {
         let mut w = Vec::new();
         for (name, v) in [("a", &c.time), ("b", &c.torque), ("c", &c.jerk)] {
@@ -410,7 +433,7 @@ pub fn expand(spec: &Spec, checked: &Checked) -> TokenStream {
         body.push(quote!(#p.constrain(#c);));
     }
     body.extend(clearance::expand(spec, &p));
-    if let Some(o) = options(&spec.cost, &spec.options) {
+    if let Some(o) = options(&spec.cost, &spec.options, &spec.solver) {
         body.push(quote!(#p.with_options(#o);));
     }
     if let Some(list) = &spec.initial {

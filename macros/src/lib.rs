@@ -128,7 +128,8 @@ fn manifest_dir() -> PathBuf {
 /// initial     posture { DOF: NUM, ... }                               (other dofs 0)
 /// initial     keyframes { DOF: NUM, ... }    (static postures at the phase boundaries by
 ///                                          inverse kinematics near that posture)
-/// solver      { ipopt_option: value, ... }     (parsed, but rejected until wired)
+/// solver      { ipopt_option: value, ... }     (Ipopt options of every solve of the problem,
+///                                          over the caller's; `--ipopt` flags win)
 /// ```
 ///
 /// Dof names are the URDF joint names plus `base_x`, `base_y`, `base_z`, `base_roll`,

@@ -385,15 +385,13 @@ pub enum SolverValue {
 /// `solver { max_iter: 200, tol: 1e-8, print_level: 0 };`
 #[derive(Clone, Debug)]
 pub struct Solver {
-    /// The block.
-    pub span: Span,
     /// Ipopt option names and values, in order.
     pub entries: Vec<(Name, SolverValue)>,
 }
 
 impl Solver {
     /// The options as `(name, value)` strings, e.g. `("max_iter", "200")`.
-    #[allow(dead_code)] // used by tests; wired once the runtime holds solver options
+    #[allow(dead_code)] // used by the parser's tests
     pub fn as_strings(&self) -> Vec<(String, String)> {
         self.entries
             .iter()

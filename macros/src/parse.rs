@@ -821,7 +821,7 @@ pub fn nearest(name: &str, candidates: &[&str]) -> String {
 
 fn solver(input: ParseStream) -> Result<Solver> {
     let mut entries = Vec::new();
-    let span = map(input, "ipopt_option: value, ...", |k, v| {
+    map(input, "ipopt_option: value, ...", |k, v| {
         let value = if v.peek(LitStr) {
             SolverValue::Str(v.parse::<LitStr>()?.value())
         } else if v.peek(LitInt) || (v.peek(Token![-]) && v.peek2(LitInt)) {
@@ -842,7 +842,7 @@ fn solver(input: ParseStream) -> Result<Solver> {
         entries.push((k, value));
         Ok(())
     })?;
-    Ok(Solver { span, entries })
+    Ok(Solver { entries })
 }
 
 fn duplicate(span: Span, item: &str) -> syn::Error {

@@ -192,6 +192,11 @@ pub struct Options {
     /// their weights (`interval::presence`), so no contact point's force jumps. Off, each
     /// phase distributes D2 on its own and the forces jump at every change of stance.
     pub force_continuity: bool,
+    /// Ipopt options of the problem itself (`solver { .. }` in `motion!`), set over
+    /// [`SolveSettings::solver`](crate::solve::SolveSettings) in every Ipopt solve of the
+    /// motion: the first, the refined rounds, the working set's. The command-line flags of
+    /// [`crate::cli`] (`--ipopt`, `--max-iter`) are set over these. Empty by default.
+    pub solver: Vec<(String, crate::solver::OptionValue)>,
 }
 
 /// The default flight tolerance as a share of the robot's weight `m g` (2 %; the same number
@@ -255,6 +260,7 @@ impl Default for Options {
             project_start: true,
             force_continuity: true,
             flight_tolerance: None,
+            solver: Vec::new(),
         }
     }
 }

@@ -351,6 +351,14 @@ pub(crate) fn solve_from(
     duals: Option<Duals>,
     every_row: bool,
 ) -> Result<Solution, ProblemError> {
+    // The problem's own Ipopt options win over the settings' (`Options::solver`).
+    let own = &t.resolved.options.solver;
+    let settings = &SolveSettings {
+        solver: own
+            .iter()
+            .fold(settings.solver.clone(), |s, (k, v)| s.option(k, v.clone())),
+        ..settings.clone()
+    };
     let mut nlp = MotionNlp::new(t);
     nlp.warm = duals;
     nlp.every_row = every_row;
