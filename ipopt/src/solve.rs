@@ -60,8 +60,8 @@ pub(super) type Callback<'a> = dyn FnMut(&Progress) -> bool + Send + 'a;
 
 /// Runs `f` on a worker of rayon's global pool, the caller waiting, unless it runs on one
 /// already. The callbacks' parallel regions then start on the thread that reached them
-/// instead of handing their work to two sleeping workers and waiting: on the Talos walk,
-/// the jets took 30 % less time and the solve 12 % (docs/decisions.md, stop 46).
+/// instead of handing their work to two sleeping workers and waiting: over 15 solves side
+/// by side, 22 % less time in the jets and 6 % less in all (docs/decisions.md, stop 46).
 fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if rayon::current_thread_index().is_some() {
         f()
