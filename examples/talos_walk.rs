@@ -85,8 +85,9 @@ pub fn talos_walk_arms() -> Problem {
 fn main() {
     let flags = common::flags(&[]);
     for base in ["talos_walk", "talos_walk_legs", "talos_walk_arms"] {
-        let by_default = base != "talos_walk_arms";
-        if !(flags.wanted(base) && (by_default || !flags.only.is_empty())) {
+        // The arms-free walk takes minutes: only when named.
+        let named = flags.only.iter().any(|o| o == base);
+        if !(named || flags.only.is_empty() && base != "talos_walk_arms") {
             continue;
         }
         let spec = match base {

@@ -225,7 +225,8 @@ impl Flags {
         self.only.is_empty() || self.only.iter().any(|o| o == name)
     }
 
-    /// `p` as the flags ask (interval counts, mode, refinement, start) and the name of its
+    /// `p` as the flags ask (interval counts, mode, refinement, start, Ipopt options over the
+    /// spec's) and the name of its
     /// results folder (`name` with a suffix per mode, `_grid`, `_lbfgs`, ...).
     pub fn apply(&self, mut p: Problem, name: &str) -> Result<(Problem, String), FlagError> {
         let mut name = name.to_string();
@@ -285,6 +286,8 @@ impl Flags {
         }
         o.project_start &= !self.keep_start;
         o.force_continuity &= !self.force_jumps;
+        // After the spec's own: the command line wins.
+        o.solver.extend(self.ipopt_options());
         Ok((p, name))
     }
 
@@ -386,7 +389,6 @@ pub fn run(p: &Problem, name: &str, flags: &Flags) -> Result<Run, ProblemError> 
 fn solve_staged(p: &Problem, name: &str, flags: &Flags) -> Result<Solution, ProblemError> {
     let mut settings = flags.settings();
     let mut p = p.clone();
-    p.options.solver.extend(flags.ipopt_options());
     if let Some(n) = flags.lbfgs_first {
         let mut first = p.clone();
         first.options.hessian = Hessian::LimitedMemory;

@@ -93,9 +93,8 @@ fn the_command_lines_ipopt_options_win_over_the_specs() {
             ("tol".to_string(), OptionValue::Num(1e-3)),
         ]
     );
-    // As `cli::run` does: the flags' options after the spec's.
-    let mut p = reach_limited();
-    p.options.solver.extend(cli);
+    // The flags' options go after the spec's.
+    let (p, _) = flags.apply(reach_limited(), "reach").unwrap();
     let sol = solve(&p, &quiet()).unwrap();
     assert_eq!(sol.status, IpoptStatus::MaximumIterationsExceeded);
     assert_eq!(sol.iterations, 5);

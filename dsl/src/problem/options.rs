@@ -194,8 +194,9 @@ pub struct Options {
     pub force_continuity: bool,
     /// Ipopt options of the problem itself (`solver { .. }` in `motion!`), set over
     /// [`SolveSettings::solver`](crate::solve::SolveSettings) in every Ipopt solve of the
-    /// motion: the first, the refined rounds, the working set's. The command-line flags of
-    /// [`crate::cli`] (`--ipopt`, `--max-iter`) are set over these. Empty by default.
+    /// motion: the first, the refined rounds, the working set's. The command-line flags
+    /// (`--ipopt`, `--max-iter`) are set over these by
+    /// [`Flags::apply`](crate::cli::Flags::apply). Empty by default.
     pub solver: Vec<(String, crate::solver::OptionValue)>,
 }
 
