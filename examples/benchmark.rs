@@ -4,7 +4,8 @@
 //! the time went, and what the verifier found. With `--starts N`, each example again from
 //! N jittered starts (`Start::jittered`, jitter `--jitter X`, default 0.01; the default
 //! path from there, refinement included), with whether each was verified and how far its
-//! objective is from the default start's. A second table gives the proof over every t: each
+//! objective is from the default start's, and how many of the verified ones end within
+//! [`WITHIN_BEST`] of the best verified objective (the default start's included). A second table gives the proof over every t: each
 //! family's verdict, its sampled worst and proved bound (relative to its limit), and the
 //! seconds of the samples and of the proof, and at the changes of stance the largest jump
 //! of a contact point's force and the fastest touch-down (`check::transition`). A third compares the Taylor rows' margins with
@@ -196,6 +197,16 @@ fn main() {
 /// The robustness table's header.
 const ROBUST_HEADER: &str = "\n| example | start | status | iterations | total (s) | objective | against the default start | verified |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
 
+/// The issue's robustness target: a verified objective at most 1 % above the best verified
+/// one of the example's starts.
+const WITHIN_BEST: f64 = 0.01;
+
+/// How many of `objectives` are within [`WITHIN_BEST`] of `best`.
+fn within_best(objectives: &[f64], best: f64) -> usize {
+    let limit = best + WITHIN_BEST * best.abs();
+    objectives.iter().filter(|&&o| o <= limit).count()
+}
+
 /// Rows of `n` solves of `p` from jittered starts (its own chosen intervals).
 fn jittered(
     name: &str,
@@ -207,6 +218,7 @@ fn jittered(
 ) -> String {
     let mut out = String::new();
     let mut verified = 0;
+    let mut objectives = Vec::new();
     for seed in 1..=n {
         let mut q = common::with_chosen_intervals(p);
         let t = match mcmotion::nlp::Transcription::of(&q) {
@@ -226,6 +238,9 @@ fn jittered(
         };
         let ok = s.succeeded() && s.report.holds();
         verified += usize::from(ok);
+        if ok {
+            objectives.push(s.objective);
+        }
         let line = format!(
             "| {name} | jittered {seed} | {:?} | {} | {:.1} | {:.6} | {:+.2} % | {} |\n",
             s.status,
@@ -240,7 +255,16 @@ fn jittered(
         let _ = std::io::Write::flush(&mut std::io::stdout());
         out.push_str(&line);
     }
-    let last = format!("| {name} | {verified} of {n} verified | | | | | | |\n");
+    let default_start = (best.succeeded() && best.report.holds()).then_some(best.objective);
+    let lowest = (objectives.iter().copied())
+        .chain(default_start)
+        .fold(f64::INFINITY, f64::min);
+    let last = format!(
+        "| {name} | {verified} of {n} verified, {} of them within {:.0} % of the best verified \
+         objective ({lowest:.6}, the default start's included) | | | | | | |\n",
+        within_best(&objectives, lowest),
+        100.0 * WITHIN_BEST
+    );
     print!("{last}");
     out.push_str(&last);
     out
