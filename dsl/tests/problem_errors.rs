@@ -300,3 +300,96 @@ fn non_finite_rows_are_named_first_among_the_worst() {
     assert_eq!(worst[0].what, mcmotion::solve::describe(&t, &rows[bad]));
     assert!(worst[0].what.starts_with("torque"), "{}", worst[0].what);
 }
+
+fn bound(quantity: mcmotion::problem::Quantity, lower: f64, upper: f64) -> ConstraintSpec {
+    ConstraintSpec::Bound {
+        quantity,
+        lower,
+        upper,
+        scope: mcmotion::problem::Scope::Phases(vec!["shift".into()]),
+    }
+}
+
+/// A sole's height bounded at the floor it stands on, a torso bounded at the position an
+/// instant's constraint puts it and a knee at a posture's value: Bernstein rows keep every
+/// bound by at least 1e-3 of its scale, so each is refused before the solve, with what holds
+/// the quantity and a bound that can hold; past that the same specs resolve.
+#[test]
+fn bounds_held_at_their_value_by_a_contact_or_an_instant_are_refused() {
+    use mcmotion::problem::Quantity;
+    let inf = f64::INFINITY;
+    let sole = || Quantity::FramePosition {
+        frame: "l_sole".into(),
+        axis: 2,
+    };
+    let mut p = base();
+    p.constrain(bound(sole(), 0.0, inf));
+    let e = err(&p);
+    for says in [
+        "l_sole.z >= 0",
+        "start of `shift`",
+        "contact `left` holds it at 0 (within 3.0e-4)",
+        "at least 1.0e-3",
+        "bound it at most -0.0007",
+        "`>= -0.0020`",
+        "`avoid`",
+    ] {
+        assert!(e.contains(says), "{says}: {e}");
+    }
+    let mut p = base();
+    p.constrain(bound(sole(), -inf, 0.0005));
+    let e = err(&p);
+    assert!(
+        e.contains("l_sole.z <= 0.0005") && e.contains("at least 0.0007"),
+        "{e}"
+    );
+    for (lo, hi) in [(-0.002, inf), (-inf, 0.002)] {
+        let mut p = base();
+        p.constrain(bound(sole(), lo, hi));
+        assert!(p.resolve().is_ok(), "{lo}..{hi}");
+    }
+
+    // The torso's x at the start of `shift` is the instant's target.
+    let q0 = common::biped_posture(&common::biped());
+    let torso_x = q0[0];
+    let torso = || Quantity::FramePosition {
+        frame: "torso".into(),
+        axis: 0,
+    };
+    let mut p = base();
+    p.constrain(bound(torso(), torso_x, inf));
+    let e = err(&p);
+    assert!(
+        e.contains("torso.x >=") && e.contains("`torso at start of shift`"),
+        "{e}"
+    );
+    let mut p = base();
+    p.constrain(bound(torso(), torso_x - 0.01, inf));
+    assert!(p.resolve().is_ok());
+
+    // A knee bounded from the value a posture gives it at the end of `shift`.
+    let knee = || Quantity::Dof("l_knee".into());
+    let posture = |v: f64| ConstraintSpec::Posture {
+        at: At::End("shift".into()),
+        dofs: vec![("l_knee".into(), v)],
+    };
+    let mut p = base();
+    p.constrain(posture(0.3)).constrain(bound(knee(), 0.3, 2.0));
+    let e = err(&p);
+    assert!(
+        e.contains("l_knee")
+            && e.contains("end of `shift`")
+            && e.contains("posture at end of shift"),
+        "{e}"
+    );
+    let mut p = base();
+    p.constrain(posture(0.3))
+        .constrain(bound(knee(), 0.29, 2.0));
+    assert!(p.resolve().is_ok());
+
+    // Extrema rows have no margin: the bound at the floor is theirs to keep.
+    let mut p = base();
+    p.options.enclosure = mcmotion::enclosure::Enclosure::Extrema;
+    p.constrain(bound(sole(), 0.0, inf));
+    assert!(p.resolve().is_ok());
+}

@@ -61,6 +61,12 @@ fn two_sided(mode: Enclosure, lo: f64, hi: f64, scale: f64) -> Option<f64> {
         .then_some(r)
 }
 
+/// The least margin Bernstein rows keep from the bounds `[lo, hi]` at every instant (the
+/// smoothing of [`margin`] at [`bound_scale`]), whatever the series.
+pub fn least_margin(lo: f64, hi: f64) -> f64 {
+    SMOOTHING * bound_scale(lo, hi)
+}
+
 /// The scale a quantity's margin is smoothed at: its largest finite bound, at least 1.
 pub fn bound_scale(lo: f64, hi: f64) -> f64 {
     [lo, hi]

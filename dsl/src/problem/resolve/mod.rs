@@ -5,6 +5,7 @@ mod constraints;
 mod contacts;
 pub use contacts::CARRY_POINTS;
 mod flight;
+mod tight_bounds;
 
 pub use clearance::{ClearancePair, ClearanceTerm, Clearances, Obstruction, PlaneOwner};
 
@@ -258,6 +259,7 @@ pub(super) fn resolve(p: &Problem) -> Result<Resolved, ProblemError> {
     let (stances, stance_of) = contacts::stances(&phase_contacts);
     let fades = contacts::fades(&phase_contacts, &contacts, p.options.force_continuity);
     let mut c = constraints::resolve(p)?;
+    tight_bounds::check(p, &contacts, &phase_contacts, &c.bounds, &c.discrete)?;
     c.bounds.extend(flight::bounds(p, &phase_contacts));
     initial(&p.initial, p.model.nv())?;
     Ok(Resolved {
