@@ -23,14 +23,9 @@
 //! polynomial values, two-sided in one row.
 
 use super::{Continuous, ContinuousSpec, Row, RowInfo};
-use crate::enclosure::{count, enclosure_values, Enclosure};
+pub use crate::enclosure::bound_scale;
+use crate::enclosure::{count, enclosure_values, Enclosure, SMOOTHING};
 use mcmotion_core::{Jet, Scalar};
-
-/// Relative width of the smoothing of `|x|` in the margin. The margin is
-/// `sqrt(x^2 + e^2) >= |x|` with `e = SMOOTHING * scale`: always conservative, and its
-/// curvature (`1 / e`) stays moderate so quasi-Newton updates are not thrown off where the
-/// top coefficient changes sign.
-const SMOOTHING: f64 = 1e-3;
 
 /// Smooth upper estimate of the truncation error of an order-`K` series on `[-w, w]`
 /// (`|a_K| w^K`), for a quantity whose bounds have magnitude `scale`, at least `floor`: a
@@ -59,20 +54,6 @@ fn two_sided(mode: Enclosure, lo: f64, hi: f64, scale: f64) -> Option<f64> {
     let bernstein = matches!(mode, Enclosure::Bernstein);
     (bernstein && lo.is_finite() && hi.is_finite() && SMOOTHING * scale <= FLOOR_SHARE * r)
         .then_some(r)
-}
-
-/// The least margin Bernstein rows keep from the bounds `[lo, hi]` at every instant (the
-/// smoothing of [`margin`] at [`bound_scale`]), whatever the series.
-pub fn least_margin(lo: f64, hi: f64) -> f64 {
-    SMOOTHING * bound_scale(lo, hi)
-}
-
-/// The scale a quantity's margin is smoothed at: its largest finite bound, at least 1.
-pub fn bound_scale(lo: f64, hi: f64) -> f64 {
-    [lo, hi]
-        .iter()
-        .filter(|b| b.is_finite())
-        .fold(1.0f64, |m, b| m.max(b.abs()))
 }
 
 /// The bounds of the rows one continuous quantity with bounds `[lo, hi]`, its margin smoothed

@@ -29,8 +29,7 @@ pub use contact_geometry::{
 pub use custom::{custom_constraints, custom_specs, Context, CustomConstraint};
 pub use discrete::{discrete_rows, discrete_specs};
 pub use enclosed::{
-    bound_scale, enclosed, enclosed_at_scale, enclosure_bounds, enclosure_rows, least_margin,
-    margin,
+    bound_scale, enclosed, enclosed_at_scale, enclosure_bounds, enclosure_rows, margin,
 };
 pub use friction_cone::{
     facet_name, friction_cone, friction_cones, friction_facet, friction_point, friction_specs,

@@ -28,6 +28,26 @@ mod grid;
 mod tests;
 
 pub use bernstein::{bernstein_matrix, MAX_BERNSTEIN_ORDER};
+
+/// Relative width of the smoothing of `|x|` in the Bernstein rows' margin
+/// (`constraints::margin`). The margin is `sqrt(x^2 + e^2) >= |x|` with
+/// `e = SMOOTHING * scale`: always conservative, and its curvature (`1 / e`) stays moderate
+/// so quasi-Newton updates are not thrown off where the top coefficient changes sign.
+pub const SMOOTHING: f64 = 1e-3;
+
+/// The scale a quantity's margin is smoothed at: its largest finite bound, at least 1.
+pub fn bound_scale(lo: f64, hi: f64) -> f64 {
+    [lo, hi]
+        .iter()
+        .filter(|b| b.is_finite())
+        .fold(1.0f64, |m, b| m.max(b.abs()))
+}
+
+/// The least margin Bernstein rows keep from the bounds `[lo, hi]` at every instant
+/// ([`SMOOTHING`] at [`bound_scale`]), whatever the series.
+pub fn least_margin(lo: f64, hi: f64) -> f64 {
+    SMOOTHING * bound_scale(lo, hi)
+}
 pub use extrema::{max_min_on_interval, stationary_points};
 pub use grid::grid_fraction;
 

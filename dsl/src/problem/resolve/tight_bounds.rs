@@ -12,8 +12,7 @@
 
 use super::ResolvedQuantity;
 use super::{invalid, DiscreteKind, ResolvedBound, ResolvedContact, ResolvedDiscrete};
-use crate::constraints::least_margin;
-use crate::enclosure::Enclosure;
+use crate::enclosure::{least_margin, Enclosure};
 use crate::problem::{Component, Problem, ProblemError};
 
 /// What holds a bounded quantity at one value at an instant.
