@@ -1,15 +1,16 @@
 //! The benchmark: every example on the defaults, alone, one after the other (automatic
 //! interval counts, exact Hessian, the condensed KKT solver, refinement where the verifier
 //! asks for it), and the table the README shows: what Ipopt saw, how the solve went, where
-//! the time went, and what the verifier found. With `--starts N`, each example again from
-//! N jittered starts (`Start::jittered`, jitter `--jitter X`, default 0.01; the default
-//! path from there, refinement included), with whether each was verified and how far its
+//! the time went, and what the verifier found. With `--starts N`, each example again from N
+//! jittered starts (`Start::jittered`, jitter `--jitter X`, default 0.01; the default path
+//! from there, refinement included), with whether each was verified and how far its
 //! objective is from the default start's, and how many of the verified ones end within
-//! [`WITHIN_BEST`] of the best verified objective (the default start's included). A second table gives the proof over every t: each
-//! family's verdict, its sampled worst and proved bound (relative to its limit), and the
-//! seconds of the samples and of the proof, and at the changes of stance the largest jump
-//! of a contact point's force and the fastest touch-down (`check::transition`). A third compares the Taylor rows' margins with
-//! the proved tails of their series (`check::tail`). Rows are printed as they come and the
+//! [`WITHIN_BEST`] of the best verified objective (the default start's included). A second
+//! table gives the proof over every t: each family's verdict, its sampled worst and proved
+//! bound (relative to its limit), and the seconds of the samples and of the proof, and at
+//! the changes of stance the largest jump of a contact point's force and the fastest
+//! touch-down (`check::transition`). A third compares the Taylor rows' margins with the
+//! proved tails of their series (`check::tail`). Rows are printed as they come and the
 //! tables are rewritten after every example.
 //!
 //! `cargo run --release --example benchmark` (`-- --only NAME` for some, `--max-iter N`,

@@ -28,6 +28,10 @@ mod grid;
 mod tests;
 
 pub use bernstein::{bernstein_matrix, MAX_BERNSTEIN_ORDER};
+pub use extrema::{max_min_on_interval, stationary_points};
+pub use grid::grid_fraction;
+
+use mcmotion_core::Scalar;
 
 /// Relative width of the smoothing of `|x|` in the Bernstein rows' margin
 /// (`constraints::margin`). The margin is `sqrt(x^2 + e^2) >= |x|` with
@@ -48,10 +52,6 @@ pub fn bound_scale(lo: f64, hi: f64) -> f64 {
 pub fn least_margin(lo: f64, hi: f64) -> f64 {
     SMOOTHING * bound_scale(lo, hi)
 }
-pub use extrema::{max_min_on_interval, stationary_points};
-pub use grid::grid_fraction;
-
-use mcmotion_core::Scalar;
 
 /// How a polynomial's range over `[-w, w]` is turned into finitely many constraint values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
