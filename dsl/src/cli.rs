@@ -314,11 +314,8 @@ impl Flags {
         if self.stall_stop {
             solver = with_stall_stop(solver);
         }
-        if let Some(n) = self.max_iter {
-            solver = solver.max_iter(n);
-        }
-        for (k, v) in &self.ipopt {
-            solver = solver.option(k, OptionValue::parse(v));
+        for (k, v) in self.ipopt_options() {
+            solver = solver.option(&k, v);
         }
         match crate::solver::sigint_token() {
             Ok(token) => solver = solver.cancel_on(token),
@@ -392,12 +389,9 @@ fn solve_staged(p: &Problem, name: &str, flags: &Flags) -> Result<Solution, Prob
     if let Some(n) = flags.lbfgs_first {
         let mut first = p.clone();
         first.options.hessian = Hessian::LimitedMemory;
+        // Over the flags' own `max_iter` (`Options::solver` wins over the settings).
         (first.options.solver).push(("max_iter".to_string(), OptionValue::Int(n)));
-        let s1 = SolveSettings {
-            solver: settings.solver.clone().max_iter(n),
-            progress: settings.progress,
-        };
-        let s = solve(&first, &s1)?;
+        let s = solve(&first, &settings)?;
         println!(
             "{name}: limited-memory stage {:?} after {} iterations, {:.1} s, objective {:.6}",
             s.status, s.iterations, s.solve_time, s.objective
