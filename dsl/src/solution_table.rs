@@ -107,9 +107,10 @@ impl fmt::Display for SolutionTable<'_> {
         if tm.kkt.factorisations > 0 {
             writeln!(
                 out,
-                "kkt: {} factorisations ({:.2} per iteration), {:.2} s (condensing {:.2} s, envelope {:.2} s, order {} with {} entries); {} solves, {:.2} s",
+                "kkt: {} factorisations ({:.2} per iteration, {} more answered as the one before), {:.2} s (condensing {:.2} s, envelope {:.2} s, order {} with {} entries); {} solves, {:.2} s",
                 tm.kkt.factorisations,
                 tm.kkt.factorisations as f64 / sol.iterations.max(1) as f64,
+                tm.kkt.answered,
                 tm.kkt.factor_time,
                 tm.kkt.condense_time,
                 tm.kkt.ldlt_time,

@@ -15,6 +15,15 @@ fn weight_shift_balances_d2_within_friction_cones_without_drift() {
     let p = common::biped_weight_shift(4);
     let sol = solve(&p, &SolveSettings::default()).unwrap();
     assert!(sol.succeeded(), "{:?}: {:?}", sol.status, sol.worst_rows);
+    // The knot rows make Ipopt's unperturbed tries singular; the condensed solver answers
+    // some of them without factorising, and the motion is verified all the same (below).
+    if mcmotion::solver::LinearSolver::condensed_available() {
+        let kkt = &sol.timing.kkt;
+        assert!(
+            kkt.answered > 0 && kkt.factorisations > kkt.answered,
+            "{kkt:?}"
+        );
+    }
     let rep = &sol.report;
     let weight = p.model.total_mass() * 9.81;
     // sum_i G_i F_i = D2 at every verifier sample.

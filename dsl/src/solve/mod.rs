@@ -162,6 +162,9 @@ pub struct SolveTiming {
 pub struct KktTime {
     /// KKT factorisations (one per iteration plus one per inertia correction).
     pub factorisations: u64,
+    /// Ipopt's unperturbed tries answered singular, as the matrix before was, without a
+    /// factorisation (not among `factorisations`).
+    pub answered: u64,
     /// Their time (s).
     pub factor_time: f64,
     /// Of it, condensing the slacks and inequality rows away (s).
@@ -182,6 +185,7 @@ impl KktTime {
     fn of(s: Option<crate::solver::KktStats>) -> KktTime {
         s.map_or(KktTime::default(), |s| KktTime {
             factorisations: s.factorisations,
+            answered: s.answered,
             factor_time: s.factor_time,
             condense_time: s.condense_time,
             ldlt_time: s.ldlt_time,
@@ -194,6 +198,7 @@ impl KktTime {
 
     fn add(&mut self, o: &KktTime) {
         self.factorisations += o.factorisations;
+        self.answered += o.answered;
         self.factor_time += o.factor_time;
         self.condense_time += o.condense_time;
         self.ldlt_time += o.ldlt_time;

@@ -7,10 +7,13 @@
 //! condensed matrix by `β Jdᵀ Jd` plus diagonal terms: the second and later factorisations
 //! of one matrix start from the first one's condensed matrix and the unweighted Gram
 //! `Jdᵀ Jd` (computed once per matrix, at its first correction) instead of condensing again.
+//! A new matrix's unperturbed try is answered singular without one where the matrix before
+//! was ([`Tries`]).
 
 use super::envelope::{Envelope, Pivots};
 use super::pattern::Pattern;
 use super::roles::{Group, Roles, NONE};
+use super::tries::Tries;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -36,8 +39,6 @@ pub(crate) enum Outcome {
 /// The first factorisation of a matrix, kept for the inertia corrections that follow.
 #[derive(Debug, Default)]
 struct Base {
-    /// Off-diagonal values it was condensed from.
-    pair: Vec<f64>,
     /// Hub weights.
     weight: Vec<f64>,
     /// Diagonal of `R` before the hub products.
@@ -66,6 +67,9 @@ pub(crate) struct Condensed {
     pub shifted: usize,
     /// Of the last factorisation: condensing time and envelope factorisation time (s).
     pub last_split: (f64, f64),
+    tries: Tries,
+    /// The last call was answered without a factorisation (there is none to solve with).
+    pub answered: bool,
 }
 
 impl Condensed {
@@ -86,6 +90,8 @@ impl Condensed {
             analyses: 0,
             shifted: 0,
             last_split: (0.0, 0.0),
+            tries: Tries::default(),
+            answered: false,
         }
     }
 
@@ -103,6 +109,21 @@ impl Condensed {
     pub fn factorize(&mut self, values: &[f64]) -> Outcome {
         let start = Instant::now();
         self.pattern.gather(values, &mut self.diag, &mut self.pair);
+        if self.tries.start(&self.pair) {
+            // A base is of one matrix (its corrections change diagonals only).
+            self.base = None;
+        }
+        // An inequality row's own diagonal is `-δd`.
+        let rows_delta = self
+            .roles
+            .as_ref()
+            .and_then(|r| Some(-self.diag[*r.hubs.first()? as usize]));
+        self.answered = false;
+        if let Some(answer) = rows_delta.and_then(|d| self.tries.answer(d)) {
+            self.answered = true;
+            self.last_split = (start.elapsed().as_secs_f64(), 0.0);
+            return answer;
+        }
         if self.roles.is_none() || !self.pivots() {
             let roles = Roles::new(&self.pattern, &self.diag, &self.pair);
             self.env = Envelope::new(roles.first.clone());
@@ -123,10 +144,12 @@ impl Condensed {
         let eliminated_negative = self.hub_pivot.len();
         let pivots = self.env.factor(TINY_PIVOT);
         self.last_split = (condensed, start.elapsed().as_secs_f64() - condensed);
-        match pivots {
+        let outcome = match pivots {
             Pivots::Negative(k) => Outcome::Inertia(eliminated_negative + k),
             Pivots::Singular(k) => Outcome::Singular(k),
-        }
+        };
+        self.tries.record(outcome);
+        outcome
     }
 
     /// Pivots of the leaves and hubs; false when a sign no longer fits the roles.
@@ -158,9 +181,6 @@ impl Condensed {
     /// The uniform change `β` of every hub weight since the base, when only diagonals moved.
     fn shift(&self) -> Option<f64> {
         let base = self.base.as_ref()?;
-        if base.pair != self.pair {
-            return None;
-        }
         let weights = self.hub_pivot.iter().map(|d| -1.0 / d);
         let mut changes = weights
             .zip(&base.weight)
@@ -204,7 +224,6 @@ impl Condensed {
         let weight: Vec<f64> = self.hub_pivot.iter().map(|d| -1.0 / d).collect();
         add_products(roles, &self.pair, &weight, env);
         self.base = Some(Base {
-            pair: self.pair.clone(),
             weight,
             diag_r,
             matrix: env.vals.clone(),
@@ -235,8 +254,12 @@ impl Condensed {
         }
     }
 
-    /// Solves with the last factorisation, `b` overwritten by the solution.
-    pub fn solve(&mut self, b: &mut [f64]) {
+    /// Solves with the last factorisation, `b` overwritten by the solution; false (and `b`
+    /// untouched) when the last call was answered without one.
+    pub fn solve(&mut self, b: &mut [f64]) -> bool {
+        if self.answered {
+            return false;
+        }
         let roles = self.roles.as_ref().expect("a factorisation before a solve");
         // Leaves: b_u -= a b_l / p_l for the leaf's neighbour (hub or R).
         for (i, &(l, u, pr)) in roles.leaves.iter().enumerate() {
@@ -269,6 +292,7 @@ impl Condensed {
             let x = (b[l as usize] - self.pair[pr as usize] * b[u as usize]) / self.leaf_pivot[i];
             b[l as usize] = x;
         }
+        true
     }
 }
 

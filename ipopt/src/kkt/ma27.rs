@@ -128,9 +128,19 @@ pub(crate) unsafe extern "C" fn ma27bd(
             let outcome = with_factor(handle, |c| {
                 let before = c.analyses;
                 let o = c.factorize(values);
-                (o, c.analyses > before, c.condensed_size(), c.last_split)
+                (
+                    o,
+                    c.analyses > before,
+                    c.condensed_size(),
+                    c.last_split,
+                    c.answered,
+                )
             })?;
-            stats::factorised(start.elapsed(), outcome.1, outcome.2, outcome.3);
+            if outcome.4 {
+                stats::answered(start.elapsed());
+            } else {
+                stats::factorised(start.elapsed(), outcome.1, outcome.2, outcome.3);
+            }
             *iw = handle;
             match outcome.0 {
                 Outcome::Inertia(neg) => {
@@ -138,7 +148,9 @@ pub(crate) unsafe extern "C" fn ma27bd(
                     Some(0)
                 }
                 Outcome::Singular(zero) => {
-                    stats::singular();
+                    if !outcome.4 {
+                        stats::singular();
+                    }
                     info[1] = n - zero as c_int;
                     Some(3)
                 }
@@ -176,7 +188,7 @@ pub(crate) unsafe extern "C" fn ma27cd(
         let start = Instant::now();
         // SAFETY: IW(1) holds the handle written by MA27BD.
         let handle = unsafe { *iw };
-        let ok = with_factor(handle, |c| c.solve(rhs)).is_some();
+        let ok = with_factor(handle, |c| c.solve(rhs)) == Some(true);
         stats::solved(start.elapsed());
         ok
     }));

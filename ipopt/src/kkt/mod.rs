@@ -15,6 +15,7 @@ mod ma27;
 mod pattern;
 mod roles;
 mod stats;
+mod tries;
 
 pub use stats::KktStats;
 

@@ -6,6 +6,7 @@ use std::time::Duration;
 static FACTORISATIONS: AtomicU64 = AtomicU64::new(0);
 static ANALYSES: AtomicU64 = AtomicU64::new(0);
 static SINGULAR: AtomicU64 = AtomicU64::new(0);
+static ANSWERED: AtomicU64 = AtomicU64::new(0);
 static SOLVES: AtomicU64 = AtomicU64::new(0);
 static FACTOR_NS: AtomicU64 = AtomicU64::new(0);
 static SOLVE_NS: AtomicU64 = AtomicU64::new(0);
@@ -23,6 +24,9 @@ pub struct KktStats {
     pub analyses: u64,
     /// Factorisations that found the matrix singular.
     pub singular: u64,
+    /// Tries answered without a factorisation, as the last matrix's went (not counted in
+    /// `factorisations`).
+    pub answered: u64,
     /// Solves (right-hand sides, iterative refinement included).
     pub solves: u64,
     /// Time in factorisations (s).
@@ -47,6 +51,7 @@ impl KktStats {
                 factorisations: a.factorisations + b.factorisations,
                 analyses: a.analyses + b.analyses,
                 singular: a.singular + b.singular,
+                answered: a.answered + b.answered,
                 solves: a.solves + b.solves,
                 factor_time: a.factor_time + b.factor_time,
                 solve_time: a.solve_time + b.solve_time,
@@ -75,6 +80,14 @@ pub(crate) fn factorised(
     ENVELOPE.fetch_max(envelope as u64, Relaxed);
 }
 
+/// A try answered without a factorisation; its time (the values' gathering) counts as
+/// factorisation time.
+pub(crate) fn answered(t: Duration) {
+    ANSWERED.fetch_add(1, Relaxed);
+    FACTOR_NS.fetch_add(t.as_nanos() as u64, Relaxed);
+    CONDENSE_NS.fetch_add(t.as_nanos() as u64, Relaxed);
+}
+
 pub(crate) fn singular() {
     SINGULAR.fetch_add(1, Relaxed);
 }
@@ -91,6 +104,7 @@ pub(crate) fn take() -> KktStats {
         factorisations: s(&FACTORISATIONS),
         analyses: s(&ANALYSES),
         singular: s(&SINGULAR),
+        answered: s(&ANSWERED),
         solves: s(&SOLVES),
         factor_time: s(&FACTOR_NS) as f64 * 1e-9,
         solve_time: s(&SOLVE_NS) as f64 * 1e-9,

@@ -179,8 +179,9 @@ fn the_restoration_phase_condenses_every_row() {
     }
 }
 
-#[test]
-fn a_repeated_equality_row_is_singular_until_ipopt_regularises_it() {
+/// A matrix whose second equality row repeats the first (12 variables, 2 equality rows, 5
+/// inequality rows), and the triplets of its rows' diagonals `(c rows, d rows)`.
+fn repeated_row(seed: u64) -> (Shape, usize, Triplets, Vec<usize>, Vec<usize>) {
     let shape = Shape {
         nx: 12,
         nc: 2,
@@ -189,7 +190,7 @@ fn a_repeated_equality_row_is_singular_until_ipopt_regularises_it() {
         resto: false,
         delta_c: 0.0,
     };
-    let (n, mut t) = kkt(&shape, 7);
+    let (n, mut t) = kkt(&shape, seed);
     // Copy the first equality row's entries onto the second (same columns, same values).
     let (c0, c1) = (12 + 5, 12 + 5 + 1);
     let first: Vec<(i32, f64)> = t
@@ -208,16 +209,104 @@ fn a_repeated_equality_row_is_singular_until_ipopt_regularises_it() {
     for (col, v) in first {
         t.push(c1, col as usize - 1, v);
     }
+    let diagonal = |lo: usize, hi: usize| -> Vec<usize> {
+        (0..t.rows.len())
+            .filter(|&k| t.rows[k] == t.cols[k] && (lo..hi).contains(&(t.rows[k] as usize - 1)))
+            .collect()
+    };
+    let d0 = c0 + shape.nc;
+    let (c_diag, d_diag) = (diagonal(c0, d0), diagonal(d0, n));
+    (shape, n, t, c_diag, d_diag)
+}
+
+/// Ipopt's answer to a singular matrix: `-δc` on the equality rows' diagonal and `-δd` on
+/// the inequality rows'.
+fn regularise(t: &mut Triplets, (c_diag, d_diag): (&[usize], &[usize]), delta: f64) {
+    for &k in c_diag.iter().chain(d_diag) {
+        t.vals[k] = -delta;
+    }
+}
+
+#[test]
+fn a_repeated_equality_row_is_singular_until_ipopt_regularises_it() {
+    let (shape, n, mut t, c_diag, d_diag) = repeated_row(7);
     let mut c = Condensed::new(n, &t.rows, &t.cols);
     assert_eq!(c.factorize(&t.vals), Outcome::Singular(1));
-    // Ipopt's answer to a singular matrix: -delta_c on the rows' diagonal.
-    for k in 0..t.rows.len() {
-        if t.rows[k] == t.cols[k] && (t.rows[k] as usize == c0 + 1 || t.rows[k] as usize == c1 + 1)
-        {
-            t.vals[k] = -1e-8;
+    regularise(&mut t, (&c_diag, &d_diag), 1e-8);
+    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+}
+
+/// Ipopt's unperturbed try at a new matrix is answered singular, without a factorisation,
+/// where the matrix before was singular as it was; every other try is factorised.
+#[test]
+fn a_new_matrix_is_answered_singular_where_the_one_before_was() {
+    let (shape, n, mut t, c_diag, d_diag) = repeated_row(7);
+    let rows = (c_diag.as_slice(), d_diag.as_slice());
+    let mut c = Condensed::new(n, &t.rows, &t.cols);
+    assert_eq!(c.factorize(&t.vals), Outcome::Singular(1));
+    assert!(!c.answered);
+    regularise(&mut t, rows, 1e-8);
+    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+    // The next iteration: new values, the same repeated row, unperturbed again.
+    let next = |t: &mut Triplets, f: f64| {
+        for k in 0..t.rows.len() {
+            if t.rows[k] != t.cols[k] && (t.cols[k] as usize) <= shape.nx {
+                t.vals[k] *= f;
+            }
+        }
+    };
+    next(&mut t, 1.1);
+    regularise(&mut t, rows, 0.0);
+    assert_eq!(c.factorize(&t.vals), Outcome::Singular(1));
+    assert!(c.answered);
+    let mut b = vec![1.0; n];
+    assert!(!c.solve(&mut b), "no factor to solve with");
+    assert_eq!(b, vec![1.0; n]);
+    // Ipopt's next try is factorised, and solves.
+    regularise(&mut t, rows, 1e-8);
+    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+    assert!(!c.answered);
+    solves_like_dense(&mut c, &t, n);
+    // A first try that already carries `δd` (Ipopt found the Jacobian degenerate) is
+    // factorised.
+    next(&mut t, 1.1);
+    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+    assert!(!c.answered);
+    // The matrix before was not singular as it was: the next first try is factorised too.
+    next(&mut t, 1.1);
+    regularise(&mut t, rows, 0.0);
+    assert_eq!(c.factorize(&t.vals), Outcome::Singular(1));
+    assert!(!c.answered);
+    // Matrices without the repeated row after a singular one: answered singular (the
+    // rule's cost, a step with `δc`) three times in a row at most, then factorised.
+    let (_, _, mut independent, _, _) = repeated_row(7);
+    let c1 = 12 + 5 + 1;
+    let k = (0..independent.rows.len())
+        .find(|&k| {
+            independent.rows[k] as usize == c1 + 1
+                && (independent.cols[k] as usize) <= 12
+                && independent.vals[k] != 0.0
+        })
+        .expect("an entry of the repeated row");
+    independent.vals[k] += 1.0;
+    let expected = Outcome::Inertia(negative_eigenvalues(&independent.dense(n)));
+    for answered in [true, true, true, false] {
+        next(&mut independent, 1.1);
+        regularise(&mut independent, rows, 0.0);
+        let outcome = c.factorize(&independent.vals);
+        assert_eq!(c.answered, answered);
+        if answered {
+            assert_eq!(outcome, Outcome::Singular(1));
+            regularise(&mut independent, rows, 1e-8);
+            assert!(matches!(
+                c.factorize(&independent.vals),
+                Outcome::Inertia(_)
+            ));
+        } else {
+            assert_eq!(outcome, expected);
         }
     }
-    assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+    solves_like_dense(&mut c, &independent, n);
 }
 
 #[test]
