@@ -314,9 +314,10 @@ impl Recording {
         }
         let program = Program::new(self, outputs, &adj);
         let mut hessian = vec![0.0; n * n];
-        let (mut tan, mut bar) = program.buffers();
+        let mut sweeps = program.buffers();
+        let (tan, bar) = (&mut sweeps.tan, &mut sweeps.bar);
         for j0 in (0..n).step_by(LANES) {
-            program.block(j0, &mut tan, &mut bar, generic);
+            program.block(j0, tan, bar, generic);
             // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
             for (i, b) in bar.iter().enumerate().take(n).skip(j0) {
                 for (l, v) in b.iter().enumerate() {
@@ -328,6 +329,7 @@ impl Recording {
             // The block's terms write into every input's adjoint tangent, rows before `j0` too.
             bar[..n].fill([0.0; LANES]);
         }
+        sweeps.give_back();
         for i in 0..n {
             for j in i + 1..n {
                 hessian[i * n + j] = hessian[j * n + i];

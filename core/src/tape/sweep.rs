@@ -21,6 +21,35 @@
 //! sweep skipped them, so the two agree to rounding, not bit for bit.
 
 use super::{Node, Recording, TVar, LANES, NONE};
+use std::cell::RefCell;
+
+thread_local! {
+    /// The sweeps' buffers of the last call on this thread, adjoint tangents all zero.
+    static SWEEPS: RefCell<Sweeps> = const {
+        RefCell::new(Sweeps {
+            tan: Vec::new(),
+            bar: Vec::new(),
+        })
+    };
+}
+
+/// The tangents and adjoint tangents of one call's sweeps.
+#[derive(Default)]
+pub(super) struct Sweeps {
+    pub(super) tan: Vec<[f64; LANES]>,
+    pub(super) bar: Vec<[f64; LANES]>,
+}
+
+impl Sweeps {
+    /// Hands the buffers back to this thread, the adjoint tangents cleared: the sweeps
+    /// zero every slot's as they read it and the caller the inputs', which leaves the sink.
+    pub(super) fn give_back(mut self) {
+        if let Some(sink) = self.bar.last_mut() {
+            *sink = [0.0; LANES];
+        }
+        SWEEPS.with(|s| *s.borrow_mut() = self);
+    }
+}
 
 /// One term `phi(a, b)` of a chain, with `phi`'s first derivatives and where its second
 /// derivatives are (`curv`: their entry in the table, whose first three are those of a
@@ -211,11 +240,17 @@ impl Program {
     /// Tangent and adjoint-tangent buffers of the right size: one entry per slot and one
     /// more, the zero slot (`slots`), which stands for "no operand". Its tangent is never
     /// written, so it stays zero; its adjoint tangent is a sink that is never read.
-    pub(super) fn buffers(&self) -> (Vec<[f64; LANES]>, Vec<[f64; LANES]>) {
-        (
-            vec![[0.0; LANES]; self.slots + 1],
-            vec![[0.0; LANES]; self.slots + 1],
-        )
+    ///
+    /// They are this thread's from the last call ([`Sweeps::give_back`]): a Hessian of the
+    /// Talos walk allocated and zeroed 2.8 MB per interval for them. The forward sweep
+    /// writes every tangent before it reads it, except the zero slot's, and the adjoint
+    /// tangents are zero between calls, so only what grows, and the zero slot, is cleared.
+    pub(super) fn buffers(&self) -> Sweeps {
+        let mut s = SWEEPS.with(|s| std::mem::take(&mut *s.borrow_mut()));
+        s.tan.resize(self.slots + 1, [0.0; LANES]);
+        s.bar.resize(self.slots + 1, [0.0; LANES]);
+        s.tan[self.slots] = [0.0; LANES];
+        s
     }
 
     /// `s`, or the zero slot for "no operand".

@@ -208,3 +208,31 @@ fn the_vector_kernel_gives_the_portable_kernels_bits() {
     assert_eq!(fast.hessian, portable.hessian);
     assert!(fast.hessian.iter().any(|h| *h != 0.0));
 }
+
+/// The sweeps reuse this thread's buffers: a Hessian after a larger one (whose slots leave
+/// stale tangents behind) and after a smaller one (the buffers grow) is the same, bit for
+/// bit, as the one computed first on a fresh thread.
+#[test]
+fn reused_sweep_buffers_give_the_same_hessian() {
+    fn hess(x: &[f64]) -> Vec<f64> {
+        let (y, rec) = record(|| {
+            let xs: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
+            g(&xs)
+        })
+        .unwrap();
+        let h = rec.hessian(&[(y, 0.7)]).hessian;
+        rec.recycle();
+        h
+    }
+    let small = [0.3, -0.2, 0.5];
+    let large: Vec<f64> = (0..20).map(|i| 0.1 * i as f64 - 0.9).collect();
+    let fresh = std::thread::spawn(move || hess(&small)).join().unwrap();
+    let fresh_large = {
+        let l = large.clone();
+        std::thread::spawn(move || hess(&l)).join().unwrap()
+    };
+    hess(&large);
+    assert_eq!(hess(&small), fresh, "after a larger Hessian");
+    assert_eq!(hess(&large), fresh_large, "after a smaller one");
+    assert_eq!(hess(&small), fresh, "again");
+}
