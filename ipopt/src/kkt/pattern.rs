@@ -9,8 +9,13 @@ pub(crate) struct Pattern {
     /// `diag_slots[diag_start[v]..diag_start[v + 1]]`: value slots of node `v`'s diagonal.
     diag_start: Vec<u32>,
     diag_slots: Vec<u32>,
-    /// Distinct off-diagonal pairs `(lo, hi)`, `lo < hi`, sorted.
+    /// Distinct off-diagonal pairs `(lo, hi)`, `lo < hi`, numbered in the order of their
+    /// first value slot, so that [`Pattern::gather`] reads Ipopt's values and writes the
+    /// pairs front to back (in `(lo, hi)` order it read them scattered: 4.3 ms of a 6-8 ms
+    /// condensation on the Talos walk).
     pub pairs: Vec<(u32, u32)>,
+    /// The pairs' numbers in `(lo, hi)` order ([`Pattern::sorted_pairs`]).
+    sorted: Vec<u32>,
     /// `pair_slots[pair_start[p]..pair_start[p + 1]]`: value slots of pair `p` (duplicates add).
     pair_start: Vec<u32>,
     pair_slots: Vec<u32>,
@@ -43,19 +48,26 @@ impl Pattern {
         diag.sort_unstable();
         let (diag_start, diag_slots) = csr(n, diag.iter().map(|&(v, k)| (v, k)));
         off.sort_unstable();
-        let mut pairs = Vec::new();
+        // Distinct pairs in (lo, hi) order, each with its slots.
+        let mut sorted_pairs: Vec<((u32, u32), std::ops::Range<usize>)> = Vec::new();
+        for (i, &(lo, hi, _)) in off.iter().enumerate() {
+            match sorted_pairs.last_mut() {
+                Some((p, r)) if *p == (lo, hi) => r.end = i + 1,
+                _ => sorted_pairs.push(((lo, hi), i..i + 1)),
+            }
+        }
+        // Numbered by first slot (a pair's slots are ascending: `off` is sorted by them last).
+        let mut by_slot: Vec<u32> = (0..sorted_pairs.len() as u32).collect();
+        by_slot.sort_unstable_by_key(|&q| off[sorted_pairs[q as usize].1.start].2);
+        let mut sorted = vec![0u32; sorted_pairs.len()];
+        let mut pairs = Vec::with_capacity(sorted_pairs.len());
         let mut pair_start = vec![0u32];
         let mut pair_slots = Vec::with_capacity(off.len());
-        for (i, &(lo, hi, k)) in off.iter().enumerate() {
-            if i == 0 || (off[i - 1].0, off[i - 1].1) != (lo, hi) {
-                if i > 0 {
-                    pair_start.push(pair_slots.len() as u32);
-                }
-                pairs.push((lo, hi));
-            }
-            pair_slots.push(k);
-        }
-        if !pairs.is_empty() {
+        for (p, &q) in by_slot.iter().enumerate() {
+            let (pair, range) = &sorted_pairs[q as usize];
+            sorted[q as usize] = p as u32;
+            pairs.push(*pair);
+            pair_slots.extend(off[range.clone()].iter().map(|&(_, _, k)| k));
             pair_start.push(pair_slots.len() as u32);
         }
         let mut ends: Vec<(u32, (u32, u32))> = Vec::with_capacity(2 * pairs.len());
@@ -70,12 +82,18 @@ impl Pattern {
             diag_start,
             diag_slots,
             pairs,
+            sorted,
             pair_start,
             pair_slots,
             adj_start,
             adj,
             out_of_range,
         }
+    }
+
+    /// `(pair, (lo, hi))` of every pair in `(lo, hi)` order.
+    pub fn sorted_pairs(&self) -> impl Iterator<Item = (u32, (u32, u32))> + '_ {
+        self.sorted.iter().map(|&p| (p, self.pairs[p as usize]))
     }
 
     /// `(neighbour, pair)` of node `v`, neighbours ascending.
@@ -134,5 +152,22 @@ mod tests {
         assert_eq!(p.neighbours(0), &[(1, 0)]);
         assert_eq!(p.neighbours(1), &[(0, 0)]);
         assert!(p.neighbours(2).is_empty());
+    }
+
+    #[test]
+    fn pairs_are_numbered_by_first_slot_and_listed_in_lo_hi_order() {
+        // Triplets (1-based): (3,1), (2,1), (3,2), (1,3) again the pair (0,2), (2,2).
+        let rows = [3, 2, 3, 1, 2];
+        let cols = [1, 1, 2, 3, 2];
+        let p = Pattern::new(3, &rows, &cols);
+        assert_eq!(p.pairs, vec![(0, 2), (0, 1), (1, 2)]);
+        let sorted: Vec<(u32, (u32, u32))> = p.sorted_pairs().collect();
+        assert_eq!(sorted, vec![(1, (0, 1)), (0, (0, 2)), (2, (1, 2))]);
+        let values = [1.0, 2.0, 4.0, 8.0, 16.0];
+        let (mut d, mut a) = (vec![0.0; 3], vec![0.0; 3]);
+        p.gather(&values, &mut d, &mut a);
+        assert_eq!(a, vec![9.0, 2.0, 4.0]);
+        assert_eq!(d, vec![0.0, 16.0, 0.0]);
+        assert_eq!(p.neighbours(0), &[(1, 1), (2, 0)]);
     }
 }

@@ -145,7 +145,7 @@ impl Roles {
         }
         let nr = r_nodes.len();
         let mut direct: Vec<Vec<u32>> = vec![Vec::new(); nr];
-        for &(a, b) in &p.pairs {
+        for (_, (a, b)) in p.sorted_pairs() {
             let (a, b) = (a as usize, b as usize);
             if in_r(a) && in_r(b) {
                 direct[local[a] as usize].push(local[b]);
@@ -179,12 +179,12 @@ impl Roles {
         }
         let mut first: Vec<usize> = (0..nr).collect();
         let mut rr = Vec::new();
-        for (pr, &(a, b)) in p.pairs.iter().enumerate() {
+        for (pr, (a, b)) in p.sorted_pairs() {
             let (pa, pb) = (pos[a as usize], pos[b as usize]);
             if pa != NONE && pb != NONE {
                 let (hi, lo) = (pa.max(pb), pa.min(pb));
                 first[hi as usize] = first[hi as usize].min(lo as usize);
-                rr.push((hi, lo, pr as u32));
+                rr.push((hi, lo, pr));
             }
         }
         let mut groups = Vec::with_capacity(group_sets.len());
