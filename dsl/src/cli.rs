@@ -31,6 +31,7 @@ pub const USAGE: &str = "\
   --quiet             no progress line per iteration
   --grid              Grid mode (order + 1 samples per interval), into <name>_grid
   --lbfgs             Ipopt's limited-memory Hessian, into <name>_lbfgs
+  --double-hessian    the exact Hessian swept in double precision, into <name>_double
   --cone              the quadratic friction cone, into <name>_cone
   --coefficients      the paper's Taylor-coefficient contact rows, into <name>_coef
   --working-set       the working-set solve, into <name>_ws
@@ -79,6 +80,8 @@ pub struct Flags {
     pub grid: bool,
     /// Limited-memory Hessian.
     pub lbfgs: bool,
+    /// `--double-hessian`: `Hessian::Exact` (double-precision sweeps).
+    pub double_hessian: bool,
     /// Quadratic friction cone.
     pub cone: bool,
     /// Taylor-coefficient contact rows.
@@ -119,6 +122,7 @@ impl Default for Flags {
             quiet: false,
             grid: false,
             lbfgs: false,
+            double_hessian: false,
             cone: false,
             coefficients: false,
             working_set: false,
@@ -166,6 +170,7 @@ impl Flags {
                     f.lbfgs_first = Some(number(&flag, it.next(), "a whole number")?)
                 }
                 "--lbfgs" => f.lbfgs = true,
+                "--double-hessian" => f.double_hessian = true,
                 "--cone" => f.cone = true,
                 "--coefficients" => f.coefficients = true,
                 "--working-set" => f.working_set = true,
@@ -254,6 +259,7 @@ impl Flags {
         for (on, suffix) in [
             (self.grid, "_grid"),
             (self.lbfgs, "_lbfgs"),
+            (self.double_hessian, "_double"),
             (self.cone, "_cone"),
             (self.coefficients, "_coef"),
             (self.working_set, "_ws"),
@@ -265,6 +271,9 @@ impl Flags {
         }
         if self.grid {
             o.enclosure = Enclosure::Grid(o.order + 1);
+        }
+        if self.double_hessian {
+            o.hessian = Hessian::Exact;
         }
         if self.lbfgs {
             o.hessian = Hessian::LimitedMemory;

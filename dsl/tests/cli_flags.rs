@@ -74,6 +74,15 @@ fn every_common_flag_reaches_the_problem_or_the_settings() {
     assert_eq!(q.options, given.options);
     assert_eq!(none.out, PathBuf::from("out"));
     assert!(none.settings().progress && none.wanted("anything"));
+
+    // The double-precision Hessian, alone (with `--lbfgs` there is no Hessian to sweep).
+    let double = parse(&["--double-hessian"]).unwrap();
+    let (p, name) = double
+        .apply(common::biped_all_families(2), "biped")
+        .unwrap();
+    assert_eq!(name, "biped_double");
+    assert_eq!(p.options.hessian, Hessian::Exact);
+    assert_eq!(given.options.hessian, Hessian::Single, "the default");
 }
 
 #[test]

@@ -85,7 +85,9 @@ fn friction_holds_at_the_lift_off_instant() {
 /// against central differences at a perturbed point.
 #[test]
 fn the_instant_rows_have_exact_first_and_second_derivatives() {
-    let t = Transcription::of(&shift_then_lift()).unwrap();
+    let mut p = shift_then_lift();
+    p.options.hessian = mcmotion::problem::Hessian::Exact;
+    let t = Transcription::of(&p).unwrap();
     let x = common::perturbed(&t.start.x, 5);
     let rows = t.plan.rows();
     let instant: Vec<usize> = (0..rows.len())

@@ -78,7 +78,9 @@ fn no_force_jumps_where_a_foot_lifts_and_lands() {
 /// touch-down), every friction and torque row has an exact Jacobian and Hessian.
 #[test]
 fn fading_rows_have_exact_first_and_second_derivatives() {
-    let t = Transcription::of(&step_in_place(true)).unwrap();
+    let mut p = step_in_place(true);
+    p.options.hessian = mcmotion::problem::Hessian::Exact;
+    let t = Transcription::of(&p).unwrap();
     let x = common::perturbed(&t.start.x, 3);
     let rows = t.plan.rows();
     let fading: Vec<usize> = (0..rows.len())

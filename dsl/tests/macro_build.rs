@@ -237,6 +237,32 @@ fn defaults_when_items_are_left_out() {
 }
 
 #[test]
+fn the_hessians_precision_is_single_unless_stated() {
+    let stated = |exact: bool| {
+        let p = if exact {
+            mcmotion::motion! {
+                robot "../tests/data/robots/double_pendulum_simple.urdf" with fixed_base;
+                phase swing: 1.0 s, 2 intervals, contacts [];
+                options { hessian: exact };
+            }
+        } else {
+            mcmotion::motion! {
+                robot "../tests/data/robots/double_pendulum_simple.urdf" with fixed_base;
+                phase swing: 1.0 s, 2 intervals, contacts [];
+                options { hessian: single };
+            }
+        };
+        p.options.hessian
+    };
+    assert_eq!(stated(true), mcmotion::problem::Hessian::Exact);
+    assert_eq!(stated(false), mcmotion::problem::Hessian::Single);
+    assert_eq!(
+        Options::default().hessian,
+        mcmotion::problem::Hessian::Single
+    );
+}
+
+#[test]
 fn braced_expressions_and_cost_subset() {
     const MU: f64 = 0.7;
     let half = 0.5;

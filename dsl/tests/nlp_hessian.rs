@@ -111,8 +111,11 @@ fn per_family(p: &Problem) -> BTreeMap<Option<Family>, f64> {
     per_family_with(p, &[1e-6, 1e-7])
 }
 
-/// [`per_family`] with the better of the given steps.
+/// [`per_family`] with the better of the given steps, on the double-precision sweeps
+/// (the default single-precision ones are compared with them below).
 fn per_family_with(p: &Problem, steps: &[f64]) -> BTreeMap<Option<Family>, f64> {
+    let mut p = p.clone();
+    p.options.hessian = Hessian::Exact;
     let t = Transcription::new(p.resolve().unwrap()).unwrap();
     let x = common::perturbed(&t.start.x, 11);
     let rows = t.plan.rows();
@@ -320,4 +323,28 @@ fn control_points_far_apart_share_no_hessian_entry() {
     assert!(point
         .keys()
         .all(|v| structure.contains(&(duration.max(*v), duration.min(*v)))));
+}
+
+/// `Hessian::Single` sweeps the same second derivatives in `f32`: on every family of the
+/// biped, with random multipliers, each entry within `1e-5` of the largest of the
+/// double-precision Hessian, which it does not copy.
+#[test]
+fn the_single_precision_hessian_agrees_with_the_double_one() {
+    let hessian = |h: Hessian| {
+        let mut p = common::biped_all_families(1);
+        p.options.hessian = h;
+        let t = Transcription::new(p.resolve().unwrap()).unwrap();
+        let x = common::perturbed(&t.start.x, 3);
+        let lambda = uniform(t.plan.m, 9);
+        t.hessian(&x, 0.3, &lambda).unwrap()
+    };
+    let (double, single) = (hessian(Hessian::Exact), hessian(Hessian::Single));
+    assert_eq!(double.len(), single.len());
+    let scale = double.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = double
+        .iter()
+        .zip(&single)
+        .fold(0.0f64, |m, (d, s)| m.max((d - s).abs()));
+    assert!(worst <= 1e-5 * scale, "worst {worst:e} against {scale:e}");
+    assert_ne!(double, single);
 }

@@ -316,6 +316,7 @@ fn options(
             let hs = quote!(::mcmotion::problem::Hessian);
             let v = match h {
                 Hessian::Exact => quote!(#hs::Exact),
+                Hessian::Single => quote!(#hs::Single),
                 Hessian::LimitedMemory => quote!(#hs::LimitedMemory),
             };
             fields.push(quote!(hessian: #v));

@@ -121,7 +121,7 @@ fn manifest_dir() -> PathBuf {
 ///               enclosure: bernstein | extrema | grid(N),
 ///               beta: fixed | free(lo..hi), position_limits: BOOL, velocity_limits: BOOL,
 ///               torque_limits: BOOL, verifier_samples: N,
-///               hessian: exact | limited_memory, friction: cone | pyramid,
+///               hessian: exact | single | limited_memory, friction: cone | pyramid,
 ///               contact_rows: knots | coefficients,
 ///               working_set: off | on, refine: N, project_start: BOOL,
 ///               force_continuity: BOOL }                              (any subset)

@@ -284,11 +284,13 @@ pub enum Enclosure {
     Grid(usize, Span),
 }
 
-/// `hessian: exact | limited_memory`.
+/// `hessian: exact | single | limited_memory`.
 #[derive(Clone, Copy, Debug)]
 pub enum Hessian {
     /// The exact Hessian of the Lagrangian.
     Exact,
+    /// The same, swept in single precision.
+    Single,
     /// Ipopt's L-BFGS approximation.
     LimitedMemory,
 }

@@ -722,11 +722,12 @@ fn options(input: ParseStream) -> Result<Options> {
                 let i = v.call(Ident::parse_any)?;
                 o.hessian = Some(match i.to_string().as_str() {
                     "exact" => Hessian::Exact,
+                    "single" => Hessian::Single,
                     "limited_memory" => Hessian::LimitedMemory,
                     _ => {
                         return Err(syn::Error::new(
                             i.span(),
-                            "expected `exact` or `limited_memory`",
+                            "expected `exact`, `single` or `limited_memory`",
                         ))
                     }
                 });

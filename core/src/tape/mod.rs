@@ -30,7 +30,7 @@ mod tests;
 
 use crate::Scalar;
 use std::cell::RefCell;
-use sweep::Program;
+use sweep::{Program, SweepFloat};
 
 /// Index of "no operand": the value is a constant.
 const NONE: u32 = u32::MAX;
@@ -286,11 +286,27 @@ impl Recording {
     /// Gradient and Hessian of `sum_k w_k y_k` for `(y_k, w_k)` in `outputs` with respect to
     /// the inputs. Constant outputs contribute nothing.
     pub fn hessian(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
-        self.second_order(outputs, false)
+        self.second_order::<f64>(outputs, false)
     }
 
-    /// [`Recording::hessian`], with the portable sweep kernel where `generic`.
-    fn second_order(&self, outputs: &[(TVar, f64)], generic: bool) -> SecondOrder {
+    /// [`Recording::hessian`] with the second-order sweeps in single precision (`f32`
+    /// tangents, adjoint tangents and partial derivatives; the gradient stays `f64`): the
+    /// sweeps are memory-bound, and half the bytes make them 1.2-1.8x faster on the
+    /// examples' intervals, for entries good to about `1e-6` of the largest term that
+    /// enters them. Where an entry comes out non-finite (beyond `f32`'s range), the whole
+    /// Hessian is swept again in `f64`.
+    pub fn hessian_single(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
+        let so = self.second_order::<f32>(outputs, false);
+        if so.hessian.iter().all(|h| h.is_finite()) {
+            so
+        } else {
+            self.hessian(outputs)
+        }
+    }
+
+    /// [`Recording::hessian`] in the float `F`, with the portable sweep kernel where
+    /// `generic`.
+    fn second_order<F: SweepFloat>(&self, outputs: &[(TVar, f64)], generic: bool) -> SecondOrder {
         let (n, len) = (self.inputs, self.nodes.len());
         let mut adj = vec![0.0; len];
         for (y, w) in outputs {
@@ -312,7 +328,7 @@ impl Recording {
                 adj[nd.c as usize] += s;
             }
         }
-        let program = Program::new(self, outputs, &adj);
+        let program = Program::<F>::new(self, outputs, &adj);
         let mut hessian = vec![0.0; n * n];
         let mut sweeps = program.buffers();
         let (tan, bar) = (&mut sweeps.tan, &mut sweeps.bar);
@@ -322,12 +338,12 @@ impl Recording {
             for (i, b) in bar.iter().enumerate().take(n).skip(j0) {
                 for (l, v) in b.iter().enumerate() {
                     if j0 + l < n {
-                        hessian[i * n + j0 + l] = *v;
+                        hessian[i * n + j0 + l] = v.to_f64();
                     }
                 }
             }
             // The block's terms write into every input's adjoint tangent, rows before `j0` too.
-            bar[..n].fill([0.0; LANES]);
+            bar[..n].fill([F::default(); LANES]);
         }
         sweeps.give_back();
         for i in 0..n {

@@ -22,32 +22,71 @@
 
 use super::{Node, Recording, TVar, LANES, NONE};
 use std::cell::RefCell;
+use std::ops::{Add, AddAssign, Mul};
 
 thread_local! {
     /// The sweeps' buffers of the last call on this thread, adjoint tangents all zero.
-    static SWEEPS: RefCell<Sweeps> = const {
-        RefCell::new(Sweeps {
-            tan: Vec::new(),
-            bar: Vec::new(),
-        })
+    static SWEEPS_F64: RefCell<Sweeps<f64>> = const {
+        RefCell::new(Sweeps { tan: Vec::new(), bar: Vec::new() })
     };
+    /// The same for the single-precision sweeps.
+    static SWEEPS_F32: RefCell<Sweeps<f32>> = const {
+        RefCell::new(Sweeps { tan: Vec::new(), bar: Vec::new() })
+    };
+}
+
+/// The float the second-order sweeps run in: `f64`, or `f32`, whose tangents and program
+/// take half the memory the memory-bound sweeps stream through.
+pub(crate) trait SweepFloat:
+    Copy + Default + PartialEq + Add<Output = Self> + Mul<Output = Self> + AddAssign + 'static
+{
+    /// `v` rounded to this float.
+    fn of(v: f64) -> Self;
+    /// This value as an `f64`.
+    fn to_f64(self) -> f64;
+    /// Runs `f` on this thread's buffers of this float.
+    fn with_buffers<R>(f: impl FnOnce(&RefCell<Sweeps<Self>>) -> R) -> R;
+}
+
+impl SweepFloat for f64 {
+    fn of(v: f64) -> f64 {
+        v
+    }
+    fn to_f64(self) -> f64 {
+        self
+    }
+    fn with_buffers<R>(f: impl FnOnce(&RefCell<Sweeps<f64>>) -> R) -> R {
+        SWEEPS_F64.with(f)
+    }
+}
+
+impl SweepFloat for f32 {
+    fn of(v: f64) -> f32 {
+        v as f32
+    }
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    fn with_buffers<R>(f: impl FnOnce(&RefCell<Sweeps<f32>>) -> R) -> R {
+        SWEEPS_F32.with(f)
+    }
 }
 
 /// The tangents and adjoint tangents of one call's sweeps.
 #[derive(Default)]
-pub(super) struct Sweeps {
-    pub(super) tan: Vec<[f64; LANES]>,
-    pub(super) bar: Vec<[f64; LANES]>,
+pub(crate) struct Sweeps<F> {
+    pub(super) tan: Vec<[F; LANES]>,
+    pub(super) bar: Vec<[F; LANES]>,
 }
 
-impl Sweeps {
+impl<F: SweepFloat> Sweeps<F> {
     /// Hands the buffers back to this thread, the adjoint tangents cleared: the sweeps
     /// zero every slot's as they read it and the caller the inputs', which leaves the sink.
     pub(super) fn give_back(mut self) {
         if let Some(sink) = self.bar.last_mut() {
-            *sink = [0.0; LANES];
+            *sink = [F::default(); LANES];
         }
-        SWEEPS.with(|s| *s.borrow_mut() = self);
+        F::with_buffers(|s| *s.borrow_mut() = self);
     }
 }
 
@@ -55,22 +94,22 @@ impl Sweeps {
 /// derivatives are (`curv`: their entry in the table, whose first three are those of a
 /// linear term, of `a b` and of `-a b`).
 #[derive(Clone, Copy, Debug)]
-struct Term {
+struct Term<F> {
     a: u32,
     b: u32,
     curv: u32,
-    da: f64,
-    db: f64,
+    da: F,
+    db: F,
 }
 
 /// A visible node: `acc + sum of terms[start..end]`, its slot and its adjoint.
 #[derive(Clone, Copy, Debug)]
-struct Chain {
+struct Chain<F> {
     out: u32,
     acc: u32,
     start: u32,
     end: u32,
-    adj: f64,
+    adj: F,
 }
 
 /// How a slot's dependence on the input blocks is stored.
@@ -84,24 +123,24 @@ enum Deps {
 
 /// The needed part of a recording as chains over slots (inputs first, then one slot per
 /// visible node).
-pub(super) struct Program {
+pub(super) struct Program<F> {
     inputs: usize,
     slots: usize,
-    chains: Vec<Chain>,
-    terms: Vec<Term>,
+    chains: Vec<Chain<F>>,
+    terms: Vec<Term<F>>,
     /// Second derivatives `[phi_aa, phi_ab, phi_bb]`: linear, `a b`, `-a b`, then those of
     /// the terms that are none of these.
-    table: Vec<[f64; 3]>,
+    table: Vec<[F; 3]>,
     kind: Deps,
     deps: Vec<u64>,
 }
 
-impl Program {
+impl<F: SweepFloat> Program<F> {
     /// The program of the nodes that some output with a non-zero weight depends on; `adj`
     /// holds every node's first-order adjoint.
     // Why long: one pass that finds the needed nodes, one that counts their uses, one that
     // groups them into chains and numbers the slots; each needs the one before.
-    pub(super) fn new(rec: &Recording, outputs: &[(TVar, f64)], adj: &[f64]) -> Program {
+    pub(super) fn new(rec: &Recording, outputs: &[(TVar, f64)], adj: &[f64]) -> Program<F> {
         let (n, len) = (rec.inputs, rec.nodes.len());
         let mut uses = vec![0u32; len];
         for (y, w) in outputs {
@@ -145,7 +184,9 @@ impl Program {
             slots: n,
             chains: Vec::new(),
             terms: Vec::new(),
-            table: vec![[0.0; 3], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]],
+            table: [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
+                .map(|h| h.map(F::of))
+                .to_vec(),
             kind,
             deps: Vec::new(),
         };
@@ -184,8 +225,8 @@ impl Program {
                 a,
                 b,
                 curv,
-                da: nd.da,
-                db: nd.db,
+                da: F::of(nd.da),
+                db: F::of(nd.db),
             });
             // Used once, by the next needed node as its accumulator: an inner link.
             let next = (k + 1..len).find(|&j| uses[j] > 0);
@@ -199,7 +240,7 @@ impl Program {
                     acc,
                     start,
                     end: p.terms.len() as u32,
-                    adj: adj[k],
+                    adj: F::of(adj[k]),
                 });
             }
         }
@@ -213,14 +254,14 @@ impl Program {
             [0.0, 1.0, 0.0] => 1,
             [0.0, -1.0, 0.0] => 2,
             h => {
-                self.table.push(h);
+                self.table.push(h.map(F::of));
                 self.table.len() as u32 - 1
             }
         }
     }
 
     #[inline(always)]
-    fn second(&self, curv: u32) -> [f64; 3] {
+    fn second(&self, curv: u32) -> [F; 3] {
         self.table[curv as usize]
     }
 
@@ -245,11 +286,12 @@ impl Program {
     /// Talos walk allocated and zeroed 2.8 MB per interval for them. The forward sweep
     /// writes every tangent before it reads it, except the zero slot's, and the adjoint
     /// tangents are zero between calls, so only what grows, and the zero slot, is cleared.
-    pub(super) fn buffers(&self) -> Sweeps {
-        let mut s = SWEEPS.with(|s| std::mem::take(&mut *s.borrow_mut()));
-        s.tan.resize(self.slots + 1, [0.0; LANES]);
-        s.bar.resize(self.slots + 1, [0.0; LANES]);
-        s.tan[self.slots] = [0.0; LANES];
+    pub(super) fn buffers(&self) -> Sweeps<F> {
+        let zero = [F::default(); LANES];
+        let mut s = F::with_buffers(|s| std::mem::take(&mut *s.borrow_mut()));
+        s.tan.resize(self.slots + 1, zero);
+        s.bar.resize(self.slots + 1, zero);
+        s.tan[self.slots] = zero;
         s
     }
 
@@ -280,8 +322,8 @@ impl Program {
     pub(super) fn block(
         &self,
         j0: usize,
-        tan: &mut [[f64; LANES]],
-        bar: &mut [[f64; LANES]],
+        tan: &mut [[F; LANES]],
+        bar: &mut [[F; LANES]],
         generic: bool,
     ) {
         #[cfg(target_arch = "x86_64")]
@@ -295,32 +337,33 @@ impl Program {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn block_avx2(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+    fn block_avx2(&self, j0: usize, tan: &mut [[F; LANES]], bar: &mut [[F; LANES]]) {
         self.block_generic(j0, tan, bar)
     }
 
     // Why long: the Hessian's inner kernel (a forward tangent sweep and a reverse sweep
     // over one input block); split, its loops would lose the locality it is written for.
     #[inline(always)]
-    fn block_generic(&self, j0: usize, tan: &mut [[f64; LANES]], bar: &mut [[f64; LANES]]) {
+    fn block_generic(&self, j0: usize, tan: &mut [[F; LANES]], bar: &mut [[F; LANES]]) {
         let n = self.inputs;
         let b = j0 / LANES;
+        let zero = [F::default(); LANES];
         for (i, t) in tan.iter_mut().enumerate().take(n) {
-            *t = [0.0; LANES];
+            *t = zero;
             if (j0..j0 + LANES).contains(&i) {
-                t[i - j0] = 1.0;
+                t[i - j0] = F::of(1.0);
             }
         }
         for ch in &self.chains {
             let out = ch.out as usize;
             if !self.live(ch.out, b).0 {
-                tan[out] = [0.0; LANES];
+                tan[out] = zero;
                 continue;
             }
             let mut carry = tan[self.slot(ch.acc)];
             for tm in &self.terms[ch.start as usize..ch.end as usize] {
                 let (ta, tb) = (&tan[self.slot(tm.a)], &tan[self.slot(tm.b)]);
-                let mut t = [0.0; LANES];
+                let mut t = zero;
                 for l in 0..LANES {
                     t[l] = tm.da * ta[l] + tm.db * tb[l] + carry[l];
                 }
@@ -328,9 +371,9 @@ impl Program {
             }
             tan[out] = carry;
         }
-        bar[self.slots] = [0.0; LANES];
+        bar[self.slots] = zero;
         for ch in self.chains.iter().rev() {
-            let g = std::mem::replace(&mut bar[ch.out as usize], [0.0; LANES]);
+            let g = std::mem::replace(&mut bar[ch.out as usize], zero);
             if !self.live(ch.out, b).1 {
                 continue;
             }

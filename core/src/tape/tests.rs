@@ -193,17 +193,25 @@ fn more_than_64_lane_blocks_use_input_ranges() {
     chain_and_partial(530, 300, 0.3);
 }
 
-#[test]
-fn the_vector_kernel_gives_the_portable_kernels_bits() {
-    // 19 inputs through jets: three lane blocks, chains, every kind of term.
+/// 19 inputs through jets (three lane blocks, chains, every kind of term), and two
+/// weighted outputs.
+fn jets_recording() -> (Recording, [(TVar, f64); 2]) {
     let x: Vec<f64> = (0..19).map(|i| 0.05 * i as f64 - 0.3).collect();
     let ((a, b), rec) = record(|| {
         let v: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
         (g(&v), f(&v[4..7]))
     })
     .unwrap();
-    let outputs = [(a, 0.7), (b, -1.3)];
-    let (fast, portable) = (rec.hessian(&outputs), rec.second_order(&outputs, true));
+    (rec, [(a, 0.7), (b, -1.3)])
+}
+
+#[test]
+fn the_vector_kernel_gives_the_portable_kernels_bits() {
+    let (rec, outputs) = jets_recording();
+    let (fast, portable) = (
+        rec.hessian(&outputs),
+        rec.second_order::<f64>(&outputs, true),
+    );
     assert_eq!(fast.gradient, portable.gradient);
     assert_eq!(fast.hessian, portable.hessian);
     assert!(fast.hessian.iter().any(|h| *h != 0.0));
@@ -235,4 +243,51 @@ fn reused_sweep_buffers_give_the_same_hessian() {
     assert_eq!(hess(&small), fresh, "after a larger Hessian");
     assert_eq!(hess(&large), fresh_large, "after a smaller one");
     assert_eq!(hess(&small), fresh, "again");
+}
+
+#[test]
+fn the_single_precision_vector_kernel_gives_the_portable_kernels_bits() {
+    let (rec, outputs) = jets_recording();
+    let fast = rec.second_order::<f32>(&outputs, false);
+    let portable = rec.second_order::<f32>(&outputs, true);
+    assert_eq!(fast.hessian, portable.hessian);
+}
+
+/// Single-precision sweeps: the same Hessian to `f32`'s rounding, not the same bits (so
+/// the sweeps did run in `f32`), and the gradient, which stays `f64`, bit for bit.
+#[test]
+fn single_precision_sweeps_agree_with_double_to_f32_rounding() {
+    let (rec, outputs) = jets_recording();
+    let (double, single) = (rec.hessian(&outputs), rec.hessian_single(&outputs));
+    assert_eq!(double.gradient, single.gradient);
+    let scale = double.hessian.iter().fold(0.0f64, |m, h| m.max(h.abs()));
+    assert!(scale > 0.1, "largest entry {scale}");
+    for (i, (d, s)) in double.hessian.iter().zip(&single.hessian).enumerate() {
+        assert!(
+            (d - s).abs() <= 1e-6 * scale,
+            "entry {i}: {s} in f32, {d} in f64"
+        );
+    }
+    assert_ne!(double.hessian, single.hessian);
+}
+
+/// A weight beyond `f32`'s range would give infinite entries: the single-precision call
+/// sweeps again in `f64` and returns the double-precision Hessian.
+#[test]
+fn single_precision_falls_back_to_double_beyond_f32s_range() {
+    let x = [0.3, -0.8, 1.1, 0.5];
+    let (y, rec) = record(|| {
+        let v: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
+        g(&v)
+    })
+    .unwrap();
+    let outputs = [(y, 1e300)];
+    assert!(rec
+        .second_order::<f32>(&outputs, false)
+        .hessian
+        .iter()
+        .any(|h| !h.is_finite()));
+    let (single, double) = (rec.hessian_single(&outputs), rec.hessian(&outputs));
+    assert!(single.hessian.iter().all(|h| h.is_finite()));
+    assert_eq!(single, double);
 }

@@ -22,7 +22,7 @@ use crate::ctrl::DofPoints;
 use crate::interval::quantities::EvalFailure;
 use crate::layout::Layout;
 use crate::nlp::interval_rows;
-use crate::problem::Resolved;
+use crate::problem::{Hessian, Resolved};
 use mcmotion_core::dual::DofOrder;
 use mcmotion_core::tape::{record, Recording};
 use mcmotion_core::TVar;
@@ -255,9 +255,14 @@ fn durations(
         .collect()
 }
 
-/// The lower triangle of a recording's weighted Hessian, row-major.
-fn lower(rec: Recording, outputs: &[(TVar, f64)]) -> Vec<f64> {
-    let so = rec.hessian(outputs);
+/// The lower triangle of a recording's weighted Hessian, row-major, swept in single
+/// precision where `single`.
+fn lower(rec: Recording, outputs: &[(TVar, f64)], single: bool) -> Vec<f64> {
+    let so = if single {
+        rec.hessian_single(outputs)
+    } else {
+        rec.hessian(outputs)
+    };
     rec.recycle();
     let n = so.n;
     (0..n)
@@ -328,7 +333,7 @@ fn interval_block(
             outputs.push((row.value, l));
         }
     }
-    Ok(lower(rec, &outputs))
+    Ok(lower(rec, &outputs, r.options.hessian == Hessian::Single))
 }
 
 /// One joint's limit-row block over its dof's variables.
@@ -370,5 +375,5 @@ fn joint_block(
         .enumerate()
         .map(|(i, v)| (*v, lambda[jb.row + i]))
         .collect();
-    Ok(lower(rec, &outputs))
+    Ok(lower(rec, &outputs, r.options.hessian == Hessian::Single))
 }

@@ -88,7 +88,7 @@ impl Transcription {
         } else {
             None
         };
-        let hessian = (resolved.options.hessian == Hessian::Exact)
+        let hessian = (resolved.options.hessian != Hessian::LimitedMemory)
             .then(|| HessianPlan::new(&resolved, &layout, &plan));
         Ok(Transcription {
             resolved: Arc::new(resolved),

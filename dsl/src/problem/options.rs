@@ -43,9 +43,15 @@ pub enum Beta {
 /// The second derivatives Ipopt works with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Hessian {
-    /// The exact Hessian of the Lagrangian, recorded per interval (`nlp::hessian`).
-    #[default]
+    /// The exact Hessian of the Lagrangian, recorded per interval (`nlp::hessian`) and
+    /// swept in double precision.
     Exact,
+    /// The same second derivatives, swept in single precision
+    /// ([`mcmotion_core::tape::Recording::hessian_single`]; the default): the sweeps are
+    /// memory-bound, and in half the bytes the Hessian took 1.2-1.5x less time per
+    /// iteration on the examples, each entry good to about `1e-6` of the largest term in it.
+    #[default]
+    Single,
     /// Ipopt's limited-memory quasi-Newton approximation (L-BFGS).
     LimitedMemory,
 }
@@ -151,7 +157,8 @@ pub struct Options {
     pub beta: Beta,
     /// Samples per interval of the dense verifier.
     pub verifier_samples: usize,
-    /// Exact or limited-memory Hessian (default exact).
+    /// Exact (swept in single or double precision) or limited-memory Hessian (default
+    /// exact in single precision).
     pub hessian: Hessian,
     /// Friction model (default the pyramid).
     pub friction: Friction,
@@ -251,7 +258,7 @@ impl Default for Options {
                 upper: 20.0,
             },
             verifier_samples: 200,
-            hessian: Hessian::Exact,
+            hessian: Hessian::Single,
             friction: Friction::Pyramid,
             working_set: WorkingSet::Off,
             working_set_rounds: WORKING_SET_ROUNDS,

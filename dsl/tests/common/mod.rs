@@ -437,8 +437,13 @@ pub fn biped_clearance(intervals: usize) -> Problem {
 /// multipliers on those rows alone, against central differences of the values and the
 /// Jacobian. Where a Hessian column's difference is off, it is taken again on half the step
 /// and extrapolated (Richardson): rows whose third derivatives are large (a contact fading
-/// in) need it.
+/// in) need it. The Hessian is the double-precision one (`Hessian::Exact`).
 pub fn assert_exact_derivatives(t: &mcmotion::nlp::Transcription, x: &[f64], rows: &[usize]) {
+    assert_eq!(
+        t.resolved.options.hessian,
+        mcmotion::problem::Hessian::Exact,
+        "the double-precision sweeps"
+    );
     let all = t.plan.rows();
     let lambda: Vec<f64> = (0..all.len())
         .map(|r| {
