@@ -291,10 +291,10 @@ impl Recording {
 
     /// [`Recording::hessian`] with the second-order sweeps in single precision (`f32`
     /// tangents, adjoint tangents and partial derivatives; the gradient stays `f64`): the
-    /// sweeps are memory-bound, and half the bytes make them 1.2-1.8x faster on the
-    /// examples' intervals, for entries good to about `1e-6` of the largest term that
-    /// enters them. Where an entry comes out non-finite (beyond `f32`'s range), the whole
-    /// Hessian is swept again in `f64`.
+    /// sweeps are memory-bound, and in half the bytes they took 1.2-1.5x less time on the
+    /// examples' intervals (docs/benchmarks.md, stop 49), each entry within about `1e-5`
+    /// of the Hessian's largest. Where an entry comes out non-finite (beyond `f32`'s
+    /// range), the whole Hessian is swept again in `f64`.
     pub fn hessian_single(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
         let so = self.second_order::<f32>(outputs, false);
         if so.hessian.iter().all(|h| h.is_finite()) {

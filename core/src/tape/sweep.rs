@@ -1,5 +1,7 @@
 //! The second-order sweeps of [`Recording::hessian`](super::Recording::hessian), run on a
-//! compact program built once per call from the recorded nodes.
+//! compact program built once per call from the recorded nodes, in `f64` or `f32`
+//! ([`SweepFloat`]: the float of the tangents, adjoint tangents and partials; the
+//! first-order adjoints stay `f64`).
 //!
 //! Most of a tape is accumulation chains: `acc += a * b` over the terms of a jet product or
 //! a matrix row records one node per term, each passing the previous one through as its

@@ -49,7 +49,7 @@ pub enum Hessian {
     /// The same second derivatives, swept in single precision
     /// ([`mcmotion_core::tape::Recording::hessian_single`]; the default): the sweeps are
     /// memory-bound, and in half the bytes the Hessian took 1.2-1.5x less time per
-    /// iteration on the examples, each entry good to about `1e-6` of the largest term in it.
+    /// iteration on the examples, each entry within about `1e-5` of the largest.
     #[default]
     Single,
     /// Ipopt's limited-memory quasi-Newton approximation (L-BFGS).
