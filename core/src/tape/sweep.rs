@@ -40,7 +40,7 @@ thread_local! {
 /// The float the second-order sweeps run in: `f64`, or `f32`, whose tangents and program
 /// take half the memory the memory-bound sweeps stream through.
 pub(crate) trait SweepFloat:
-    Copy + Default + PartialEq + Add<Output = Self> + Mul<Output = Self> + AddAssign + 'static
+    Copy + Default + Add<Output = Self> + Mul<Output = Self> + AddAssign + 'static
 {
     /// `v` rounded to this float.
     fn of(v: f64) -> Self;
