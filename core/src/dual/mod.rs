@@ -45,25 +45,51 @@ pub struct WinDual {
     buf: Option<Box<[f64]>>,
 }
 
-/// At most this many spare buffers are kept per thread.
+/// At most this many spare buffers are kept per thread and length.
 const POOL_CAP: usize = 1 << 14;
 
+/// Buffer lengths kept apart on each thread: the phases of one motion differ in their force
+/// weights, so their intervals' duals differ in length, and one thread evaluates intervals of
+/// several phases in a row. A single list of one length missed on every buffer of the
+/// other phases (5-6 % of a solve's time in the allocator on the Talos walk, stop 50).
+const POOL_LENGTHS: usize = 4;
+
+/// Spare gradient buffers of a few lengths; the most recently used length first.
+struct Pool {
+    lists: Vec<(usize, Vec<Box<[f64]>>)>,
+}
+
+impl Pool {
+    /// The list of buffers of length `n`, made (evicting the least recently used length when
+    /// full) if there is none.
+    #[inline]
+    fn list(&mut self, n: usize) -> &mut Vec<Box<[f64]>> {
+        if self.lists.first().is_some_and(|(len, _)| *len == n) {
+            return &mut self.lists[0].1;
+        }
+        match self.lists.iter().position(|(len, _)| *len == n) {
+            Some(i) => self.lists[..=i].rotate_right(1),
+            None => {
+                if self.lists.len() == POOL_LENGTHS {
+                    self.lists.pop();
+                }
+                self.lists.insert(0, (n, Vec::new()));
+            }
+        }
+        &mut self.lists[0].1
+    }
+}
+
 thread_local! {
-    /// Spare gradient buffers, all of one length.
-    static POOL: RefCell<Vec<Box<[f64]>>> = const { RefCell::new(Vec::new()) };
+    /// Spare gradient buffers, by length.
+    static POOL: RefCell<Pool> = const { RefCell::new(Pool { lists: Vec::new() }) };
 }
 
 /// A buffer of length `n` (contents unspecified) from the thread's free list.
 #[inline]
 fn acquire(n: usize) -> Box<[f64]> {
     let got = POOL
-        .try_with(|p| {
-            let mut p = p.borrow_mut();
-            match p.last() {
-                Some(b) if b.len() == n => p.pop(),
-                _ => None,
-            }
-        })
+        .try_with(|p| p.borrow_mut().list(n).pop())
         .ok()
         .flatten();
     got.unwrap_or_else(|| vec![0.0; n].into_boxed_slice())
@@ -74,12 +100,9 @@ fn acquire(n: usize) -> Box<[f64]> {
 fn release(b: Box<[f64]>) {
     let _ = POOL.try_with(|p| {
         let mut p = p.borrow_mut();
-        let fits = match p.last() {
-            Some(top) => top.len() == b.len(),
-            None => true,
-        };
-        if fits && p.len() < POOL_CAP {
-            p.push(b);
+        let list = p.list(b.len());
+        if list.len() < POOL_CAP {
+            list.push(b);
         }
     });
 }

@@ -229,3 +229,45 @@ fn jets_of_win_duals_match_jets_of_heap_duals() {
         check(a.coeff(i), b.coeff(i), n, "jet");
     }
 }
+
+/// Spare buffers of this thread of length `n`.
+fn spare(n: usize) -> usize {
+    super::POOL.with(|p| p.borrow_mut().list(n).len())
+}
+
+#[test]
+fn buffers_of_two_lengths_are_both_kept_for_reuse() {
+    // A fresh thread: an empty pool whatever the other tests did.
+    std::thread::spawn(|| {
+        let (a, b) = (
+            WinDual::variable(1.0, 10, 0, 3),
+            WinDual::variable(2.0, 20, 0, 5),
+        );
+        drop(a);
+        drop(b);
+        assert_eq!((spare(10), spare(20)), (1, 1));
+        // Reused, not allocated: taking one of each leaves none.
+        let (c, d) = (
+            WinDual::variable(1.0, 10, 0, 3),
+            WinDual::variable(2.0, 20, 0, 5),
+        );
+        assert_eq!((spare(10), spare(20)), (0, 0));
+        assert_eq!(c.gradient(10)[3], 1.0);
+        assert_eq!(d.gradient(20)[5], 1.0);
+    })
+    .join()
+    .expect("the pool's thread");
+}
+
+#[test]
+fn the_pool_forgets_the_least_recently_used_length() {
+    let mut p = super::Pool { lists: Vec::new() };
+    for n in 1..=super::POOL_LENGTHS {
+        p.list(n).push(vec![0.0; n].into_boxed_slice());
+    }
+    // Length 1 used again: length 2 is now the least recent, and goes for a new one.
+    assert_eq!(p.list(1).len(), 1);
+    assert!(p.list(99).is_empty());
+    let kept: Vec<usize> = p.lists.iter().map(|(n, l)| n * 100 + l.len()).collect();
+    assert_eq!(kept, vec![9900, 101, 401, 301]);
+}
