@@ -54,7 +54,27 @@ impl Envelope {
 
     /// Factorises in place. A pivot is zero when `|d_i| <= tiny * max_j |a_ij|` over the
     /// row's stored entries.
+    ///
+    /// On x86-64 with AVX2 (checked at run time) the same code is compiled for 4-wide
+    /// vectors: [`dot`]'s partial sums are independent, so the values are the same bit for
+    /// bit.
     pub fn factor(&mut self, tiny: f64) -> Pivots {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.factor_avx2(tiny) };
+        }
+        self.factor_generic(tiny)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn factor_avx2(&mut self, tiny: f64) -> Pivots {
+        self.factor_generic(tiny)
+    }
+
+    #[inline(always)]
+    fn factor_generic(&mut self, tiny: f64) -> Pivots {
         let n = self.n();
         let (mut negative, mut singular) = (0, 0);
         for i in 0..n {
@@ -115,20 +135,35 @@ impl Envelope {
     }
 }
 
-/// A dot product with four partial sums (vectorises).
+/// Partial sums of [`dot`]: enough independent additions in flight to hide their latency.
+/// With four, and no AVX2, a factorisation of `kick`'s condensed matrix (order 1020,
+/// 181 914 entries) took 7.8 ms; with sixteen and AVX2, 4.7 ms (stop 50).
+const DOT_SUMS: usize = 16;
+
+/// A dot product with [`DOT_SUMS`] partial sums, added in a fixed tree (vectorises; the
+/// same bits at any vector width).
+#[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
-    let mut s = [0.0f64; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        for l in 0..4 {
-            s[l] += a[4 * c + l] * b[4 * c + l];
+    let mut s = [0.0f64; DOT_SUMS];
+    let (ca, ra) = a.split_at(n - n % DOT_SUMS);
+    let (cb, rb) = b.split_at(n - n % DOT_SUMS);
+    for (x, y) in ca.chunks_exact(DOT_SUMS).zip(cb.chunks_exact(DOT_SUMS)) {
+        for l in 0..DOT_SUMS {
+            s[l] += x[l] * y[l];
         }
     }
-    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
-    for k in 4 * chunks..n {
-        t += a[k] * b[k];
+    let mut w = DOT_SUMS;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            s[l] += s[l + w];
+        }
+    }
+    let mut t = s[0];
+    for (x, y) in ra.iter().zip(rb) {
+        t += x * y;
     }
     t
 }
@@ -172,7 +207,12 @@ mod tests {
         }
         let mut e = envelope_of(&a);
         assert_eq!(e.factor(1e-14), Pivots::Negative(1));
-        let x_true: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
+        assert_solves(&e, &a, (0..n).map(|i| i as f64 - 2.5).collect());
+    }
+
+    /// `e`, factorised from `a`, solves `a x = a x_true` to `1e-12`.
+    fn assert_solves(e: &Envelope, a: &[Vec<f64>], x_true: Vec<f64>) {
+        let n = a.len();
         let mut b: Vec<f64> = (0..n)
             .map(|i| (0..n).map(|j| a[i][j] * x_true[j]).sum())
             .collect();
@@ -180,6 +220,38 @@ mod tests {
         for (x, t) in b.iter().zip(&x_true) {
             assert!((x - t).abs() < 1e-12, "{x} against {t}");
         }
+    }
+
+    #[test]
+    fn the_vector_kernel_gives_the_portable_kernels_bits() {
+        // Rows up to 60 entries long, longer than the dot product's partial sums.
+        let n = 120;
+        let mut a = vec![vec![0.0; n]; n];
+        let mut r = 1u64;
+        for i in 0..n {
+            for j in i.saturating_sub(60)..i {
+                r = r
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let v = ((r >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.1;
+                a[i][j] = v;
+                a[j][i] = v;
+            }
+            a[i][i] = if i % 7 == 3 { -4.0 } else { 4.0 };
+        }
+        let (mut fast, mut portable) = (envelope_of(&a), envelope_of(&a));
+        let negative = (0..n).filter(|i| i % 7 == 3).count();
+        assert_eq!(fast.factor(1e-14), Pivots::Negative(negative));
+        assert_eq!(portable.factor_generic(1e-14), Pivots::Negative(negative));
+        let bits = |e: &Envelope| {
+            e.vals
+                .iter()
+                .chain(&e.d)
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&fast), bits(&portable));
+        assert_solves(&fast, &a, (0..n).map(|i| (i as f64 * 0.3).cos()).collect());
     }
 
     #[test]

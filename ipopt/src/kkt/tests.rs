@@ -467,3 +467,48 @@ fn a_motion_is_ordered_by_time_not_by_dof() {
         "envelope {envelope} against {ideal} time-major"
     );
 }
+
+#[test]
+fn many_hubs_solve_alike_on_one_thread_and_two() {
+    // More inequality rows than one task of the solve's hub loops takes.
+    let shape = Shape {
+        nx: 200,
+        nc: 10,
+        nd: 1300,
+        w_shift: 0.0,
+        resto: false,
+        delta_c: 0.0,
+    };
+    let (n, t) = kkt(&shape, 7);
+    let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+    let mut b = vec![0.0; n];
+    for ((&i, &j), &v) in t.rows.iter().zip(&t.cols).zip(&t.vals) {
+        let (i, j) = (i as usize - 1, j as usize - 1);
+        b[i] += v * x_true[j];
+        if i != j {
+            b[j] += v * x_true[i];
+        }
+    }
+    let solve = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            let mut c = Condensed::new(n, &t.rows, &t.cols);
+            assert_eq!(c.factorize(&t.vals), Outcome::Inertia(shape.nc + shape.nd));
+            let mut x = b.clone();
+            assert!(c.solve(&mut x));
+            x
+        })
+    };
+    let (one, two) = (solve(1), solve(2));
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&one), bits(&two));
+    let err = one
+        .iter()
+        .zip(&x_true)
+        .map(|(x, t)| (x - t).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-8, "largest error {err:e}");
+}
