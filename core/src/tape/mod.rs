@@ -36,7 +36,11 @@ use sweep::{Program, SweepFloat};
 const NONE: u32 = u32::MAX;
 
 /// Input directions processed together by [`Recording::hessian`] (one SIMD-friendly block).
-pub const LANES: usize = 8;
+/// Sixteen since the sweeps run in `f32` (stop 50): a block's tangent is then one cache
+/// line, and the program's terms are streamed half as often as with eight (the criterion
+/// bench `hessian/hess/3x10/t1`, binaries alternated: 186-247 ms against 194-298 ms, medians
+/// 216 and 288 ms). In `f64` sixteen had measured the same as eight (stops 37 and 44).
+pub const LANES: usize = 16;
 
 /// One recorded operation `phi(a, b) + c`: operand indices, the partial derivatives of
 /// `phi`, and an optional accumulator `c` passed through with derivative 1 (so that

@@ -76,8 +76,8 @@ fn hessian_of_every_operation_matches_differences_of_the_gradient() {
 
 #[test]
 fn hessian_through_jets_spans_several_lane_blocks() {
-    // 11 inputs: two blocks of LANES, the second partly filled.
-    let x: Vec<f64> = (0..11).map(|i| 0.1 * i as f64 - 0.4).collect();
+    // Two blocks of LANES, the second partly filled.
+    let x: Vec<f64> = (0..LANES + 3).map(|i| 0.1 * i as f64 - 0.4).collect();
     check(g, g, &x, 0.7);
 }
 
@@ -188,15 +188,16 @@ fn accumulation_chains_keep_a_link_that_is_used_twice() {
 
 #[test]
 fn more_than_64_lane_blocks_use_input_ranges() {
-    // 530 inputs: 67 blocks of LANES, beyond the 64 a bit mask holds.
-    assert!(530usize.div_ceil(LANES) > 64);
-    chain_and_partial(530, 300, 0.3);
+    // 67 blocks of LANES, beyond the 64 a bit mask holds.
+    let n = 66 * LANES + 2;
+    assert!(n.div_ceil(LANES) > 64);
+    chain_and_partial(n, n * 4 / 7, 0.3);
 }
 
-/// 19 inputs through jets (three lane blocks, chains, every kind of term), and two
+/// Inputs over three lane blocks through jets (chains, every kind of term), and two
 /// weighted outputs.
 fn jets_recording() -> (Recording, [(TVar, f64); 2]) {
-    let x: Vec<f64> = (0..19).map(|i| 0.05 * i as f64 - 0.3).collect();
+    let x: Vec<f64> = (0..2 * LANES + 3).map(|i| 0.05 * i as f64 - 0.3).collect();
     let ((a, b), rec) = record(|| {
         let v: Vec<TVar> = x.iter().map(|v| TVar::variable(*v)).collect();
         (g(&v), f(&v[4..7]))
