@@ -10,7 +10,8 @@ use mcmotion::constraints::{limit_rows, Context, Family};
 use mcmotion::core::Scalar;
 use mcmotion::enclosure::Enclosure;
 use mcmotion::nlp::{interval_input, interval_rows, Transcription};
-use mcmotion::problem::{ConstraintSpec, Problem, Scope};
+use mcmotion::problem::{ConstraintSpec, Duration, Phase, Problem, Scope};
+use std::collections::{BTreeMap, BTreeSet};
 
 #[mcmotion::constraint]
 fn knee_times_com<S: Scalar>(ctx: &Context<S>) -> S {
@@ -58,6 +59,12 @@ fn check_at(t: &Transcription, x: &[f64], what: &str) -> Vec<Family> {
     }
     assert_eq!(plan.m, plan.limit_start + plan.limits.len(), "{what}");
     assert_eq!(plan.jacobian_structure().len(), plan.nnz, "{what}");
+    // Every derivative lies in its row's declared columns: the evaluation checks that the
+    // entries a row's sparsity leaves out are zero (`nlp::sparsity`).
+    let e = t
+        .evaluate(x, true)
+        .unwrap_or_else(|e| panic!("{what}: {e:?}"));
+    assert_eq!(e.jac.map(|j| j.len()), Some(plan.nnz), "{what}");
     families.sort();
     families.dedup();
     families
@@ -126,5 +133,69 @@ fn declared_structure_matches_evaluation_on_the_example_specs() {
             name.ends_with("_clear"),
             "{name}"
         );
+    }
+}
+
+/// A contact row is declared over the base's dofs, the joints from the base to its foot and
+/// the duration only; a torque row of the lifted leg over the base and that leg (it carries
+/// no contact); every other row over all of its interval's columns.
+#[test]
+fn rows_are_declared_over_the_joints_that_move_them() {
+    let mut p = common::biped_weight_shift(3);
+    p.phase(Phase::new("lift", Duration::free(0.3, 1.0), 2, &["left"]));
+    let t = Transcription::new(p.resolve().unwrap()).unwrap();
+    let (r, plan) = (&t.resolved, &t.plan);
+    let dof_of: BTreeMap<usize, usize> = t.layout.owned_ctrl().map(|(_, d, _, v)| (v, d)).collect();
+    let base = r.model.base.ndof();
+    let side = |s: &str| -> BTreeSet<usize> {
+        (0..r.model.nv())
+            .filter(|&d| d < base || r.model.joints[d - base].name.starts_with(s))
+            .collect()
+    };
+    let (mut contact, mut torque) = (0, 0);
+    for ip in &plan.intervals {
+        for (i, info) in ip.info.iter().enumerate() {
+            let cols = &ip.sparsity.patterns[ip.sparsity.of_row[i]];
+            let dofs: BTreeSet<usize> = cols
+                .iter()
+                .filter_map(|&c| dof_of.get(&ip.deps[c]).copied())
+                .collect();
+            let lifted = ip.phase == 1;
+            let expected = match info.family {
+                Family::ContactGeometry => {
+                    let name = &r.contacts[r.phase_contacts[ip.phase][info.item / 6]].name;
+                    contact += 1;
+                    side(if name == "left" { "l_" } else { "r_" })
+                }
+                Family::Torque
+                    if lifted && r.model.joints[info.item - base].name.starts_with("r_") =>
+                {
+                    torque += 1;
+                    side("r_")
+                }
+                _ => {
+                    assert_eq!(cols.len(), ip.deps.len(), "{info:?}");
+                    continue;
+                }
+            };
+            assert_eq!(dofs, expected, "{info:?}");
+            // The free duration is among the columns (the Taylor coefficients are in time).
+            assert!(ip.t_pos.is_some_and(|p| cols.contains(&p)), "{info:?}");
+        }
+    }
+    assert!(
+        contact > 0 && torque > 0,
+        "{contact} contact rows, {torque} torque rows"
+    );
+    let dense: usize = plan
+        .intervals
+        .iter()
+        .map(|ip| ip.info.len() * ip.deps.len())
+        .sum::<usize>()
+        + plan.limits.iter().map(|(_, d)| d.len()).sum::<usize>();
+    assert!(plan.nnz < dense, "{} declared of {dense}", plan.nnz);
+    // Every derivative lies in its row's columns, at the start and elsewhere.
+    for x in [t.start.x.clone(), common::perturbed(&t.start.x, 3)] {
+        t.evaluate(&x, true).unwrap();
     }
 }

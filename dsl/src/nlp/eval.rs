@@ -5,6 +5,7 @@
 use super::interval::{evaluate as eval_interval, IntervalInput, IntervalRows};
 use super::plan::{IntervalPlan, Plan};
 use super::seeding::Seeding;
+use super::sparsity::pack;
 use crate::constraints::limit_rows;
 use crate::ctrl::{self, CtrlValues};
 use crate::interval::quantities::EvalFailure;
@@ -203,6 +204,9 @@ fn block(
         if derivatives {
             jac[row * nd + pos] -= 1.0;
         }
+    }
+    if derivatives {
+        jac = pack(&ip.sparsity, jac, nd, (j, k), &ip.info)?;
     }
     Ok(Block {
         rows_time,

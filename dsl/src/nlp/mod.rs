@@ -8,6 +8,7 @@ pub mod interval;
 pub mod intervals;
 mod plan;
 mod seeding;
+mod sparsity;
 mod start_projection;
 
 pub use crate::constraints::knot_key;
@@ -16,6 +17,7 @@ pub use describe::describe;
 pub use eval::{evaluate, evaluate_timed, interval_input, interval_rows, EvalTiming, Evaluation};
 pub use hessian::HessianPlan;
 pub use plan::{IntervalPlan, Plan};
+pub use sparsity::RowPatterns;
 pub use start_projection::StartProjection;
 
 use crate::layout::Layout;

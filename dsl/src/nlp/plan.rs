@@ -3,6 +3,7 @@
 //! and the sparse Jacobian pattern.
 
 use super::seeding::Seeding;
+use super::sparsity::{row_patterns, RowPatterns};
 use crate::constraints::structure::interval_structure;
 use crate::constraints::{limit_structure, RowInfo};
 use crate::ctrl::CtrlDeps;
@@ -33,6 +34,15 @@ pub struct IntervalPlan {
     pub info: Vec<RowInfo>,
     /// `(row in block, position in deps)` of floating variables subtracted from rows.
     pub floating: Vec<(usize, usize)>,
+    /// The columns (positions in `deps`) each row is declared over.
+    pub sparsity: RowPatterns,
+}
+
+impl IntervalPlan {
+    /// Declared Jacobian entries of the interval's rows.
+    pub fn nnz(&self) -> usize {
+        (0..self.info.len()).map(|i| self.sparsity.len(i)).sum()
+    }
 }
 
 /// The whole program's structure.
@@ -58,7 +68,7 @@ pub struct Plan {
     pub(crate) seedings: Vec<Seeding>,
 }
 
-fn position(deps: &[usize], v: usize) -> usize {
+pub(super) fn position(deps: &[usize], v: usize) -> usize {
     deps.binary_search(&v)
         .expect("variable in the interval's dependency set")
 }
@@ -110,7 +120,7 @@ impl Plan {
                 }
                 deps.sort_unstable();
                 deps.dedup();
-                let ctrl_pos = (0..nv)
+                let ctrl_pos: Vec<[Vec<usize>; 4]> = (0..nv)
                     .map(|d| {
                         std::array::from_fn(|s| {
                             plan.ctrl_deps.deps[d][j][k + s]
@@ -130,6 +140,7 @@ impl Plan {
                     .map(|&v| std::array::from_fn(|i| position(&deps, v + i)))
                     .collect();
                 let info = interval_structure(r, layout, j, k);
+                let sparsity = row_patterns(r, j, &deps, &ctrl_pos, t_pos, &info);
                 let floating = info
                     .iter()
                     .enumerate()
@@ -146,10 +157,11 @@ impl Plan {
                     plane_pos,
                     info,
                     floating,
+                    sparsity,
                 });
                 let ip = plan.intervals.last().expect("just pushed");
                 plan.m += ip.info.len();
-                plan.nnz += ip.info.len() * ip.deps.len();
+                plan.nnz += ip.nnz();
             }
         }
         plan.limit_start = plan.m;
@@ -164,7 +176,8 @@ impl Plan {
         let mut s = Vec::with_capacity(self.nnz);
         for ip in &self.intervals {
             for r in 0..ip.info.len() {
-                s.extend(ip.deps.iter().map(|&c| (ip.row_start + r, c)));
+                let cols = &ip.sparsity.patterns[ip.sparsity.of_row[r]];
+                s.extend(cols.iter().map(|&c| (ip.row_start + r, ip.deps[c])));
             }
         }
         for (k, (_, deps)) in self.limits.iter().enumerate() {
@@ -179,9 +192,9 @@ impl Plan {
         let mut offsets = Vec::with_capacity(self.m + 1);
         let mut at = 0;
         for ip in &self.intervals {
-            for _ in &ip.info {
+            for r in 0..ip.info.len() {
                 offsets.push(at);
-                at += ip.deps.len();
+                at += ip.sparsity.len(r);
             }
         }
         for (_, deps) in &self.limits {
