@@ -30,7 +30,7 @@ mod tests;
 
 use crate::Scalar;
 use std::cell::RefCell;
-use sweep::{Program, SweepFloat};
+use sweep::{Kernel, Program, SweepFloat};
 
 /// Index of "no operand": the value is a constant.
 const NONE: u32 = u32::MAX;
@@ -290,7 +290,7 @@ impl Recording {
     /// Gradient and Hessian of `sum_k w_k y_k` for `(y_k, w_k)` in `outputs` with respect to
     /// the inputs. Constant outputs contribute nothing.
     pub fn hessian(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
-        self.second_order::<f64>(outputs, false)
+        self.second_order::<f64>(outputs, Kernel::best())
     }
 
     /// [`Recording::hessian`] with the second-order sweeps in single precision (`f32`
@@ -300,7 +300,7 @@ impl Recording {
     /// of the Hessian's largest. Where an entry comes out non-finite (beyond `f32`'s
     /// range), the whole Hessian is swept again in `f64`.
     pub fn hessian_single(&self, outputs: &[(TVar, f64)]) -> SecondOrder {
-        let so = self.second_order::<f32>(outputs, false);
+        let so = self.second_order::<f32>(outputs, Kernel::best());
         if so.hessian.iter().all(|h| h.is_finite()) {
             so
         } else {
@@ -308,9 +308,8 @@ impl Recording {
         }
     }
 
-    /// [`Recording::hessian`] in the float `F`, with the portable sweep kernel where
-    /// `generic`.
-    fn second_order<F: SweepFloat>(&self, outputs: &[(TVar, f64)], generic: bool) -> SecondOrder {
+    /// [`Recording::hessian`] in the float `F`, with the sweep kernel `kernel`.
+    fn second_order<F: SweepFloat>(&self, outputs: &[(TVar, f64)], kernel: Kernel) -> SecondOrder {
         let (n, len) = (self.inputs, self.nodes.len());
         let mut adj = vec![0.0; len];
         for (y, w) in outputs {
@@ -337,7 +336,7 @@ impl Recording {
         let mut sweeps = program.buffers();
         let (tan, bar) = (&mut sweeps.tan, &mut sweeps.bar);
         for j0 in (0..n).step_by(LANES) {
-            program.block(j0, tan, bar, generic);
+            program.block(j0, tan, bar, kernel);
             // Rows from `j0` on are exact (see `Program::block`); the others come by symmetry.
             for (i, b) in bar.iter().enumerate().take(n).skip(j0) {
                 for (l, v) in b.iter().enumerate() {

@@ -92,6 +92,46 @@ impl<F: SweepFloat> Sweeps<F> {
     }
 }
 
+/// Which compiled copy of the sweep kernel runs ([`Program::block`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kernel {
+    /// Plain code, any CPU.
+    Portable,
+    /// x86-64 with AVX2.
+    Avx2,
+    /// x86-64 with AVX-512F.
+    Avx512,
+}
+
+impl Kernel {
+    /// Every kernel, widest first.
+    pub(crate) const ALL: [Kernel; 3] = [Kernel::Avx512, Kernel::Avx2, Kernel::Portable];
+
+    /// Whether this CPU runs the kernel (checked at run time).
+    pub(crate) fn runs(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match self {
+                Kernel::Avx512 => std::is_x86_feature_detected!("avx512f"),
+                Kernel::Avx2 => std::is_x86_feature_detected!("avx2"),
+                Kernel::Portable => true,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            self == Kernel::Portable
+        }
+    }
+
+    /// The widest kernel this CPU runs.
+    pub(crate) fn best() -> Kernel {
+        Kernel::ALL
+            .into_iter()
+            .find(|k| k.runs())
+            .unwrap_or(Kernel::Portable)
+    }
+}
+
 /// One term `phi(a, b)` of a chain, with `phi`'s first derivatives and where its second
 /// derivatives are (`curv`: their entry in the table, whose first three are those of a
 /// linear term, of `a b` and of `-a b`).
@@ -318,28 +358,38 @@ impl<F: SweepFloat> Program<F> {
     /// `j0` alone: what they receive flows only to those inputs. Adjoint tangents are taken
     /// (and so zeroed) as they are read; the caller clears the inputs'.
     ///
-    /// On x86-64 with AVX2 (checked at run time) the same code is compiled for 4-wide
-    /// vectors; the lanes are independent, so the values are the same bit for bit.
-    /// `generic` forces the portable kernel (for the test that compares the two).
+    /// On x86-64 the same code is compiled for AVX-512 (16 lanes of `f32`, one register)
+    /// and for AVX2 (8); `kernel` says which copy runs ([`Kernel::best`] outside tests). The
+    /// lanes are independent and no multiply-add is fused, so every copy gives the same
+    /// values bit for bit.
     pub(super) fn block(
         &self,
         j0: usize,
         tan: &mut [[F; LANES]],
         bar: &mut [[F; LANES]],
-        generic: bool,
+        kernel: Kernel,
     ) {
+        debug_assert!(kernel.runs(), "{kernel:?} on a CPU without it");
         #[cfg(target_arch = "x86_64")]
-        if !generic && std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
-            return unsafe { self.block_avx2(j0, tan, bar) };
+        match kernel {
+            // SAFETY: `kernel.runs()`: the CPU has the features, checked at run time.
+            Kernel::Avx512 => return unsafe { self.block_avx512(j0, tan, bar) },
+            // SAFETY: as above.
+            Kernel::Avx2 => return unsafe { self.block_avx2(j0, tan, bar) },
+            Kernel::Portable => {}
         }
-        let _ = generic;
         self.block_generic(j0, tan, bar)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn block_avx2(&self, j0: usize, tan: &mut [[F; LANES]], bar: &mut [[F; LANES]]) {
+        self.block_generic(j0, tan, bar)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn block_avx512(&self, j0: usize, tan: &mut [[F; LANES]], bar: &mut [[F; LANES]]) {
         self.block_generic(j0, tan, bar)
     }
 

@@ -206,16 +206,22 @@ fn jets_recording() -> (Recording, [(TVar, f64); 2]) {
     (rec, [(a, 0.7), (b, -1.3)])
 }
 
+/// Each vector kernel this CPU runs against the portable one, in `f64` and in `f32`: the
+/// same gradient and Hessian, bit for bit (on x86-64 with AVX-512, both vector kernels are
+/// checked).
 #[test]
-fn the_vector_kernel_gives_the_portable_kernels_bits() {
+fn the_vector_kernels_give_the_portable_kernels_bits() {
     let (rec, outputs) = jets_recording();
-    let (fast, portable) = (
-        rec.hessian(&outputs),
-        rec.second_order::<f64>(&outputs, true),
-    );
-    assert_eq!(fast.gradient, portable.gradient);
-    assert_eq!(fast.hessian, portable.hessian);
-    assert!(fast.hessian.iter().any(|h| *h != 0.0));
+    let portable = rec.second_order::<f64>(&outputs, Kernel::Portable);
+    let single = rec.second_order::<f32>(&outputs, Kernel::Portable);
+    assert!(portable.hessian.iter().any(|h| *h != 0.0));
+    for k in Kernel::ALL.into_iter().filter(|k| k.runs()) {
+        let fast = rec.second_order::<f64>(&outputs, k);
+        assert_eq!(fast.gradient, portable.gradient, "{k:?}");
+        assert_eq!(fast.hessian, portable.hessian, "{k:?}");
+        let fast = rec.second_order::<f32>(&outputs, k);
+        assert_eq!(fast.hessian, single.hessian, "{k:?}, f32");
+    }
 }
 
 /// The sweeps reuse this thread's buffers: a Hessian after a larger one (whose slots leave
@@ -244,14 +250,6 @@ fn reused_sweep_buffers_give_the_same_hessian() {
     assert_eq!(hess(&small), fresh, "after a larger Hessian");
     assert_eq!(hess(&large), fresh_large, "after a smaller one");
     assert_eq!(hess(&small), fresh, "again");
-}
-
-#[test]
-fn the_single_precision_vector_kernel_gives_the_portable_kernels_bits() {
-    let (rec, outputs) = jets_recording();
-    let fast = rec.second_order::<f32>(&outputs, false);
-    let portable = rec.second_order::<f32>(&outputs, true);
-    assert_eq!(fast.hessian, portable.hessian);
 }
 
 /// Single-precision sweeps: the same Hessian to `f32`'s rounding, not the same bits (so
@@ -284,7 +282,7 @@ fn single_precision_falls_back_to_double_beyond_f32s_range() {
     .unwrap();
     let outputs = [(y, 1e300)];
     assert!(rec
-        .second_order::<f32>(&outputs, false)
+        .second_order::<f32>(&outputs, Kernel::best())
         .hessian
         .iter()
         .any(|h| !h.is_finite()));
