@@ -369,7 +369,12 @@ impl<F: SweepFloat> Program<F> {
         bar: &mut [[F; LANES]],
         kernel: Kernel,
     ) {
-        debug_assert!(kernel.runs(), "{kernel:?} on a CPU without it");
+        // A kernel the CPU lacks runs the portable copy (never an illegal instruction).
+        let kernel = if kernel.runs() {
+            kernel
+        } else {
+            Kernel::Portable
+        };
         #[cfg(target_arch = "x86_64")]
         match kernel {
             // SAFETY: `kernel.runs()`: the CPU has the features, checked at run time.
