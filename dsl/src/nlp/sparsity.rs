@@ -162,36 +162,43 @@ pub fn row_patterns(
 }
 
 /// Packs an interval's dense Jacobian block (`rows x nd`, row-major) into its rows'
-/// patterns, checking that every entry left out is exactly zero.
+/// patterns, in place, checking that every entry left out is exactly zero.
 pub fn pack(
     p: &RowPatterns,
-    dense: Vec<f64>,
+    mut block: Vec<f64>,
     nd: usize,
     (j, k): (usize, usize),
     info: &[RowInfo],
 ) -> Result<Vec<f64>, EvalFailure> {
     if p.all_dense() {
-        return Ok(dense);
+        return Ok(block);
     }
-    let mut out = Vec::with_capacity(dense.len());
-    for (i, row) in dense.chunks_exact(nd).enumerate() {
-        let at = p.of_row[i];
+    // Row `i` is read from `i * nd` on and written from `w <= i * nd` on, its kept columns in
+    // increasing order, so no write reaches an entry not yet read.
+    let mut w = 0;
+    for (i, &at) in p.of_row.iter().enumerate() {
+        let start = i * nd;
         if at == 0 {
-            out.extend_from_slice(row);
+            block.copy_within(start..start + nd, w);
+            w += nd;
             continue;
         }
-        if let Some(&c) = p.outside[at].iter().find(|&&c| row[c] != 0.0) {
+        if let Some(&c) = p.outside[at].iter().find(|&&c| block[start + c] != 0.0) {
             return Err(EvalFailure(format!(
                 "row {i} of interval {k} of phase {j} ({}, item {}) has the derivative {} in \
                  its interval's column {c}, which its declared sparsity leaves out",
                 info[i].family.name(),
                 info[i].item,
-                row[c]
+                block[start + c]
             )));
         }
-        out.extend(p.patterns[at].iter().map(|&c| row[c]));
+        for &c in &p.patterns[at] {
+            block[w] = block[start + c];
+            w += 1;
+        }
     }
-    Ok(out)
+    block.truncate(w);
+    Ok(block)
 }
 
 #[cfg(test)]
