@@ -37,11 +37,13 @@ fn check_spec(p: Problem, name: &str, floating: usize) {
 /// barrier objective, so a first step can leave the worst unscaled row and the objective a
 /// hair higher: `romeo_step`'s moves them by 4e-3 and 5e-3 before its second step lowers
 /// both).
-fn check_spec_over(p: Problem, name: &str, floating: usize, iterations: usize) {
+fn check_spec_over(mut p: Problem, name: &str, floating: usize, iterations: usize) {
     insta::assert_snapshot!(
         format!("{name}_summary"),
         mcmotion::summary::problem_summary(&p).unwrap()
     );
+    // The verifier's report is not what this checks: a few samples keep it short.
+    p.options.verifier_samples = 10;
     let t = mcmotion::nlp::Transcription::of(&p).unwrap();
     let mut nlp = MotionNlp::new(t.clone());
     let inf0 = infeasibility(&mut nlp, &t.start.x);
@@ -128,11 +130,17 @@ fn talos_jump_spec_builds_and_starts_to_converge() {
 /// One iteration of each spec with the working set: Ipopt sees at least three times
 /// fewer rows and Jacobian non-zeros than the full problem has, the report covers every row,
 /// and its count of violated rows outside the set is the recomputed one at the returned
-/// point (the full solves, which end with none, are `examples/working_set.rs`).
+/// point (the full solves, which end with none, are `examples/working_set.rs`). The band and
+/// the legs-only walk are left out: the same rows as `platform_walk` plus enclosure rows, and
+/// the same spec as `talos_walk` on a smaller model.
 #[test]
 fn every_spec_starts_a_working_set_solve_on_a_third_of_the_rows() {
     use mcmotion::solve::working_set::{can_leave_out, relative_slack};
+    let twins = ["platform_walk_band", "talos_walk_legs"];
     for (name, mut p) in examples::paper_examples() {
+        if twins.contains(&name) {
+            continue;
+        }
         p.options.working_set = mcmotion::problem::WorkingSet::On;
         // The verifier's report is not what this checks: a few samples keep it short.
         p.options.verifier_samples = 10;

@@ -492,7 +492,33 @@ pub fn assert_exact_derivatives(t: &mcmotion::nlp::Transcription, x: &[f64], row
     let off = |fd: &[f64], c: usize| {
         (0..n).find(|&i| (fd[i] - hess[i][c]).abs() > 1e-4 * (1.0 + fd[i].abs()))
     };
-    for c in 0..n {
+    // Columns outside the rows' declared structure: their values must not move (a dependency
+    // the jets do not see) and their Hessian column must be zero, which values alone check;
+    // the full evaluations with derivatives are spent on the declared columns.
+    let declared: std::collections::BTreeSet<usize> = t
+        .plan
+        .jacobian_structure()
+        .iter()
+        .filter(|(r, _)| rows.contains(r))
+        .map(|&(_, c)| c)
+        .collect();
+    for c in (0..n).filter(|c| !declared.contains(c)) {
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[c] += step;
+        xm[c] -= step;
+        let (gp, gm) = (
+            t.evaluate(&xp, false).unwrap().g,
+            t.evaluate(&xm, false).unwrap().g,
+        );
+        for &r in rows {
+            let fd = (gp[r] - gm[r]) / (2.0 * step);
+            assert!(fd.abs() <= 1e-5, "row {r}, column {c} (not declared): {fd}");
+        }
+        if let Some(i) = (0..n).find(|&i| hess[i][c].abs() > 1e-4) {
+            panic!("Hessian ({i}, {c}) (column not declared): {}", hess[i][c]);
+        }
+    }
+    for &c in &declared {
         let (g, mut fd) = column(c, step);
         for (k, &r) in rows.iter().enumerate() {
             assert!(
