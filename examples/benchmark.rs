@@ -23,10 +23,13 @@ use all::common;
 use mcmotion::solve::{solve, Solution};
 
 /// The table's header.
-const HEADER: &str = "| example | intervals (chosen) | rows / Jacobian nnz | rounds | iterations | factorisations per iteration | jets / Hessian / Ipopt (KKT) s | total (s) | objective | verified worst per family | drift (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+const HEADER: &str = "| example | intervals (chosen) | rows / Jacobian nnz | rounds | iterations | factorisations per iteration | jets / Hessian / Ipopt (KKT) s | total (s) | from the spec (s) | objective | verified worst per family | drift (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
 
 /// One row of the table.
-fn row(name: &str, sol: &Solution) -> String {
+/// One row of the main table; `wall` is the whole call from the spec to the verified result
+/// (intervals chosen, keyframes, start, every round, the verifier), where `total` is Ipopt's
+/// rounds alone.
+fn row(name: &str, sol: &Solution, wall: f64) -> String {
     let t = &sol.transcription;
     let tm = &sol.timing;
     let families: Vec<String> = sol
@@ -46,7 +49,7 @@ fn row(name: &str, sol: &Solution) -> String {
         .collect::<Vec<_>>()
         .join(" + ");
     format!(
-        "| {name} | {:?} | {} / {} | {} | {iterations} ({:?}) | {:.2} | {:.1} / {:.1} / {:.1} ({:.1}) | {:.1} | {:.6} | {verdict}: {} | {:.2} |\n",
+        "| {name} | {:?} | {} / {} | {} | {iterations} ({:?}) | {:.2} | {:.1} / {:.1} / {:.1} ({:.1}) | {:.1} | {wall:.1} | {:.6} | {verdict}: {} | {:.2} |\n",
         t.layout.spans,
         t.plan.m,
         t.plan.nnz,
@@ -168,6 +171,7 @@ fn main() {
     for (name, p) in all::wanted(&flags) {
         // The flags that change the problem (`--keep-start`, `--refine N`, ...), not its name.
         let (p, _) = common::apply(p, name, &flags);
+        let clock = std::time::Instant::now();
         let sol = match solve(&p, &settings) {
             Ok(s) => s,
             Err(e) => {
@@ -175,7 +179,7 @@ fn main() {
                 std::process::exit(2);
             }
         };
-        let r = row(name, &sol);
+        let r = row(name, &sol, clock.elapsed().as_secs_f64());
         print!("{r}");
         table.push_str(&r);
         let pr = proof_row(name, &sol);

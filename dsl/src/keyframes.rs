@@ -198,7 +198,10 @@ pub fn guess(r: &Resolved, reference: &[f64], spans: &[usize]) -> Guess {
         .print_level(0)
         .option_str("sb", "yes")
         .tol(1e-8)
-        .max_iter(300);
+        .max_iter(300)
+        // MUMPS spends more on each call's setup than on these small systems (its Fortran
+        // string handling was 38 % of the keyframes' time on the Talos walk): 2.5x faster.
+        .linear_solver(crate::solver::LinearSolver::best());
     let mut stance_pose: Vec<Option<[f64; 6]>> = vec![None; r.stances.len()];
     let new = |contacts, frames, com_xy, reference, lower, upper, start| Keyframe {
         r,
