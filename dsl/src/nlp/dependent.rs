@@ -63,7 +63,9 @@ pub fn dependent_knot_rows(
             .enumerate()
             .filter_map(|(row, i)| knot_key(r, i).map(|key| (row, Some(key)))),
     );
-    let mut basis: Vec<Vec<f64>> = Vec::new();
+    // Each basis vector is kept over the columns from its first to its last non-zero (the
+    // products outside both ranges are exact zeros).
+    let mut basis: Vec<Span> = Vec::new();
     let mut dropped = BTreeSet::new();
     let mut residuals = Vec::new();
     for (row, key) in order {
@@ -74,12 +76,20 @@ pub fn dependent_knot_rows(
             }
         }
         let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let mut range = nonzero_range(&v);
         let residual = if norm > 0.0 {
             v.iter_mut().for_each(|a| *a /= norm);
             for _ in 0..2 {
                 for b in &basis {
-                    let d: f64 = v.iter().zip(b).map(|(a, b)| a * b).sum();
-                    v.iter_mut().zip(b).for_each(|(a, b)| *a -= d * b);
+                    let (lo, hi) = (range.0.max(b.lo), range.1.min(b.lo + b.v.len()));
+                    if lo >= hi {
+                        continue;
+                    }
+                    let d = dot(&v[lo..hi], &b.v[lo - b.lo..hi - b.lo]);
+                    (v[b.lo..b.lo + b.v.len()].iter_mut())
+                        .zip(&b.v)
+                        .for_each(|(a, b)| *a -= d * b);
+                    range = (range.0.min(b.lo), range.1.max(b.lo + b.v.len()));
                 }
             }
             v.iter().map(|a| a * a).sum::<f64>().sqrt()
@@ -96,11 +106,48 @@ pub fn dependent_knot_rows(
         // A row the basis already spans to rounding adds no direction, only noise.
         if residual > 1e-8 {
             v.iter_mut().for_each(|a| *a /= residual);
-            basis.push(v);
+            let (lo, hi) = nonzero_range(&v);
+            basis.push(Span {
+                lo,
+                v: v[lo..hi].to_vec(),
+            });
         }
     }
     Ok(DependentKnots {
         left_out: dropped,
         residuals,
     })
+}
+
+/// A vector stored from its first non-zero entry (`lo`) to its last.
+struct Span {
+    lo: usize,
+    v: Vec<f64>,
+}
+
+/// `(first, one past the last)` index of `v`'s non-zero entries (`(0, 0)` when there are none).
+fn nonzero_range(v: &[f64]) -> (usize, usize) {
+    match v.iter().position(|a| *a != 0.0) {
+        Some(lo) => (lo, v.iter().rposition(|a| *a != 0.0).map_or(lo, |h| h + 1)),
+        None => (0, 0),
+    }
+}
+
+/// `a . b` in eight partial sums, which the compiler turns into vector instructions: a single
+/// running sum waits on each addition, and these dot products were two thirds of the time
+/// here (1.7 s of `kick_hand`'s setup). The order differs from a plain sum only by rounding,
+/// far below what [`DEPENDENT`] tells apart.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = (ca.remainder().iter())
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
