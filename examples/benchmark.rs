@@ -25,7 +25,6 @@ use mcmotion::solve::{solve, Solution};
 /// The table's header.
 const HEADER: &str = "| example | intervals (chosen) | rows / Jacobian nnz | rounds | iterations | factorisations per iteration | jets / Hessian / Ipopt (KKT) s | total (s) | from the spec (s) | objective | verified worst per family | drift (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
 
-/// One row of the table.
 /// One row of the main table; `wall` is the whole call from the spec to the verified result
 /// (intervals chosen, keyframes, start, every round, the verifier), where `total` is Ipopt's
 /// rounds alone.

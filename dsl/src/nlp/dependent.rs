@@ -63,9 +63,7 @@ pub fn dependent_knot_rows(
             .enumerate()
             .filter_map(|(row, i)| knot_key(r, i).map(|key| (row, Some(key)))),
     );
-    // Each basis vector is kept over the columns from its first to its last non-zero (the
-    // products outside both ranges are exact zeros).
-    let mut basis: Vec<Span> = Vec::new();
+    let mut basis: Vec<Vec<f64>> = Vec::new();
     let mut dropped = BTreeSet::new();
     let mut residuals = Vec::new();
     for (row, key) in order {
@@ -76,20 +74,12 @@ pub fn dependent_knot_rows(
             }
         }
         let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-        let mut range = nonzero_range(&v);
         let residual = if norm > 0.0 {
             v.iter_mut().for_each(|a| *a /= norm);
             for _ in 0..2 {
                 for b in &basis {
-                    let (lo, hi) = (range.0.max(b.lo), range.1.min(b.lo + b.v.len()));
-                    if lo >= hi {
-                        continue;
-                    }
-                    let d = dot(&v[lo..hi], &b.v[lo - b.lo..hi - b.lo]);
-                    (v[b.lo..b.lo + b.v.len()].iter_mut())
-                        .zip(&b.v)
-                        .for_each(|(a, b)| *a -= d * b);
-                    range = (range.0.min(b.lo), range.1.max(b.lo + b.v.len()));
+                    let d = dot(&v, b);
+                    v.iter_mut().zip(b).for_each(|(a, b)| *a -= d * b);
                 }
             }
             v.iter().map(|a| a * a).sum::<f64>().sqrt()
@@ -106,31 +96,13 @@ pub fn dependent_knot_rows(
         // A row the basis already spans to rounding adds no direction, only noise.
         if residual > 1e-8 {
             v.iter_mut().for_each(|a| *a /= residual);
-            let (lo, hi) = nonzero_range(&v);
-            basis.push(Span {
-                lo,
-                v: v[lo..hi].to_vec(),
-            });
+            basis.push(v);
         }
     }
     Ok(DependentKnots {
         left_out: dropped,
         residuals,
     })
-}
-
-/// A vector stored from its first non-zero entry (`lo`) to its last.
-struct Span {
-    lo: usize,
-    v: Vec<f64>,
-}
-
-/// `(first, one past the last)` index of `v`'s non-zero entries (`(0, 0)` when there are none).
-fn nonzero_range(v: &[f64]) -> (usize, usize) {
-    match v.iter().position(|a| *a != 0.0) {
-        Some(lo) => (lo, v.iter().rposition(|a| *a != 0.0).map_or(lo, |h| h + 1)),
-        None => (0, 0),
-    }
 }
 
 /// `a . b` in eight partial sums, which the compiler turns into vector instructions: a single
